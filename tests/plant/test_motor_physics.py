@@ -107,3 +107,37 @@ def test_coulomb_friction_holds_below_breakaway():
     # and the same torque above breakaway moves it by far more
     r = simulate_open_loop(np.full(400, 1.5 * u / 0.8), 0.0, 2.5e-3)
     assert np.max(np.abs(r.theta_m)) > 100 * CREEP_TOL_RAD
+
+
+def test_pgs_solves_the_fixture_friction_exactly_like_newton():
+    """One friction row per fixture, on its own hinge: the fixture's PGS solver (chosen for
+    speed) must give Newton's trajectory through stick and slip, to round-off."""
+    from dataclasses import replace as _r
+
+    import mujoco
+
+    from rh2_sim.params import BusParams
+    from rh2_sim.plant import build_fixture
+
+    coulomb = NOMINAL.actuator.friction.coulomb_nm
+    rows = [_fixture(friction=_r(NOMINAL.actuator.friction, coulomb_nm=coulomb * s))
+            for s in (0.5, 1.0, 3.0)]
+    bus = BusParams(sensor_delay_s=0.0, actuator_delay_s=0.0)
+    t = np.arange(400) * 2.5e-3
+    u = 0.15 * np.sin(2 * math.pi * 2.0 * t)  # below breakaway near the zero crossings
+    runs = []
+    for solver in (None, mujoco.mjtSolver.mjSOL_NEWTON):
+        plant = build_fixture(rows, bus, closed_loop=False)
+        assert plant.model.opt.solver == mujoco.mjtSolver.mjSOL_PGS
+        if solver is not None:
+            plant.model.opt.solver = solver
+        plant.reset(0.0)
+        states = []
+        for uk in u:
+            plant.set_voltage_modulation(np.full((3, 1), uk))
+            plant.step(25)
+            states.append(np.concatenate([plant.data.qpos, plant.data.qvel, plant.data.act]))
+        runs.append(np.array(states))
+    pgs, newton = runs
+    assert np.ptp(newton[:, :2]) > 1.0  # it moved (motor side), through stick and slip
+    np.testing.assert_allclose(pgs, newton, rtol=0, atol=1e-12 * np.abs(newton).max())
