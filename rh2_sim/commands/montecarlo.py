@@ -24,6 +24,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--batch-size", type=int, default=50, help="samples per batch (50)")
     parser.add_argument("--valid-j-tot", type=float, default=0.2,
                         help="valid sample: J_tot <= this (0.2)")
+    parser.add_argument("--physics-step", type=float, default=None, metavar="S",
+                        help="MuJoCo step [s], a divisor of the control cycle (0.0002; its "
+                             "convergence table is in docs/performance.md)")
     parser.add_argument("--domain", type=Path, default=None,
                         help="summary.json of `rh2-sim domain`: draw within the intersection "
                              "of its controllers' domains (default: the paper's Table 2)")
@@ -63,7 +66,8 @@ def run(args: argparse.Namespace) -> int:
         pre_roll_s=scenario.pre_roll_s if args.pre_roll is None else args.pre_roll,
         duration_s=scenario.duration_s if args.duration is None else args.duration,
         distribution=_distribution(args.domain), gains=gains, pidff_model=model,
-        valid_j_tot=args.valid_j_tot)
+        valid_j_tot=args.valid_j_tot,
+        **({} if args.physics_step is None else {"physics_step_s": args.physics_step}))
     out = args.out or Path("runs") / f"montecarlo-{time.strftime('%Y%m%d-%H%M%S')}"
     print("; ".join(notes))
     start = time.perf_counter()

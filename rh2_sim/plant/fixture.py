@@ -59,8 +59,10 @@ def build_fixture_spec(
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     # The only constraint rows are the rotors' Coulomb friction, one per fixture on its own
     # hinge, so the dual problem is diagonal: PGS solves it exactly in one sweep, the same
-    # solution as Newton (to 1e-15, tests/plant) at 0.7x the cost of the step.
+    # solution as Newton (to 1e-15, tests/plant) at 0.6x the cost of the step (a second
+    # sweep, to see that nothing changed, would cost 0.3x more).
     spec.option.solver = mujoco.mjtSolver.mjSOL_PGS
+    spec.option.iterations = 1
     spec.option.gravity = [0.0, 0.0, 0.0]
     drives = []
     for k, (p, b) in enumerate(zip(plist, blist, strict=True)):

@@ -18,6 +18,18 @@ from rh2_sim.plant.drive import DriveElements
 __all__ = ["Plant"]
 
 
+def _as_slice(index: np.ndarray) -> slice | np.ndarray:
+    """An index array, flattened, as an equivalent slice when its entries are evenly spaced
+    (writes through a slice skip numpy's fancy indexing); otherwise the flat array."""
+    flat = np.asarray(index).reshape(-1)
+    if flat.size == 1:
+        return slice(int(flat[0]), int(flat[0]) + 1)
+    step = int(flat[1] - flat[0])
+    if step > 0 and np.all(np.diff(flat) == step):
+        return slice(int(flat[0]), int(flat[-1]) + 1, step)
+    return flat
+
+
 def _ids(model: mujoco.MjModel, objtype: mujoco.mjtObj, names: np.ndarray) -> np.ndarray:
     return np.vectorize(lambda n: mujoco.mj_name2id(model, objtype, n), otypes=[int])(names)
 
@@ -91,6 +103,7 @@ class Plant:
             None if load_actuators is None
             else m.actuator_ctrladr[_ids(m, mujoco.mjtObj.mjOBJ_ACTUATOR, load_actuators)]
         )
+        self._load_index = None if self.load_ctrl_adr is None else _as_slice(self.load_ctrl_adr)
 
     # -- state -----------------------------------------------------------------------------
     def reset(self, link_position_rad: np.ndarray | float | None = None,
@@ -157,7 +170,15 @@ class Plant:
 
     def set_load(self, tau_nm: np.ndarray) -> None:
         """Load torque τ_l on each link [N·m] (Eq. 7: it opposes the spring torque)."""
-        self.data.ctrl[self.load_ctrl_adr] = tau_nm
+        self.data.ctrl[self._load_index] = np.broadcast_to(tau_nm, self.shape).reshape(-1)
+
+    def step_with_load(self, tau_nm: np.ndarray) -> None:
+        """One physics step per row of ``tau_nm`` (n_steps, n_sim, n_joint), each with its
+        load torque [N·m] (:meth:`set_load` then :meth:`step`)."""
+        m, d, ctrl, index = self.model, self.data, self.data.ctrl, self._load_index
+        for tau in tau_nm.reshape(len(tau_nm), -1):
+            ctrl[index] = tau
+            mujoco.mj_step(m, d)
 
     # -- readings ---------------------------------------------------------------------------
     @property

@@ -234,9 +234,7 @@ def run_closed_loop(
         if load is None:
             plant.step(cyc)
         else:
-            for tau in load((step + np.arange(cyc)) * dt):
-                plant.set_load(tau)
-                plant.step(1)
+            plant.step_with_load(load((step + np.arange(cyc)) * dt))
         if plant.data.warning[_BAD_QACC].number > resets:
             resets = _check_mujoco_reset(plant, resets, t + cyc * dt, raise_on_divergence)
             diverged[:] = True

@@ -24,7 +24,12 @@ from rh2_sim.studies.mc_case import SYMBOLS, Case, make_case
 from rh2_sim.studies.mc_rows import simulate_cases
 from rh2_sim.studies.sampling import McDistribution, draw_sample
 
-__all__ = ["McStudy", "run_batch"]
+__all__ = ["McStudy", "run_batch", "STUDY_PHYSICS_STEP_S"]
+
+STUDY_PHYSICS_STEP_S = 2e-4
+"""The study's MuJoCo step [s]: 0.2 ms, twice the single-joint benchmark's 0.1 ms. Its
+convergence table on J_tot (``python scripts/bench.py --only mc_steps``, docs/performance.md)
+shows the per-sample change against 0.05 ms and that no sample changes validity."""
 
 
 @dataclass(frozen=True)
@@ -49,6 +54,8 @@ class McStudy:
     """PID+FF's identified model (None: its nominal stand-in)."""
     valid_j_tot: float = 0.2
     """A sample is valid when J_tot ≤ this [-] (paper: 0.2)."""
+    physics_step_s: float = STUDY_PHYSICS_STEP_S
+    """MuJoCo step [s]; must divide the control cycle. Drawn delays are rounded to it."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "controllers", check_names(list(self.controllers)))
@@ -61,6 +68,11 @@ class McStudy:
         if not (self.duration_s > 0 and self.pre_roll_s >= 0 and self.valid_j_tot > 0):
             raise ConfigError("need duration_s > 0, pre_roll_s >= 0 and valid_j_tot > 0; got "
                               f"{self.duration_s!r}, {self.pre_roll_s!r}, {self.valid_j_tot!r}")
+        step, cycle = self.physics_step_s, self.bus.cycle_s
+        n = round(cycle / step) if isinstance(step, float | int) and step > 0 else 0
+        if n < 1 or abs(n * step - cycle) > 1e-9 * cycle:
+            raise ConfigError(f"physics_step_s = {step!r} is invalid; allowed: a positive "
+                              f"divisor of the control cycle {cycle:g} s (e.g. 0.0001, 0.0002)")
 
     @property
     def n_batches(self) -> int:
@@ -88,10 +100,10 @@ def run_batch(study: McStudy, k: int) -> pa.Table:
     base = Case(bus=study.bus)
     with warnings.catch_warnings():  # drawn |ΔC_t| > C_t is legal, flagged in the results
         warnings.filterwarnings("ignore", message=".*coulomb_asymmetry_nm", category=UserWarning)
-        cases = [make_case(values, base) for values, _ in draws]
+        cases = [make_case(values, base, study.physics_step_s) for values, _ in draws]
     ctrls = build_controllers(study.controllers, dict(study.gains), study.pidff_model)
     m = simulate_cases(cases, ctrls, [s for _, s in draws], pre_roll_s=study.pre_roll_s,
-                       duration_s=study.duration_s)
+                       duration_s=study.duration_s, physics_step_s=study.physics_step_s)
     n_c, n_s = len(study.controllers), len(idx)
     cols: dict[str, object] = {
         "sample": np.repeat(np.array(idx, dtype=np.int64), n_c),
