@@ -64,6 +64,7 @@ def main() -> None:
     ap.add_argument("--batch-size", type=int, default=50)
     ap.add_argument("--physics-step", type=float, default=None, metavar="S",
                     help="MuJoCo step [s] (default: the study's)")
+    ap.add_argument("--integrator", default=None, help="MuJoCo integrator (default: the study's)")
     ap.add_argument("--workers", type=int, default=None)
     ap.add_argument("--baseline-samples", type=int, default=4)
     ap.add_argument("--out", type=Path, default=None, help="keep the study here")
@@ -77,7 +78,8 @@ def main() -> None:
                     pre_roll_s=scenario.pre_roll_s if args.pre_roll is None else args.pre_roll,
                     duration_s=scenario.duration_s if args.duration is None else args.duration,
                     gains=gains, pidff_model=model,
-                    **({} if args.physics_step is None else {"physics_step_s": args.physics_step}))
+                    **({} if args.physics_step is None else {"physics_step_s": args.physics_step}),
+                    **({} if args.integrator is None else {"integrator": args.integrator}))
     out = args.out or Path(tempfile.mkdtemp()) / "mc"
     mem = _PeakMemory()
     mem.start()
@@ -95,7 +97,7 @@ def main() -> None:
         for ctrl in build_controllers(names, gains, model):
             simulate_cases([make_case(values, base, study.physics_step_s)], [ctrl], [seed],
                            pre_roll_s=study.pre_roll_s, duration_s=study.duration_s,
-                           physics_step_s=study.physics_step_s)
+                           physics_step_s=study.physics_step_s, integrator=study.integrator)
     base_wall = time.perf_counter() - t1
     rate = study.samples / wall
     base_rate = args.baseline_samples / base_wall
@@ -103,6 +105,7 @@ def main() -> None:
         "notes": notes, "samples": study.samples, "controllers": list(names),
         "simulated_s_per_run": study.pre_roll_s + study.duration_s,
         "batch_size": study.batch_size, "physics_step_s": study.physics_step_s,
+        "integrator": study.integrator,
         "workers": args.workers or os.cpu_count(),
         "wall_s": round(wall, 1), "samples_per_s": round(rate, 2),
         "one_at_a_time_samples_per_s": round(base_rate, 3),

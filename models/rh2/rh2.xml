@@ -185,29 +185,17 @@
 
   <actuator>
     <dcmotor name="left_hip_yaw_motor" joint="left_hip_yaw_rotor" nsample="20" delay="0.004" motorconst="0.0758" resistance="4.75" saturation="0.5" inductance="0 0.00027157894736842104" controller="0.41183885244865676 10.350639306524407 0.004486917877277504 0 0.07400305668902935 48" input="pos vel ff"/>
-    <general name="left_hip_yaw_friction_bias" joint="left_hip_yaw_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="left_hip_roll_motor" joint="left_hip_roll_rotor" nsample="20" delay="0.004" motorconst="0.0775" resistance="0.836" saturation="0.8125" inductance="0 0.00037918660287081344" controller="3.423568374649877 86.04365803889921 0.03442840106130868 0 0.0517151509706684 48" input="pos vel ff"/>
-    <general name="left_hip_roll_friction_bias" joint="left_hip_roll_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="left_hip_pitch_motor" joint="left_hip_pitch_rotor" nsample="20" delay="0.004" motorconst="0.0758" resistance="4.75" saturation="0.6064" inductance="0 0.00027157894736842104" controller="0.41183885244865676 10.350639306524407 0.004486917877277504 0 0.07400305668902935 48" input="pos vel ff"/>
-    <general name="left_hip_pitch_friction_bias" joint="left_hip_pitch_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="left_knee_motor" joint="left_knee_rotor" nsample="20" delay="0.004" motorconst="0.0603" resistance="1.16" saturation="0.5" inductance="0 0.00028448275862068967" controller="0.8969496479710009 22.542803397645176 0.010272258853783595 0 0.11068598566821328 48" input="pos vel ff"/>
-    <general name="left_knee_friction_bias" joint="left_knee_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="left_ankle_pitch_motor" joint="left_ankle_pitch_rotor" nsample="20" delay="0.004" motorconst="0.0603" resistance="1.16" saturation="0.603" inductance="0 0.00028448275862068967" controller="0.8969496479710009 22.542803397645176 0.010272258853783595 0 0.11068598566821328 48" input="pos vel ff"/>
-    <general name="left_ankle_pitch_friction_bias" joint="left_ankle_pitch_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="left_ankle_roll_motor" joint="left_ankle_roll_rotor" nsample="20" delay="0.004" motorconst="0.0758" resistance="4.75" saturation="0.5" inductance="0 0.00027157894736842104" controller="0.41183885244865676 10.350639306524407 0.004486917877277504 0 0.07400305668902935 48" input="pos vel ff"/>
-    <general name="left_ankle_roll_friction_bias" joint="left_ankle_roll_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="right_hip_yaw_motor" joint="right_hip_yaw_rotor" nsample="20" delay="0.004" motorconst="0.0758" resistance="4.75" saturation="0.5" inductance="0 0.00027157894736842104" controller="0.41183885244865676 10.350639306524407 0.004486917877277504 0 0.07400305668902935 48" input="pos vel ff"/>
-    <general name="right_hip_yaw_friction_bias" joint="right_hip_yaw_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="right_hip_roll_motor" joint="right_hip_roll_rotor" nsample="20" delay="0.004" motorconst="0.0775" resistance="0.836" saturation="0.8125" inductance="0 0.00037918660287081344" controller="3.423568374649877 86.04365803889921 0.03442840106130868 0 0.0517151509706684 48" input="pos vel ff"/>
-    <general name="right_hip_roll_friction_bias" joint="right_hip_roll_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="right_hip_pitch_motor" joint="right_hip_pitch_rotor" nsample="20" delay="0.004" motorconst="0.0758" resistance="4.75" saturation="0.6064" inductance="0 0.00027157894736842104" controller="0.41183885244865676 10.350639306524407 0.004486917877277504 0 0.07400305668902935 48" input="pos vel ff"/>
-    <general name="right_hip_pitch_friction_bias" joint="right_hip_pitch_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="right_knee_motor" joint="right_knee_rotor" nsample="20" delay="0.004" motorconst="0.0603" resistance="1.16" saturation="0.5" inductance="0 0.00028448275862068967" controller="0.8969496479710009 22.542803397645176 0.010272258853783595 0 0.11068598566821328 48" input="pos vel ff"/>
-    <general name="right_knee_friction_bias" joint="right_knee_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="right_ankle_pitch_motor" joint="right_ankle_pitch_rotor" nsample="20" delay="0.004" motorconst="0.0603" resistance="1.16" saturation="0.603" inductance="0 0.00028448275862068967" controller="0.8969496479710009 22.542803397645176 0.010272258853783595 0 0.11068598566821328 48" input="pos vel ff"/>
-    <general name="right_ankle_pitch_friction_bias" joint="right_ankle_pitch_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="right_ankle_roll_motor" joint="right_ankle_roll_rotor" nsample="20" delay="0.004" motorconst="0.0758" resistance="4.75" saturation="0.5" inductance="0 0.00027157894736842104" controller="0.41183885244865676 10.350639306524407 0.004486917877277504 0 0.07400305668902935 48" input="pos vel ff"/>
-    <general name="right_ankle_roll_friction_bias" joint="right_ankle_roll_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
   </actuator>
 
   <sensor>

@@ -167,29 +167,17 @@
 
   <actuator>
     <dcmotor name="left_hip_yaw_motor" joint="left_hip_yaw_rotor" nsample="20" delay="0.004" motorconst="0.05" resistance="0.35" saturation="0.625" inductance="0 0.0007142857142857144" controller="1.8949640450091567 47.62564098094052 0.02222250188008815 0 0.14398006443392633 48" input="pos vel ff"/>
-    <general name="left_hip_yaw_friction_bias" joint="left_hip_yaw_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="left_hip_roll_motor" joint="left_hip_roll_rotor" nsample="20" delay="0.004" motorconst="0.07" resistance="0.15" saturation="1.6" inductance="0 0.0008" controller="6.31654681669719 158.75213660313506 0.08293214912410336 0 0.1411004631452478 48" input="pos vel ff"/>
-    <general name="left_hip_roll_friction_bias" joint="left_hip_roll_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="left_hip_pitch_motor" joint="left_hip_pitch_rotor" nsample="20" delay="0.004" motorconst="0.07" resistance="0.15" saturation="1.6" inductance="0 0.0008" controller="6.31654681669719 158.75213660313506 0.08293214912410336 0 0.1411004631452478 48" input="pos vel ff"/>
-    <general name="left_hip_pitch_friction_bias" joint="left_hip_pitch_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="left_knee_motor" joint="left_knee_rotor" nsample="20" delay="0.004" motorconst="0.06" resistance="0.1" saturation="3" inductance="0 0.001" controller="12.63309363339438 317.5042732062701 0.13653096491487338 0 0.09070744059337357 48" input="pos vel ff"/>
-    <general name="left_knee_friction_bias" joint="left_knee_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="left_ankle_pitch_motor" joint="left_ankle_pitch_rotor" nsample="20" delay="0.004" motorconst="0.07" resistance="0.15" saturation="1.6" inductance="0 0.0008" controller="6.31654681669719 158.75213660313506 0.08293214912410336 0 0.1411004631452478 48" input="pos vel ff"/>
-    <general name="left_ankle_pitch_friction_bias" joint="left_ankle_pitch_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="left_ankle_roll_motor" joint="left_ankle_roll_rotor" nsample="20" delay="0.004" motorconst="0.05" resistance="0.35" saturation="0.625" inductance="0 0.0007142857142857144" controller="1.8949640450091567 47.62564098094052 0.02222250188008815 0 0.14398006443392633 48" input="pos vel ff"/>
-    <general name="left_ankle_roll_friction_bias" joint="left_ankle_roll_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="right_hip_yaw_motor" joint="right_hip_yaw_rotor" nsample="20" delay="0.004" motorconst="0.05" resistance="0.35" saturation="0.625" inductance="0 0.0007142857142857144" controller="1.8949640450091567 47.62564098094052 0.02222250188008815 0 0.14398006443392633 48" input="pos vel ff"/>
-    <general name="right_hip_yaw_friction_bias" joint="right_hip_yaw_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="right_hip_roll_motor" joint="right_hip_roll_rotor" nsample="20" delay="0.004" motorconst="0.07" resistance="0.15" saturation="1.6" inductance="0 0.0008" controller="6.31654681669719 158.75213660313506 0.08293214912410336 0 0.1411004631452478 48" input="pos vel ff"/>
-    <general name="right_hip_roll_friction_bias" joint="right_hip_roll_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="right_hip_pitch_motor" joint="right_hip_pitch_rotor" nsample="20" delay="0.004" motorconst="0.07" resistance="0.15" saturation="1.6" inductance="0 0.0008" controller="6.31654681669719 158.75213660313506 0.08293214912410336 0 0.1411004631452478 48" input="pos vel ff"/>
-    <general name="right_hip_pitch_friction_bias" joint="right_hip_pitch_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="right_knee_motor" joint="right_knee_rotor" nsample="20" delay="0.004" motorconst="0.06" resistance="0.1" saturation="3" inductance="0 0.001" controller="12.63309363339438 317.5042732062701 0.13653096491487338 0 0.09070744059337357 48" input="pos vel ff"/>
-    <general name="right_knee_friction_bias" joint="right_knee_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="right_ankle_pitch_motor" joint="right_ankle_pitch_rotor" nsample="20" delay="0.004" motorconst="0.07" resistance="0.15" saturation="1.6" inductance="0 0.0008" controller="6.31654681669719 158.75213660313506 0.08293214912410336 0 0.1411004631452478 48" input="pos vel ff"/>
-    <general name="right_ankle_pitch_friction_bias" joint="right_ankle_pitch_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
     <dcmotor name="right_ankle_roll_motor" joint="right_ankle_roll_rotor" nsample="20" delay="0.004" motorconst="0.05" resistance="0.35" saturation="0.625" inductance="0 0.0007142857142857144" controller="1.8949640450091567 47.62564098094052 0.02222250188008815 0 0.14398006443392633 48" input="pos vel ff"/>
-    <general name="right_ankle_roll_friction_bias" joint="right_ankle_roll_rotor" ctrlrange="-1 1" ctrllimited="true" biastype="affine" gainprm="0" biasprm="0.0025"/>
   </actuator>
 
   <sensor>

@@ -27,6 +27,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--physics-step", type=float, default=None, metavar="S",
                         help="MuJoCo step [s], a divisor of the control cycle (0.0002; its "
                              "convergence table is in docs/performance.md)")
+    parser.add_argument("--integrator", choices=("euler", "implicitfast"), default=None,
+                        help="MuJoCo integrator (euler; the benchmark's is implicitfast)")
     parser.add_argument("--domain", type=Path, default=None,
                         help="summary.json of `rh2-sim domain`: draw within the intersection "
                              "of its controllers' domains (default: the paper's Table 2)")
@@ -67,7 +69,8 @@ def run(args: argparse.Namespace) -> int:
         duration_s=scenario.duration_s if args.duration is None else args.duration,
         distribution=_distribution(args.domain), gains=gains, pidff_model=model,
         valid_j_tot=args.valid_j_tot,
-        **({} if args.physics_step is None else {"physics_step_s": args.physics_step}))
+        **({} if args.physics_step is None else {"physics_step_s": args.physics_step}),
+        **({} if args.integrator is None else {"integrator": args.integrator}))
     out = args.out or Path("runs") / f"montecarlo-{time.strftime('%Y%m%d-%H%M%S')}"
     print("; ".join(notes))
     start = time.perf_counter()

@@ -11,8 +11,11 @@ For a joint named ``j`` whose link hinge ``j`` already exists, :func:`add_joint_
 - actuator ``j_motor``: a ``<dcmotor>`` with inductance (current as activation state),
   voltage clamp, the driver's Siciliano loop as on-board controller (inputs ``pos vel ff``),
   or a raw ``voltage`` input for open-loop use; its controls are delayed by T_ca;
-- actuator ``j_friction_bias``: the constant ΔC_t of Eq. 6 (its control is unused);
 - sensors ``j_link_pos`` (absolute encoder, delayed by T_sc) and ``j_motor_pos``.
+
+The constant ΔC_t of Eq. 6 is not an element: :class:`~rh2_sim.plant.plant.Plant` applies
+it as a generalized force on the rotor (``qfrc_applied``), which costs nothing per step where
+a constant-bias actuator cost 15 % of the fixture's step (measured, docs/performance.md).
 
 MuJoCo's ``frictionloss`` is a soft constraint: below breakaway the joint creeps slowly; the
 plant tests bound the creep.
@@ -55,13 +58,15 @@ class DriveElements:
     rotor_joint: str
     spring_tendon: str
     motor_actuator: str
-    bias_actuator: str
     link_sensor: str
     motor_sensor: str
     closed_loop: bool
     motor_map: MotorMap
     sensor_delay_steps: int
     """T_sc in physics steps; 0 means the encoder reads the current state."""
+    coulomb_asymmetry_nm: float
+    """ΔC_t [N·m, motor side]: the rotor feels the constant torque −ΔC_t (Eq. 6), applied by
+    :class:`~rh2_sim.plant.plant.Plant`."""
 
 
 def delay_steps(field: str, delay_s: float, timestep_s: float) -> int:
@@ -168,18 +173,6 @@ def add_joint_drive(
         act.nsample = n_ca
         act.delay = n_ca * dt
 
-    bias = spec.add_actuator(
-        name=f"{name}_friction_bias",
-        trntype=mujoco.mjtTrn.mjTRN_JOINT,
-        target=f"{name}_rotor",
-        ctrllimited=True,
-        ctrlrange=[-1.0, 1.0],
-    )
-    bias.gaintype = mujoco.mjtGain.mjGAIN_FIXED
-    bias.gainprm[0] = 0.0
-    bias.biastype = mujoco.mjtBias.mjBIAS_AFFINE
-    bias.biasprm[0] = -fr.coulomb_asymmetry_nm
-
     link_sensor = spec.add_sensor(
         name=f"{name}_link_pos",
         type=mujoco.mjtSensor.mjSENS_JOINTPOS,
@@ -207,10 +200,10 @@ def add_joint_drive(
         rotor_joint=f"{name}_rotor",
         spring_tendon=f"{name}_spring",
         motor_actuator=f"{name}_motor",
-        bias_actuator=f"{name}_friction_bias",
         link_sensor=f"{name}_link_pos",
         motor_sensor=f"{name}_motor_pos",
         closed_loop=closed_loop,
         motor_map=mmap,
         sensor_delay_steps=n_sc,
+        coulomb_asymmetry_nm=fr.coulomb_asymmetry_nm,
     )

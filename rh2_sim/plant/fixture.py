@@ -1,8 +1,9 @@
 """The paper's one-joint benchmark as a MuJoCo model: n_sim independent joints in one model.
 
 Each copy is a fixed-base link of inertia J_l on a hinge, driven through
-:func:`~rh2_sim.plant.drive.add_joint_drive`, with a load torque τ_l(t) applied by a plain
-motor actuator of gear −1 (Eq. 7: ``J_l θ̈_l = τ_fl − τ_l``). The copies do not interact, so
+:func:`~rh2_sim.plant.drive.add_joint_drive`, with a load torque τ_l(t) applied by the
+:class:`~rh2_sim.plant.plant.Plant` as the generalized force −τ_l on the link hinge (Eq. 7:
+``J_l θ̈_l = τ_fl − τ_l``). The copies do not interact, so
 stepping the model once steps every Monte Carlo sample; each can have its own parameters and
 delays.
 """
@@ -14,16 +15,24 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
+from rh2_sim.errors import ParameterError
 from rh2_sim.params import ActuatorParams, BusParams, JointFixtureParams
 from rh2_sim.params.validation import check_positive
 from rh2_sim.plant.drive import add_joint_drive
 from rh2_sim.plant.plant import Plant
 
-__all__ = ["build_fixture_spec", "build_fixture", "DEFAULT_PHYSICS_STEP_S"]
+__all__ = ["build_fixture_spec", "build_fixture", "DEFAULT_PHYSICS_STEP_S", "INTEGRATORS"]
 
 DEFAULT_PHYSICS_STEP_S = 1e-4
 """0.1 ms: 24 steps per 2.4 ms cycle; well below the two-mass and inner-loop periods
 (the current is integrated exactly by MuJoCo, so L/R = 0.27 ms does not limit it)."""
+
+INTEGRATORS = {"implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+               "euler": mujoco.mjtIntegrator.mjINT_EULER}
+"""MuJoCo integrators the fixture may use. ``implicitfast`` (default) treats every
+velocity-dependent force implicitly; ``euler`` only the joint damping (MuJoCo's implicit
+damping), which is the fixture's only one: 20 % cheaper, and as accurate against a 0.05 ms
+reference (``python scripts/bench.py --only mc_steps``)."""
 
 _SPACING_M = 0.5
 
@@ -45,9 +54,15 @@ def build_fixture_spec(
     physics_step_s: float = DEFAULT_PHYSICS_STEP_S,
     design: ActuatorParams | None = None,
     closed_loop: bool = True,
+    integrator: str = "implicitfast",
 ) -> tuple[mujoco.MjSpec, list]:
-    """Build the spec of ``n_sim`` one-joint fixtures; returns ``(spec, drives)``."""
+    """Build the spec of ``n_sim`` one-joint fixtures; returns ``(spec, drives)``.
+
+    ``integrator``: a key of :data:`INTEGRATORS`.
+    """
     check_positive("physics_step_s", physics_step_s)
+    if integrator not in INTEGRATORS:
+        raise ParameterError("integrator", integrator, " or ".join(INTEGRATORS))
     if n_sim is None:
         n_sim = 1 if isinstance(params, JointFixtureParams) else len(params)
     plist = _as_list(params, n_sim, JointFixtureParams)
@@ -56,7 +71,7 @@ def build_fixture_spec(
     spec.modelname = "rh2_joint_fixture"
     spec.compiler.degree = False
     spec.option.timestep = physics_step_s
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.integrator = INTEGRATORS[integrator]
     # The only constraint rows are the rotors' Coulomb friction, one per fixture on its own
     # hinge, so the dual problem is diagonal: PGS solves it exactly in one sweep, the same
     # solution as Newton (to 1e-15, tests/plant) at 0.6x the cost of the step (a second
@@ -76,9 +91,6 @@ def build_fixture_spec(
         link.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0.0, 0.0, 1.0])
         drives.append(add_joint_drive(spec, spec.worldbody, name, p.actuator, b, pos=pos,
                                       design=design, closed_loop=closed_loop))
-        load = spec.add_actuator(name=f"{name}_load", trntype=mujoco.mjtTrn.mjTRN_JOINT,
-                                 target=name)
-        load.gear[0] = -1.0
     return spec, drives
 
 
@@ -93,5 +105,4 @@ def build_fixture(
     plist = _as_list(params, n, JointFixtureParams)
     model = spec.compile()
     ratio = np.array([[p.actuator.gear.ratio] for p in plist])
-    loads = np.array([[f"{el.joint}_load"] for el in drives], dtype=object)
-    return Plant(model, [[el] for el in drives], ratio, load_actuators=loads)
+    return Plant(model, [[el] for el in drives], ratio)

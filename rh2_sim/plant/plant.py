@@ -41,7 +41,10 @@ class Plant:
         model: compiled model containing the drives.
         drives: the drives' element names, shape ``(n_sim, n_joint)`` as a nested sequence.
         gear_ratio: N per drive, shape ``(n_sim, n_joint)``.
-        load_actuators: names of per-drive load actuators (fixture only) or ``None``.
+
+    The plant owns ``data.qfrc_applied``: the rotors carry the constant −ΔC_t of Eq. 6 and
+    the links the load torque −τ_l of :meth:`set_load` (Eq. 7); both are generalized forces,
+    not actuators (an actuator per drive for each would cost 20 % of the step).
     """
 
     def __init__(
@@ -49,7 +52,6 @@ class Plant:
         model: mujoco.MjModel,
         drives: Sequence[Sequence[DriveElements]],
         gear_ratio: np.ndarray,
-        load_actuators: np.ndarray | None = None,
     ):
         self.model = model
         self.data = mujoco.MjData(model)
@@ -99,11 +101,10 @@ class Plant:
         self.stiffness = m.tendon_stiffness[tendon]
         self.resistance = m.actuator_gainprm[motor_a, 0]
         self.gear_ratio = np.asarray(gear_ratio, dtype=float).reshape(self.shape)
-        self.load_ctrl_adr = (
-            None if load_actuators is None
-            else m.actuator_ctrladr[_ids(m, mujoco.mjtObj.mjOBJ_ACTUATOR, load_actuators)]
-        )
-        self._load_index = None if self.load_ctrl_adr is None else _as_slice(self.load_ctrl_adr)
+        self.coulomb_asymmetry_nm = np.vectorize(lambda el: el.coulomb_asymmetry_nm,
+                                                 otypes=[float])(grid)
+        self._load_index = _as_slice(self.link_dof)
+        self._apply_constant_forces()
 
     # -- state -----------------------------------------------------------------------------
     def reset(self, link_position_rad: np.ndarray | float | None = None,
@@ -118,6 +119,7 @@ class Plant:
         """
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
+        self._apply_constant_forces()
         if qpos is not None:
             d.qpos[:] = qpos
         if link_position_rad is not None:
@@ -142,6 +144,11 @@ class Plant:
                 mujoco.mj_initSensorHistory(m, d, int(sid), None,
                                             np.ascontiguousarray(values), 0.0)
         mujoco.mj_forward(m, d)
+
+    def _apply_constant_forces(self) -> None:
+        """ΔC_t on the rotors (the links' load starts at zero)."""
+        self.data.qfrc_applied[:] = 0.0
+        self.data.qfrc_applied[self.rotor_dof] = -self.coulomb_asymmetry_nm
 
     def step(self, n_steps: int = 1) -> None:
         """Advance the physics by ``n_steps`` steps."""
@@ -170,14 +177,15 @@ class Plant:
 
     def set_load(self, tau_nm: np.ndarray) -> None:
         """Load torque τ_l on each link [N·m] (Eq. 7: it opposes the spring torque)."""
-        self.data.ctrl[self._load_index] = np.broadcast_to(tau_nm, self.shape).reshape(-1)
+        self.data.qfrc_applied[self._load_index] = -np.broadcast_to(tau_nm,
+                                                                    self.shape).reshape(-1)
 
     def step_with_load(self, tau_nm: np.ndarray) -> None:
         """One physics step per row of ``tau_nm`` (n_steps, n_sim, n_joint), each with its
         load torque [N·m] (:meth:`set_load` then :meth:`step`)."""
-        m, d, ctrl, index = self.model, self.data, self.data.ctrl, self._load_index
-        for tau in tau_nm.reshape(len(tau_nm), -1):
-            ctrl[index] = tau
+        m, d, qfrc, index = self.model, self.data, self.data.qfrc_applied, self._load_index
+        for force in -np.reshape(tau_nm, (len(tau_nm), -1)):
+            qfrc[index] = force
             mujoco.mj_step(m, d)
 
     # -- readings ---------------------------------------------------------------------------

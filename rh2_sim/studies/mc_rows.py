@@ -54,18 +54,21 @@ def _column(cases: Sequence[Case], attr: str, n_ctrl: int) -> np.ndarray:
 def simulate_cases(cases: Sequence[Case], controllers: Sequence[JointController],
                    noise_seeds: Sequence[int], *, pre_roll_s: float, duration_s: float,
                    physics_step_s: float = DEFAULT_PHYSICS_STEP_S,
-                   design: ActuatorParams | None = None) -> RowMetrics:
+                   design: ActuatorParams | None = None,
+                   integrator: str = "implicitfast") -> RowMetrics:
     """Run every case under every controller; return their :class:`RowMetrics`.
 
     ``noise_seeds[i]`` seeds case i's encoder noise (the same sequence for every controller:
     common random numbers). ``design``: the actuator the drivers are tuned for (default:
-    Table 2 nominal). Runaways are flagged, never raised.
+    Table 2 nominal). ``physics_step_s`` and ``integrator``: the fixture's numerics
+    (:func:`~rh2_sim.plant.fixture.build_fixture_spec`). Runaways are flagged, never raised.
     """
     n_case, n_ctrl = len(cases), len(controllers)
     design = ActuatorParams() if design is None else design
     fixtures = [c.fixture for c in cases] * n_ctrl
     buses = [c.bus for c in cases] * n_ctrl
-    plant = build_fixture(fixtures, buses, physics_step_s=physics_step_s, design=design)
+    plant = build_fixture(fixtures, buses, physics_step_s=physics_step_s, design=design,
+                          integrator=integrator)
     timing = BusTiming.build(buses, plant.shape, physics_step_s)
     sigma = np.array([[b.encoder_noise_rad] for b in buses])
     noise = PerRowNoise(sigma, list(noise_seeds) * n_ctrl)

@@ -18,18 +18,21 @@ import pyarrow as pa
 from rh2_sim.control import SecondOrderModel
 from rh2_sim.errors import ConfigError
 from rh2_sim.params import BusParams
+from rh2_sim.plant.fixture import INTEGRATORS
 from rh2_sim.studies.benchmark import check_names
 from rh2_sim.studies.gains import build_controllers
 from rh2_sim.studies.mc_case import SYMBOLS, Case, make_case
 from rh2_sim.studies.mc_rows import simulate_cases
 from rh2_sim.studies.sampling import McDistribution, draw_sample
 
-__all__ = ["McStudy", "run_batch", "STUDY_PHYSICS_STEP_S"]
+__all__ = ["McStudy", "run_batch", "STUDY_PHYSICS_STEP_S", "STUDY_INTEGRATOR"]
 
 STUDY_PHYSICS_STEP_S = 2e-4
-"""The study's MuJoCo step [s]: 0.2 ms, twice the single-joint benchmark's 0.1 ms. Its
-convergence table on J_tot (``python scripts/bench.py --only mc_steps``, docs/performance.md)
-shows the per-sample change against 0.05 ms and that no sample changes validity."""
+"""The study's MuJoCo step [s]: 0.2 ms, twice the single-joint benchmark's 0.1 ms."""
+STUDY_INTEGRATOR = "euler"
+"""The study's MuJoCo integrator (the benchmark's: implicitfast). Step and integrator are
+chosen for throughput; their convergence table on J_tot (``python scripts/bench.py --only
+mc_steps``, docs/performance.md) gives the per-sample change against a 0.05 ms reference."""
 
 
 @dataclass(frozen=True)
@@ -56,6 +59,8 @@ class McStudy:
     """A sample is valid when J_tot ≤ this [-] (paper: 0.2)."""
     physics_step_s: float = STUDY_PHYSICS_STEP_S
     """MuJoCo step [s]; must divide the control cycle. Drawn delays are rounded to it."""
+    integrator: str = STUDY_INTEGRATOR
+    """MuJoCo integrator, a key of :data:`rh2_sim.plant.fixture.INTEGRATORS`."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "controllers", check_names(list(self.controllers)))
@@ -73,6 +78,9 @@ class McStudy:
         if n < 1 or abs(n * step - cycle) > 1e-9 * cycle:
             raise ConfigError(f"physics_step_s = {step!r} is invalid; allowed: a positive "
                               f"divisor of the control cycle {cycle:g} s (e.g. 0.0001, 0.0002)")
+        if self.integrator not in INTEGRATORS:
+            raise ConfigError(f"integrator = {self.integrator!r} is invalid; allowed: "
+                              + " or ".join(INTEGRATORS))
 
     @property
     def n_batches(self) -> int:
@@ -103,7 +111,8 @@ def run_batch(study: McStudy, k: int) -> pa.Table:
         cases = [make_case(values, base, study.physics_step_s) for values, _ in draws]
     ctrls = build_controllers(study.controllers, dict(study.gains), study.pidff_model)
     m = simulate_cases(cases, ctrls, [s for _, s in draws], pre_roll_s=study.pre_roll_s,
-                       duration_s=study.duration_s, physics_step_s=study.physics_step_s)
+                       duration_s=study.duration_s, physics_step_s=study.physics_step_s,
+                       integrator=study.integrator)
     n_c, n_s = len(study.controllers), len(idx)
     cols: dict[str, object] = {
         "sample": np.repeat(np.array(idx, dtype=np.int64), n_c),

@@ -82,7 +82,7 @@ def run_montecarlo(study: McStudy, out: str | Path, executor: Executor, *,
     summary = summarize(table, study.controllers, study.valid_j_tot)
     summary.update(samples=study.samples, seed=study.seed, batches=study.n_batches,
                    window_s=[study.pre_roll_s, study.pre_roll_s + study.duration_s],
-                   physics_step_s=study.physics_step_s,
+                   physics_step_s=study.physics_step_s, integrator=study.integrator,
                    definitions={
                        "j_tot": "mean|e| / mean|theta_d| over the window, e = theta_d - "
                                 "theta_l; inf if diverged",
