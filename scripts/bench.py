@@ -1,6 +1,6 @@
 """Performance suite: every figure a ratio against a reference measured in the same run.
 
-    python scripts/bench.py [--repeats 5] [--only walk,profile,steps,joint,mc,scaling]
+    python scripts/bench.py [--repeats 5] [--only walk,profile,steps,joint,mc,scaling,mc_steps]
                             [--json bench.json] [--scaling-duration 1.0]
 
 Sections (``bench.json`` keys):
@@ -15,6 +15,9 @@ Sections (``bench.json`` keys):
 - ``steps``: walk time and tracking metrics against the physics step (convergence table).
 - ``joint``, ``mc``, ``scaling``: the single-joint comparison and the Monte Carlo study,
   through ``scripts/bench_joint.py`` and ``scripts/bench_montecarlo.py``.
+- ``mc_steps``: the Monte Carlo study's numerics (physics step, integrator) against a
+  0.05 ms implicitfast reference on the same samples: the per-sample change of J_tot and
+  the change of the study's outputs (convergence table of the study's speed-up).
 
 The machine's load is recorded with every run: the figures are ratios so that a busy
 machine slows numerator and reference alike, and CPU times are given beside wall times.
@@ -50,6 +53,19 @@ STEPS_S = (0.00005, 0.0001, 0.0002, 0.0004)
 STEP_TOLERANCE_DEG = 0.02
 """A physics step is acceptable while every joint's maneuver max |e| moves less than this
 from the finest step's [deg]."""
+MC_NUMERICS = (("0.05 ms implicitfast", 5e-5, "implicitfast"),
+               ("0.1 ms implicitfast", 1e-4, "implicitfast"),
+               ("0.1 ms euler", 1e-4, "euler"),
+               ("0.2 ms implicitfast", 2e-4, "implicitfast"),
+               ("0.2 ms euler", 2e-4, "euler"),
+               ("0.4 ms euler", 4e-4, "euler"))
+"""Monte Carlo numerics compared (the first is the reference; 0.1 ms implicitfast is the
+single-joint benchmark's, 0.2 ms euler the study's default)."""
+MC_VALID_TOLERANCE = 0.01
+"""The study's numerics may move a controller's valid fraction by at most 1 percentage
+point: below the sampling error of a 1000-sample study (1.4 points at p = 0.7)."""
+MC_MEDIAN_TOLERANCE = 0.02
+"""... and its median J_tot by at most 2 % (relative)."""
 
 
 def _plan():
@@ -268,6 +284,59 @@ def bench_scaling(duration_s: float) -> dict:
     return {"simulated_s_per_run": duration_s, "rows": rows}
 
 
+def bench_mc_steps(samples: int) -> dict:
+    """The study's batch (``run_batch``) under each of :data:`MC_NUMERICS`, same samples;
+    each as the study runs it (drawn delays rounded to its step)."""
+    from rh2_sim.studies.mc_setup import controller_setup
+    from rh2_sim.studies.mc_study import McStudy, run_batch
+    from rh2_sim.studies.scenario import load_scenario
+
+    scenario = load_scenario("feasible")
+    names = ("pidff", "ipid")
+    gains, model, _ = controller_setup(scenario, names)
+    rows, ref_j, ref_stats, ref_cpu = {}, {}, {}, None
+    for label, step, integrator in MC_NUMERICS:
+        study = McStudy(samples=samples, controllers=names, batch_size=samples,
+                        bus=scenario.bus, pre_roll_s=scenario.pre_roll_s,
+                        duration_s=scenario.duration_s, gains=gains, pidff_model=model,
+                        physics_step_s=step, integrator=integrator)
+        t0 = time.process_time()
+        table = run_batch(study, 0)
+        cpu = time.process_time() - t0
+        ref_cpu = cpu if ref_cpu is None else ref_cpu
+        row = {"physics_step_s": step, "integrator": integrator, "cpu_s": cpu,
+               "speedup_vs_reference": ref_cpu / cpu, "controllers": {}}
+        which = table["controller"].to_numpy(zero_copy_only=False)
+        for name in names:
+            mine = which == name
+            j = table["j_tot"].to_numpy()[mine]
+            valid = j <= study.valid_j_tot
+            stats = {"valid_fraction": float(valid.mean()), "median_j_tot": float(np.median(j)),
+                     "p95_j_tot": float(np.quantile(j, 0.95)),
+                     "diverged": int(table["diverged"].to_numpy()[mine].sum())}
+            j_ref = ref_j.setdefault(name, j)
+            ref = ref_stats.setdefault(name, stats)
+            finite = np.isfinite(j) & np.isfinite(j_ref)
+            rel = np.abs(j[finite] - j_ref[finite]) / j_ref[finite]
+            stats.update(
+                rel_change_median=float(np.median(rel)),
+                rel_change_p95=float(np.quantile(rel, 0.95)),
+                rel_change_max=float(rel.max()),
+                validity_flips=int(np.sum(valid != (j_ref <= study.valid_j_tot))),
+                valid_fraction_change=stats["valid_fraction"] - ref["valid_fraction"],
+                median_j_tot_change=stats["median_j_tot"] / ref["median_j_tot"] - 1.0)
+            stats["within_tolerance"] = (
+                abs(stats["valid_fraction_change"]) <= MC_VALID_TOLERANCE
+                and abs(stats["median_j_tot_change"]) <= MC_MEDIAN_TOLERANCE)
+            row["controllers"][name] = stats
+        rows[label] = row
+        print(f"  {label}: {cpu:.1f} s CPU", flush=True)
+    return {"samples": samples, "controllers": list(names), "reference": MC_NUMERICS[0][0],
+            "tolerance": {"valid_fraction": MC_VALID_TOLERANCE,
+                          "median_j_tot_relative": MC_MEDIAN_TOLERANCE},
+            "rows": rows}
+
+
 def _machine() -> dict:
     load = os.getloadavg()
     return {"python": platform.python_version(), "mujoco": mujoco.__version__,
@@ -277,7 +346,7 @@ def _machine() -> dict:
             "date": time.strftime("%Y-%m-%d %H:%M:%S")}
 
 
-SECTIONS = ("walk", "profile", "steps", "joint", "mc", "scaling")
+SECTIONS = ("walk", "profile", "steps", "joint", "mc", "scaling", "mc_steps")
 
 
 def main() -> None:
@@ -287,6 +356,8 @@ def main() -> None:
     ap.add_argument("--json", type=Path, default=ROOT / "bench.json")
     ap.add_argument("--scaling-duration", type=float, default=1.0, metavar="S",
                     help="simulated seconds per Monte Carlo run in the scaling curve")
+    ap.add_argument("--mc-steps-samples", type=int, default=100, metavar="N",
+                    help="samples of the Monte Carlo numerics table (mc_steps)")
     args = ap.parse_args()
     only = args.only.split(",")
     bad = sorted(set(only) - set(SECTIONS))
@@ -296,7 +367,8 @@ def main() -> None:
     runners = {"walk": lambda: bench_walk(args.repeats), "profile": bench_profile,
                "steps": lambda: bench_steps(max(1, args.repeats // 2)),
                "joint": lambda: bench_joint(max(1, args.repeats // 2)), "mc": bench_mc,
-               "scaling": lambda: bench_scaling(args.scaling_duration)}
+               "scaling": lambda: bench_scaling(args.scaling_duration),
+               "mc_steps": lambda: bench_mc_steps(args.mc_steps_samples)}
     for name in only:
         t0 = time.perf_counter()
         machine = _machine()

@@ -61,7 +61,7 @@ def main() -> None:
     ap.add_argument("--scenario", default="feasible")
     ap.add_argument("--duration", type=float, default=None)
     ap.add_argument("--pre-roll", type=float, default=None)
-    ap.add_argument("--batch-size", type=int, default=50)
+    ap.add_argument("--batch-size", type=int, default=100)
     ap.add_argument("--physics-step", type=float, default=None, metavar="S",
                     help="MuJoCo step [s] (default: the study's)")
     ap.add_argument("--integrator", default=None, help="MuJoCo integrator (default: the study's)")

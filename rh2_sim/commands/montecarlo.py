@@ -21,7 +21,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="measured window [s] (default: the scenario's)")
     parser.add_argument("--pre-roll", type=float, default=None,
                         help="settling period before the window [s] (default: the scenario's)")
-    parser.add_argument("--batch-size", type=int, default=50, help="samples per batch (50)")
+    parser.add_argument("--batch-size", type=int, default=100,
+                        help="samples per batch, one MuJoCo model each (100)")
     parser.add_argument("--valid-j-tot", type=float, default=0.2,
                         help="valid sample: J_tot <= this (0.2)")
     parser.add_argument("--physics-step", type=float, default=None, metavar="S",

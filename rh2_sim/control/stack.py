@@ -59,13 +59,13 @@ class StackedController:
     def step(self, obs: Observation) -> DriveCommand:
         """Step each sub-controller on its rows and stack their commands."""
         n = self.n_rows
-        parts = []
+        out = np.empty((3, *np.shape(obs.link_position_rad)))
         for c, sl in zip(self.controllers, self.slices, strict=True):
             sub = Observation(obs.time_s, _rows(obs.link_position_rad, sl, n),
                               _rows(obs.valid, sl, n), _ref_rows(obs.ref_measured, sl, n),
                               _ref_rows(obs.ref_actuated, sl, n))
-            parts.append(c.step(sub))
-        shape = np.shape(obs.link_position_rad)
-        return DriveCommand(*(np.concatenate([np.broadcast_to(getattr(p, f), (
-            sl.stop - sl.start, *shape[1:])) for p, sl in zip(parts, self.slices, strict=True)])
-            for f in ("position_rad", "velocity_rad_s", "acceleration_rad_s2")))
+            cmd = c.step(sub)
+            out[0, sl] = cmd.position_rad  # assignment broadcasts
+            out[1, sl] = cmd.velocity_rad_s
+            out[2, sl] = cmd.acceleration_rad_s2
+        return DriveCommand(out[0], out[1], out[2])

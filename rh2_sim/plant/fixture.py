@@ -31,8 +31,8 @@ INTEGRATORS = {"implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
                "euler": mujoco.mjtIntegrator.mjINT_EULER}
 """MuJoCo integrators the fixture may use. ``implicitfast`` (default) treats every
 velocity-dependent force implicitly; ``euler`` only the joint damping (MuJoCo's implicit
-damping), which is the fixture's only one: 20 % cheaper, and as accurate against a 0.05 ms
-reference (``python scripts/bench.py --only mc_steps``)."""
+damping): cheaper (8 % of a Monte Carlo batch at 0.2 ms, 25 % at 0.1 ms) and as accurate
+against a 0.05 ms implicitfast reference (``python scripts/bench.py --only mc_steps``)."""
 
 _SPACING_M = 0.5
 

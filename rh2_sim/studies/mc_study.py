@@ -42,7 +42,7 @@ class McStudy:
     samples: int = 1000
     seed: int = 0
     controllers: tuple[str, ...] = ("pidff", "ipid")
-    batch_size: int = 50
+    batch_size: int = 100
     """Samples per batch (one MuJoCo model each); part of the study's identity."""
     bus: BusParams = field(default_factory=BusParams)
     """Nominal bus (cycle, noise σ); T_sc and T_ca are drawn."""
