@@ -15,7 +15,7 @@ For a joint named ``j`` whose link hinge ``j`` already exists, :func:`add_joint_
 
 The constant ΔC_t of Eq. 6 is not an element: :class:`~rh2_sim.plant.plant.Plant` applies
 it as a generalized force on the rotor (``qfrc_applied``), which costs nothing per step where
-a constant-bias actuator cost 15 % of the fixture's step (measured, docs/performance.md).
+a constant-bias actuator cost ≈ 15 % of the fixture's step (measured, docs/plant.md).
 
 MuJoCo's ``frictionloss`` is a soft constraint: below breakaway the joint creeps slowly; the
 plant tests bound the creep.
