@@ -79,5 +79,6 @@ def run(args: argparse.Namespace) -> int:
         summary = run_montecarlo(study, out, ex, resume=args.resume)
     wall = time.perf_counter() - start
     print(json.dumps(summary["controllers"], indent=2))
-    print(f"{study.samples} samples x {len(names)} controllers in {wall:.1f} s -> {out}")
+    print(f"{study.samples} samples x {len(names)} controllers in {wall:.1f} s "
+          f"({study.physics_step_s * 1e3:g} ms physics step, {study.integrator}) -> {out}")
     return 0
