@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import argparse
 import time
-import warnings
 
 import mujoco
 import numpy as np
@@ -26,9 +25,7 @@ def main() -> None:
     parser.add_argument("scenario", nargs="?", default="gaits/acyclic_step.toml")
     args = parser.parse_args()
     scenario = load_scenario(args.scenario)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        plan = plan_gait(scenario)
+    plan = plan_gait(scenario)
     config = WalkConfig(scenario=scenario, physics_step_s=args.physics_step)
     rtf, plain = [], []
     for _ in range(args.repeat):
