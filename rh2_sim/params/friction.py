@@ -3,13 +3,32 @@
 from __future__ import annotations
 
 import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 from rh2_sim.params.validation import check_choice, check_finite, check_nonnegative
 
-__all__ = ["FrictionParams", "VISCOUS_SIDES"]
+__all__ = ["FrictionParams", "FrictionBiasWarning", "friction_bias_on_purpose", "VISCOUS_SIDES"]
 
 VISCOUS_SIDES = ("joint", "motor")
+
+
+class FrictionBiasWarning(UserWarning):
+    """|ΔC_t| > C_t: the constant friction term drives the joint at rest (legal)."""
+
+
+@contextmanager
+def friction_bias_on_purpose() -> Iterator[None]:
+    """Within this block |ΔC_t| > C_t is drawn or probed on purpose (the stability domain and
+    the Monte Carlo study reach it and record it): :class:`FrictionBiasWarning` is dropped,
+    every other warning is passed on unchanged."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        yield
+    for w in caught:
+        if not issubclass(w.category, FrictionBiasWarning):
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
 
 
 @dataclass(frozen=True)
@@ -45,6 +64,7 @@ class FrictionParams:
             warnings.warn(
                 f"friction.coulomb_asymmetry_nm = {self.coulomb_asymmetry_nm!r} exceeds "
                 f"coulomb_nm = {self.coulomb_nm!r}: the constant term drives the joint at rest",
+                FrictionBiasWarning,
                 stacklevel=3,
             )
 

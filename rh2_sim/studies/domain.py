@@ -25,14 +25,13 @@ is one multi-fixture MuJoCo model; controllers run in parallel through the execu
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from rh2_sim.errors import ConfigError
-from rh2_sim.params import table2_row
+from rh2_sim.params import friction_bias_on_purpose, table2_row
 from rh2_sim.studies.benchmark import check_names
 from rh2_sim.studies.gains import build_controllers
 from rh2_sim.studies.mc_case import Case, make_case
@@ -89,8 +88,7 @@ def _is_int(v: object) -> bool:
 def probe(search: DomainSearch, controller: str,
           points: Sequence[tuple[str, float]]) -> list[bool]:
     """Stable or not, for each (symbol, factor) with ``controller`` (one MuJoCo model)."""
-    with warnings.catch_warnings():  # |ΔC_t| > C_t is probed on purpose here
-        warnings.filterwarnings("ignore", message=".*coulomb_asymmetry_nm", category=UserWarning)
+    with friction_bias_on_purpose():  # |ΔC_t| > C_t is probed on purpose here
         cases = [make_case({s: f * table2_row(s).nominal}, search.base) for s, f in points]
     ctrl = build_controllers([controller], dict(search.gains), search.pidff_model)
     m = simulate_cases(cases, ctrl, [search.noise_seed] * len(cases),
@@ -161,8 +159,7 @@ def search_domains(search: DomainSearch, executor) -> dict:
 
 
 def _collect(search: DomainSearch, state: dict) -> dict:
-    with warnings.catch_warnings():  # |ΔC_t| > C_t was probed on purpose
-        warnings.filterwarnings("ignore", message=".*coulomb_asymmetry_nm", category=UserWarning)
+    with friction_bias_on_purpose():  # |ΔC_t| > C_t was probed on purpose
         return _bounds(search, state)
 
 

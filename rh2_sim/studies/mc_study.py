@@ -8,7 +8,6 @@ from :func:`~rh2_sim.studies.sampling.draw_sample` by its index alone.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
 
@@ -17,7 +16,7 @@ import pyarrow as pa
 
 from rh2_sim.control import SecondOrderModel
 from rh2_sim.errors import ConfigError
-from rh2_sim.params import BusParams
+from rh2_sim.params import BusParams, friction_bias_on_purpose
 from rh2_sim.plant.fixture import INTEGRATORS
 from rh2_sim.studies.benchmark import check_names
 from rh2_sim.studies.gains import build_controllers
@@ -106,8 +105,7 @@ def run_batch(study: McStudy, k: int) -> pa.Table:
     idx = list(study.batch_indices(k))
     draws = [draw_sample(study.seed, i, study.distribution) for i in idx]
     base = Case(bus=study.bus)
-    with warnings.catch_warnings():  # drawn |ΔC_t| > C_t is legal, flagged in the results
-        warnings.filterwarnings("ignore", message=".*coulomb_asymmetry_nm", category=UserWarning)
+    with friction_bias_on_purpose():  # drawn |ΔC_t| > C_t is legal, flagged in the results
         cases = [make_case(values, base, study.physics_step_s) for values, _ in draws]
     ctrls = build_controllers(study.controllers, dict(study.gains), study.pidff_model)
     m = simulate_cases(cases, ctrls, [s for _, s in draws], pre_roll_s=study.pre_roll_s,

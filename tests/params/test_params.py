@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import replace
 
 import pytest
@@ -18,6 +19,7 @@ from rh2_sim.params import (
     GearParams,
     JointFixtureParams,
     MotorParams,
+    friction_bias_on_purpose,
     table2_row,
 )
 
@@ -117,3 +119,11 @@ def test_any_non_positive_motor_value_is_rejected(field, value):
 def test_any_negative_delay_is_rejected(delay, which):
     with pytest.raises(ParameterError, match=which):
         BusParams(**{which: delay})
+
+
+def test_friction_bias_on_purpose_drops_that_warning_only():
+    with pytest.warns(UserWarning, match="something else") as record:
+        with friction_bias_on_purpose():
+            FrictionParams(coulomb_nm=0.01, coulomb_asymmetry_nm=-0.02)
+            warnings.warn("something else", UserWarning, stacklevel=1)
+    assert [str(w.message) for w in record] == ["something else"]

@@ -11,7 +11,6 @@ from __future__ import annotations
 import math
 import tempfile
 import tomllib
-import warnings
 from pathlib import Path
 
 from hypothesis import HealthCheck, given, settings
@@ -27,6 +26,7 @@ from rh2_sim.params import (
     GearParams,
     JointFixtureParams,
     MotorParams,
+    friction_bias_on_purpose,
 )
 from rh2_sim.planning import scenario_from_dict, scenario_to_toml
 from rh2_sim.planning.scenario import FaultsSpec
@@ -82,8 +82,7 @@ def _allowed(value, rng) -> bool:
 @given(case=st.sampled_from(SPEC), value=ANY_VALUE)
 def test_a_field_accepts_exactly_its_documented_range(case, value):
     cls, field, rng = case
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # legal-but-suspicious values warn, by design
+    with friction_bias_on_purpose():  # legal-but-suspicious values warn, by design
         try:
             cls(**{field: value})
         except ParameterError as exc:
