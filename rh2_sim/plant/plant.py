@@ -44,7 +44,7 @@ class Plant:
 
     The plant owns ``data.qfrc_applied``: the rotors carry the constant −ΔC_t of Eq. 6 and
     the links the load torque −τ_l of :meth:`set_load` (Eq. 7); both are generalized forces,
-    not actuators (an actuator per drive for each would cost 20 % of the step).
+    not actuators (an actuator per drive for each cost 15–20 % of the fixture's step).
     """
 
     def __init__(
