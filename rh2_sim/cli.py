@@ -61,6 +61,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return 0
+    args.argv = ["rh2-sim", *argv]  # the provenance block's command line (rh2_sim.provenance)
     try:
         return int(_module(args.command).run(args) or 0)
     except Rh2SimError as exc:

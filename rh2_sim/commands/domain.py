@@ -31,6 +31,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from rh2_sim.provenance import provenance
     from rh2_sim.rundir import atomic_run_dir, check_destination
     from rh2_sim.studies.domain import DomainSearch, search_domains
     from rh2_sim.studies.domain_report import domain_summary, domain_table
@@ -51,19 +52,21 @@ def run(args: argparse.Namespace) -> int:
                           noise_seed=scenario.seed)
     out = check_destination(
         args.out or Path("runs") / f"domain-{time.strftime('%Y%m%d-%H%M%S')}")
+    prov = provenance(getattr(args, "argv", None))
     print("; ".join(notes))
     start = time.perf_counter()
     with open_executor(args.scheduler, args.workers) as ex:
         result = search_domains(search, ex)
     wall = time.perf_counter() - start
     summary = domain_summary(result, search)
-    summary.update(scenario=scenario.name, notes=notes)
+    summary.update(scenario=scenario.name, notes=notes, provenance=prov,
+                   timing={"wall_time_s": wall})
     table = domain_table(result, names, symbols)
     with atomic_run_dir(out) as tmp:
         (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", "utf-8")
         (tmp / "table2.md").write_text(table, "utf-8")
-        (tmp / "run.json").write_text(json.dumps({"wall_time_s": wall}, indent=2) + "\n",
-                                      "utf-8")
+        run_info = {"provenance": prov, "timing": summary["timing"]}
+        (tmp / "run.json").write_text(json.dumps(run_info, indent=2) + "\n", "utf-8")
     print(table + "(* = stable up to the search cap)")
     print(f"{len(symbols)} parameters x {len(names)} controllers in {wall:.1f} s -> {out}")
     return 0

@@ -11,7 +11,10 @@ from pathlib import Path
 from rh2_sim.errors import ConfigError
 from rh2_sim.rundir import atomic_run_dir, check_destination
 
-__all__ = ["add_arguments", "run"]
+__all__ = ["BENCHMARK_JOINT", "add_arguments", "run"]
+
+BENCHMARK_JOINT = "table2_joint"
+"""Label of the benchmark's one joint (Table 2's actuator) on ``arrays.npz``'s joint axis."""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -88,12 +91,15 @@ def run(args: argparse.Namespace) -> int:
                               f"{'> 0' if flag == '--duration' else '>= 0'} [s]")
     if args.seed is not None and args.seed < 0:
         raise ConfigError(f"--seed = {args.seed!r} is invalid; allowed: an integer >= 0")
+    from rh2_sim.provenance import provenance
+
     scenario = load_scenario(args.scenario)
     names = CONTROLLER_NAMES if args.controller == "all" else check_names(
         [n.strip() for n in args.controller.split(",")])
     gains = None if args.gains is None else load_gains(args.gains)
     out = check_destination(
         args.out or Path("runs") / f"joint-{scenario.name}-{time.strftime('%Y%m%d-%H%M%S')}")
+    prov = provenance(getattr(args, "argv", None))
     err = Console(stderr=True)
     total = (args.pre_roll if args.pre_roll is not None else scenario.pre_roll_s) + (
         args.duration if args.duration is not None else scenario.duration_s)
@@ -106,12 +112,14 @@ def run(args: argparse.Namespace) -> int:
     Console(width=None if sys.stdout.isatty() else 150).print(_table(result))
     summary = result.summary()
     summary["faults"] = _fault_record(result)
-    run_info = {"wall_time_s": summary.pop("wall_time_s")}  # summary.json: inputs alone
+    summary["provenance"] = prov
+    run_info = {"provenance": prov, "timing": summary["timing"]}  # the run blocks alone
     with atomic_run_dir(out) as tmp:
         (tmp / "scenario.toml").write_text(scenario_to_toml(result.scenario), "utf-8")
         (tmp / "summary.json").write_text(json.dumps(summary, indent=2, default=str), "utf-8")
         (tmp / "run.json").write_text(json.dumps(run_info, indent=2), "utf-8")
-        result.recording.save(tmp / "arrays.npz")
+        result.recording.save(tmp / "arrays.npz", controllers=result.names,
+                              joints=[BENCHMARK_JOINT])
         plot_fig5(result, tmp / "fig5.png")
     print(f"wrote {out}  ({result.wall_time_s:.1f} s of simulation)")
     return 0

@@ -52,6 +52,7 @@ def _distribution(path: Path | None):
 
 def run(args: argparse.Namespace) -> int:
     from rh2_sim.errors import ConfigError
+    from rh2_sim.provenance import provenance
     from rh2_sim.studies.executor import open_executor
     from rh2_sim.studies.mc_setup import controller_setup
     from rh2_sim.studies.mc_study import McStudy
@@ -76,7 +77,8 @@ def run(args: argparse.Namespace) -> int:
     print("; ".join(notes))
     start = time.perf_counter()
     with open_executor(args.scheduler, args.workers) as ex:
-        summary = run_montecarlo(study, out, ex, resume=args.resume)
+        summary = run_montecarlo(study, out, ex, resume=args.resume,
+                                 provenance=provenance(getattr(args, "argv", None)))
     wall = time.perf_counter() - start
     print(json.dumps(summary["controllers"], indent=2))
     print(f"{study.samples} samples x {len(names)} controllers in {wall:.1f} s "

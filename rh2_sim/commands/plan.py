@@ -31,21 +31,24 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from rh2_sim.planning import load_scenario, plan_gait, plot_plan, scenario_to_toml
     from rh2_sim.planning.scenario_loader import resolve_scenario_path
+    from rh2_sim.provenance import provenance
     from rh2_sim.rundir import atomic_run_dir, check_destination
 
     scenario = load_scenario(resolve_scenario_path(args.scenario))
     out = check_destination(
         args.out or Path("runs") / f"plan-{scenario.name}-{time.strftime('%Y%m%d-%H%M%S')}")
+    prov = provenance(getattr(args, "argv", None))
     start = time.perf_counter()
     plan = plan_gait(scenario)
     elapsed_s = time.perf_counter() - start
     summary = dict(plan.metadata)
     summary.update(
         n_samples=plan.n_samples,
-        planning_time_s=elapsed_s,
         max_abs_qd_rad_per_s=dict(
             zip(plan.joint_names, map(float, abs(plan.qd_rad_per_s).max(0)), strict=True)
         ),
+        provenance=prov,
+        timing={"wall_time_s": elapsed_s},
     )
     with atomic_run_dir(out) as tmp:
         (tmp / "scenario.toml").write_text(scenario_to_toml(scenario), encoding="utf-8")

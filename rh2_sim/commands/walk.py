@@ -46,6 +46,7 @@ def run(args: argparse.Namespace) -> int:
     from rh2_sim.errors import ConfigError
     from rh2_sim.planning import load_scenario, plan_gait
     from rh2_sim.planning.scenario_loader import resolve_scenario_path
+    from rh2_sim.provenance import provenance
     from rh2_sim.rundir import check_destination
     from rh2_sim.walk import WalkConfig, run_walk
     from rh2_sim.walk.metrics import summarize
@@ -63,6 +64,7 @@ def run(args: argparse.Namespace) -> int:
     stamp = time.strftime("%Y%m%d-%H%M%S")
     out = check_destination(args.out or Path("runs") / f"walk-{scenario.name}-{stamp}")
     _check_rerun_path(args.rerun)
+    prov = provenance(getattr(args, "argv", None))
     plan = plan_gait(scenario)
     results = {}
     for name, config in configs.items():
@@ -75,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
         comparison = {n: {"fell": s["fell"], "joints": s["joints"], "foot": s["foot"]}
                       for n, (_, s) in results.items()}
         print_comparison({n: s for n, (_, s) in results.items()})
-    write_run_dir(out, results, comparison)
+    write_run_dir(out, results, comparison, prov)
     if args.rerun is not None:
         from rh2_sim.walk.rerun_log import save_rerun
 

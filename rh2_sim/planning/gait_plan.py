@@ -9,10 +9,46 @@ from pathlib import Path
 import numpy as np
 
 from rh2_sim.errors import ConfigError
+from rh2_sim.npz_header import ArraySpec, save_npz
 
-__all__ = ["GaitPlan"]
+__all__ = ["GaitPlan", "PLAN_ARRAYS"]
 
 _META = ("joint_names", "phase_names", "metadata")
+
+_SJ = ("sample", "joint")
+PLAN_ARRAYS: dict[str, ArraySpec] = {
+    "time_s": ArraySpec("s", ("sample",), "sample time k · control_dt_s"),
+    "q_rad": ArraySpec("rad", _SJ, "joint position reference θ_d"),
+    "qd_rad_per_s": ArraySpec("rad/s", _SJ, "joint velocity reference"),
+    "qdd_rad_per_s2": ArraySpec("rad/s²", _SJ, "joint acceleration reference"),
+    "configuration": ArraySpec("m | 1 | rad", ("sample", "q"),
+                               "whole-body Pinocchio configuration: free-flyer base position "
+                               "[m], quaternion (x, y, z, w) [1], then joints in URDF order "
+                               "[rad]"),
+    "generalized_velocity": ArraySpec("m/s | rad/s", ("sample", "v"),
+                                      "whole-body velocity: base linear [m/s] and angular "
+                                      "[rad/s] in the base frame, then joints [rad/s]"),
+    "generalized_acceleration": ArraySpec("m/s² | rad/s²", ("sample", "v"),
+                                          "whole-body acceleration, same convention as "
+                                          "generalized_velocity"),
+    "left_sole_m": ArraySpec("m", ("sample", "xyz"), "left sole position target, world"),
+    "right_sole_m": ArraySpec("m", ("sample", "xyz"), "right sole position target, world"),
+    "com_m": ArraySpec("m", ("sample", "xyz"), "centre of mass target, world"),
+    "com_velocity_m_per_s": ArraySpec("m/s", ("sample", "xyz"), "CoM velocity target"),
+    "com_acceleration_m_per_s2": ArraySpec("m/s²", ("sample", "xyz"),
+                                           "CoM acceleration target"),
+    "zmp_m": ArraySpec("m", ("sample", "xy"), "cart-table ZMP of the planned CoM, world"),
+    "zmp_margin_m": ArraySpec("m", ("sample",), "distance of zmp_m inside the support "
+                                                "polygon's boundary"),
+    "support_vertices_m": ArraySpec("m", ("sample", "vertex", "xy"),
+                                    "support polygon, counter-clockwise, padded by repeating "
+                                    "the last vertex"),
+    "support_vertex_count": ArraySpec("1", ("sample",), "real vertex count of the sample's "
+                                                        "support polygon"),
+    "phase": ArraySpec("index", ("sample",), "phase of the sample, index into the header's "
+                                             "phase_names"),
+}
+"""Unit, axes and meaning of every :class:`GaitPlan` array (``plan.npz``'s header)."""
 
 
 @dataclass(frozen=True)
@@ -92,16 +128,14 @@ class GaitPlan:
         return self.support_vertices_m[k, : self.support_vertex_count[k]]
 
     def save(self, path: str | Path) -> Path:
-        """Write an ``.npz`` file (arrays plus a JSON header); returns the path."""
-        path = Path(path)
+        """Write an ``.npz`` file (arrays plus a JSON header, :mod:`rh2_sim.npz_header`,
+        which also holds ``joint_names``, ``phase_names`` and ``metadata``); returns the
+        path."""
         arrays = {f.name: getattr(self, f.name) for f in fields(self) if f.name not in _META}
-        header = {name: getattr(self, name) for name in _META}
-        header["joint_names"], header["phase_names"] = (
-            list(self.joint_names),
-            list(self.phase_names),
-        )
-        np.savez_compressed(path, header=np.array(json.dumps(header)), **arrays)
-        return path
+        meta = {"joint_names": list(self.joint_names), "phase_names": list(self.phase_names),
+                "metadata": self.metadata}
+        return save_npz(path, arrays, PLAN_ARRAYS,
+                        {"joint": self.joint_names, "xyz": "xyz", "xy": "xy"}, meta)
 
     @classmethod
     def load(cls, path: str | Path) -> GaitPlan:
@@ -112,4 +146,4 @@ class GaitPlan:
                 arrays = {f.name: npz[f.name] for f in fields(cls) if f.name not in _META}
         except (OSError, KeyError, ValueError) as exc:
             raise ConfigError(f"cannot read gait plan {str(path)!r}: {exc}") from exc
-        return cls(**arrays, **header)
+        return cls(**arrays, **{name: header[name] for name in _META})

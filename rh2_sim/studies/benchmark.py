@@ -123,7 +123,7 @@ class BenchmarkResult:
                             for n in self.names},
             "pre_roll": {n: m.as_dict() for n, m in self.pre_roll_metrics.items()},
             "gains": {n: dict(g) for n, g in self.gains.items()},
-            "wall_time_s": self.wall_time_s,
+            "timing": {"wall_time_s": self.wall_time_s},
         }
 
 

@@ -13,7 +13,44 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
-__all__ = ["summarize", "plot_fig6", "FIG6_J_MAX"]
+__all__ = ["summarize", "plot_fig6", "FIG6_J_MAX", "RESULTS_UNITS", "with_units"]
+
+
+def _results_units() -> dict[str, tuple[str, str]]:
+    from rh2_sim.params import TABLE2
+
+    cols = {"sample": ("index", "sample number, 0 .. samples - 1"),
+            "controller": ("name", "controller of the row"),
+            "batch": ("index", "batch that simulated the sample")}
+    cols.update({r.symbol: (r.unit, f"{r.description}: the value simulated (delays rounded "
+                                    f"to the physics step, floors applied)") for r in TABLE2})
+    cols.update({
+        "noise_seed": ("1", "encoder-noise seed of the sample (the same for every controller)"),
+        "j_tot": ("1", "mean|e| / mean|θ_d| over the window, e = θ_d - θ_l; inf if diverged"),
+        "mean_abs_error_rad": ("rad", "mean |e| over the window"),
+        "max_abs_error_rad": ("rad", "max |e| over the window"),
+        "saturation_fraction": ("1", "fraction of window ticks with the driver voltage "
+                                     "clamped"),
+        "diverged": ("bool", "runaway |θ_l| > 100 rad or non-finite metrics"),
+        "valid": ("bool", "j_tot <= the study's valid_j_tot"),
+    })
+    return cols
+
+
+RESULTS_UNITS: dict[str, tuple[str, str]] = _results_units()
+"""Column of ``results.parquet`` -> (unit, description), stored as each field's Parquet
+metadata ``unit`` and ``description``."""
+
+
+def with_units(table: pa.Table, units: dict[str, tuple[str, str]]) -> pa.Table:
+    """``table`` with every field's metadata set to ``{unit, description}`` from ``units``
+    (raises :class:`ValueError` for a column ``units`` does not describe)."""
+    missing = [n for n in table.column_names if n not in units]
+    if missing:
+        raise ValueError(f"columns without a unit: {missing}")
+    fields = [f.with_metadata({"unit": units[f.name][0], "description": units[f.name][1]})
+              for f in table.schema]
+    return table.cast(pa.schema(fields, metadata=table.schema.metadata))
 
 FIG6_J_MAX = 1.0
 """Upper end of Fig. 6's J_tot axis [-]; larger values and divergences share one grey bar."""

@@ -20,7 +20,8 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 
-from rh2_sim.studies.mc_report import plot_fig6, summarize
+from rh2_sim.provenance import provenance as take_provenance
+from rh2_sim.studies.mc_report import RESULTS_UNITS, plot_fig6, summarize, with_units
 from rh2_sim.studies.mc_study import McStudy, run_batch
 from rh2_sim.studies.rundir import RunDir
 
@@ -47,14 +48,18 @@ def _progress(total: int, done: int, enabled: bool):
 def run_montecarlo(study: McStudy, out: str | Path, executor: Executor, *,
                    resume: bool = False, progress: bool | None = None,
                    on_batch: Callable[[int], None] | None = None,
-                   max_in_flight: int | None = None) -> dict:
+                   max_in_flight: int | None = None,
+                   provenance: dict | None = None) -> dict:
     """Run (or finish, with ``resume``) ``study`` into the directory ``out``.
 
     ``progress``: show a progress bar with ETA (default: only if stderr is a terminal).
     ``on_batch(k)`` is called after batch k is safely written (tests interrupt there).
     ``max_in_flight`` bounds the batches submitted at once (default: all).
+    ``provenance``: the summary's provenance block (default: taken now). Its ``timing``
+    block covers this invocation: wall time [s], batches run and batches found done.
     Returns the summary (also written to ``out/summary.json``).
     """
+    provenance = take_provenance() if provenance is None else provenance
     rd = RunDir.open(out, study.manifest(), resume=resume)
     done = rd.done()
     todo = [k for k in range(study.n_batches) if k not in done]
@@ -78,7 +83,7 @@ def run_montecarlo(study: McStudy, out: str | Path, executor: Executor, *,
                     on_batch(k)
     wall_s = time.perf_counter() - t0
     table = rd.read_batches(range(study.n_batches))
-    pq.write_table(table, rd.partial / "results.parquet")
+    pq.write_table(with_units(table, RESULTS_UNITS), rd.partial / "results.parquet")
     summary = summarize(table, study.controllers, study.valid_j_tot)
     summary.update(samples=study.samples, seed=study.seed, batches=study.n_batches,
                    window_s=[study.pre_roll_s, study.pre_roll_s + study.duration_s],
@@ -89,8 +94,11 @@ def run_montecarlo(study: McStudy, out: str | Path, executor: Executor, *,
                        "valid": f"j_tot <= {study.valid_j_tot:g}",
                        "diverged": "runaway |theta_l| > 100 rad or non-finite metrics",
                    })
+    summary["provenance"] = provenance
+    summary["timing"] = {"wall_time_s": wall_s, "batches_run": len(todo),
+                         "batches_resumed": len(done)}
     rd.write_text("summary.json", json.dumps(summary, indent=2) + "\n")
-    run_info = {"wall_time_s": wall_s, "batches_run": len(todo), "batches_resumed": len(done)}
+    run_info = {"provenance": provenance, "timing": summary["timing"]}
     rd.write_text("run.json", json.dumps(run_info, indent=2) + "\n")
     plot_fig6(table, study.controllers, study.valid_j_tot, rd.partial / "fig6.png")
     rd.finish()

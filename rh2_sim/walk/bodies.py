@@ -8,9 +8,35 @@ from dataclasses import dataclass, fields
 import mujoco
 import numpy as np
 
+from rh2_sim.npz_header import ArraySpec
 from rh2_sim.robot import FLOOR_NAME
 
-__all__ = ["BodyRecording", "BodyRecorder"]
+__all__ = ["BodyRecording", "BodyRecorder", "BODY_ARRAYS"]
+
+BODY_ARRAYS: dict[str, ArraySpec] = {
+    "body_names": ArraySpec("name", ("body",), "MuJoCo body names (world body excluded); "
+                                               "body id = index + 1"),
+    "body_position_m": ArraySpec("m", ("tick", "body", "xyz"), "body frame origin, world"),
+    "body_quaternion_wxyz": ArraySpec("1", ("tick", "body", "wxyz"),
+                                      "body orientation quaternion (w, x, y, z), world"),
+    "left_sole_m": ArraySpec("m", ("tick", "xyz"), "left sole site position, world"),
+    "right_sole_m": ArraySpec("m", ("tick", "xyz"), "right sole site position, world"),
+    "com_m": ArraySpec("m", ("tick", "xyz"), "whole-robot centre of mass, world"),
+    "trunk_tilt_rad": ArraySpec("rad", ("tick",), "angle between the trunk's z axis and the "
+                                                  "vertical"),
+    "left_normal_force_n": ArraySpec("N", ("tick",), "floor normal force on the left sole"),
+    "right_normal_force_n": ArraySpec("N", ("tick",), "floor normal force on the right sole"),
+    "foreign_contact_body": ArraySpec("index", ("tick",),
+                                      "MuJoCo id of a non-sole body touching the floor, -1 if "
+                                      "none (a fall)"),
+    "left_sole_reference_m": ArraySpec("m", ("tick", "xyz"), "planned left sole position at "
+                                                             "the tick, world"),
+    "right_sole_reference_m": ArraySpec("m", ("tick", "xyz"), "planned right sole position "
+                                                              "at the tick, world"),
+    "com_reference_m": ArraySpec("m", ("tick", "xyz"), "planned centre of mass at the tick, "
+                                                       "world"),
+}
+"""Unit, axes and meaning of every array of a walk's ``bodies.npz``."""
 
 
 @dataclass(frozen=True)

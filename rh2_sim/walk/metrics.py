@@ -21,12 +21,13 @@ def _mask(result: WalkResult, window: tuple[float, float]) -> np.ndarray:
 
 
 def joint_metrics(result: WalkResult, window: tuple[float, float]) -> dict[str, dict]:
-    """Per joint over ``window`` [s]: max/RMS |e| [deg], peak |load| [N·m] (spring torque),
-    peak |i| [A], fraction of ticks voltage-clamped and current-clamped."""
+    """Per joint over ``window`` [s]: max/RMS |e| [deg], peak |τ_fl| [N·m] (the spring
+    torque the joint transmits, ``joints.npz``'s ``spring_torque_nm``), peak |i| [A],
+    fraction of ticks voltage-clamped and current-clamped."""
     m = _mask(result, window)
     rec = result.joints
     e = np.degrees(rec.error_rad[m, 0])
-    load = np.abs(rec.spring_torque_nm[m, 0])
+    spring = np.abs(rec.spring_torque_nm[m, 0])
     cur = np.abs(rec.current_a[m, 0])
     vsat = rec.saturated[m, 0]
     isat = cur >= CURRENT_SATURATION_FRACTION * result.legs.peak_current_a
@@ -35,7 +36,7 @@ def joint_metrics(result: WalkResult, window: tuple[float, float]) -> dict[str, 
         out[name] = {
             "max_abs_error_deg": float(np.abs(e[:, j]).max()),
             "rms_error_deg": float(np.sqrt(np.mean(e[:, j] ** 2))),
-            "max_abs_load_nm": float(load[:, j].max()),
+            "max_abs_spring_torque_nm": float(spring[:, j].max()),
             "peak_current_a": float(cur[:, j].max()),
             "voltage_saturated_fraction": float(vsat[:, j].mean()),
             "current_saturated_fraction": float(isat[:, j].mean()),

@@ -23,12 +23,12 @@ def print_walk(summary: Mapping) -> None:
     tab = Table(title=f"{summary['scenario']} — {summary['controller']} "
                       f"({summary['controller_mode']}), seed {summary['noise_seed']}: "
                       f"maneuver t = {w[0]:.2f}–{w[1]:.2f} s")
-    for col in ("joint", "max |e| [deg]", "RMS e [deg]", "peak load [N·m]", "peak i [A]",
+    for col in ("joint", "max |e| [deg]", "RMS e [deg]", "peak |τ_spring| [N·m]", "peak i [A]",
                 "V sat [%]", "I sat [%]"):
         tab.add_column(col, justify="left" if col == "joint" else "right")
     for name, m in summary["joints"].items():
         tab.add_row(name, f"{m['max_abs_error_deg']:.3f}", f"{m['rms_error_deg']:.3f}",
-                    f"{m['max_abs_load_nm']:.1f}", f"{m['peak_current_a']:.2f}",
+                    f"{m['max_abs_spring_torque_nm']:.1f}", f"{m['peak_current_a']:.2f}",
                     f"{100 * m['voltage_saturated_fraction']:.1f}",
                     f"{100 * m['current_saturated_fraction']:.1f}")
     c.print(tab)

@@ -8,39 +8,55 @@ from pathlib import Path
 
 import numpy as np
 
+from rh2_sim.npz_header import save_npz
 from rh2_sim.planning import scenario_to_toml
+from rh2_sim.provenance import provenance as take_provenance
 from rh2_sim.rundir import atomic_run_dir
+from rh2_sim.walk.bodies import BODY_ARRAYS
 from rh2_sim.walk.figures import plot_fig8, plot_fig9
 from rh2_sim.walk.metrics import foot_reference_m
 from rh2_sim.walk.run import WalkResult
 
-__all__ = ["write_run", "write_run_dir"]
+__all__ = ["NO_WALK_LOAD", "write_run", "write_run_dir"]
+
+NO_WALK_LOAD = ("a walk applies no external torque to its links (always 0): the legs are "
+                "loaded through MuJoCo's contacts, and the torque each joint transmits is "
+                "spring_torque_nm")
+"""Why a walk's ``joints.npz`` has no ``load_nm`` (its header's ``omitted``)."""
 
 
-def write_run(result: WalkResult, summary: Mapping, out: Path, prefix: str = "") -> None:
-    """Write ``summary``, arrays and figures of one run into the existing ``out``.
+def write_run(result: WalkResult, summary: Mapping, out: Path, prefix: str = "",
+              provenance: Mapping | None = None) -> None:
+    """Write ``summary`` (with the ``provenance`` block, taken now if not given), arrays and
+    figures of one run into the existing ``out``.
 
     Everything in ``summary.json`` is a function of the inputs and the seed except its
-    ``timing`` block (wall clock), which the issue's schema keeps there: two runs with the
-    same inputs give the same file but for ``timing`` (tests/reliability/test_determinism).
+    run blocks ``provenance`` and ``timing`` (:data:`rh2_sim.provenance.RUN_BLOCKS`;
+    tests/reliability/test_determinism).
     """
-    result.joints.save(out / f"{prefix}joints.npz")
-    np.savez_compressed(
-        out / f"{prefix}bodies.npz", body_names=np.array(result.bodies.body_names),
-        left_sole_reference_m=foot_reference_m(result, "left"),
-        right_sole_reference_m=foot_reference_m(result, "right"),
-        com_reference_m=result.plan.com_m[result.plan_index], **result.bodies.arrays())
-    (out / f"{prefix}summary.json").write_text(json.dumps(dict(summary), indent=2) + "\n",
+    result.joints.save(out / f"{prefix}joints.npz", controllers=[result.config.controller],
+                       joints=result.legs.joint_names, omit={"load_nm": NO_WALK_LOAD})
+    bodies = result.bodies
+    save_npz(out / f"{prefix}bodies.npz",
+             {"body_names": np.array(bodies.body_names),
+              "left_sole_reference_m": foot_reference_m(result, "left"),
+              "right_sole_reference_m": foot_reference_m(result, "right"),
+              "com_reference_m": result.plan.com_m[result.plan_index], **bodies.arrays()},
+             BODY_ARRAYS, {"body": bodies.body_names, "xyz": "xyz", "wxyz": "wxyz"})
+    summary = {**summary, "provenance": dict(provenance or take_provenance())}
+    (out / f"{prefix}summary.json").write_text(json.dumps(summary, indent=2) + "\n",
                                                encoding="utf-8")
     plot_fig8(result, out / f"{prefix}fig8_joints.png")
     plot_fig9(result, out / f"{prefix}fig9_foot.png")
 
 
 def write_run_dir(out: Path, results: Mapping[str, tuple[WalkResult, Mapping]],
-                  comparison: Mapping | None = None) -> Path:
+                  comparison: Mapping | None = None, provenance: Mapping | None = None) -> Path:
     """Write every run (one → files at top level; several → ``<controller>_`` prefixes)
-    into ``out`` atomically: a ``.partial`` sibling is filled, then renamed."""
+    into ``out`` atomically: a ``.partial`` sibling is filled, then renamed. ``provenance``
+    (default: taken now) goes into every summary and the comparison."""
     out = Path(out)
+    provenance = dict(provenance or take_provenance())
     with atomic_run_dir(out) as tmp:
         first = next(iter(results.values()))[0]
         (tmp / "scenario.toml").write_text(scenario_to_toml(first.config.scenario),
@@ -48,8 +64,9 @@ def write_run_dir(out: Path, results: Mapping[str, tuple[WalkResult, Mapping]],
         first.plan.save(tmp / "plan.npz")
         single = len(results) == 1
         for name, (result, summary) in results.items():
-            write_run(result, summary, tmp, "" if single else f"{name}_")
+            write_run(result, summary, tmp, "" if single else f"{name}_", provenance)
         if comparison is not None:
+            comparison = {**comparison, "provenance": provenance}
             (tmp / "comparison.json").write_text(json.dumps(comparison, indent=2) + "\n",
                                                  encoding="utf-8")
     return out

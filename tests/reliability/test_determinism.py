@@ -1,4 +1,8 @@
-"""Same inputs and seed → bit-identical summary.json and arrays (with bus faults on)."""
+"""Same inputs and seed → bit-identical summary.json and arrays (with bus faults on).
+
+Every summary is compared whole but for its run blocks, ``provenance`` and ``timing``
+(:data:`rh2_sim.provenance.RUN_BLOCKS`, docs/outputs.md), which must be all that differs.
+"""
 
 from __future__ import annotations
 
@@ -7,6 +11,7 @@ import json
 import numpy as np
 
 from rh2_sim.cli import main
+from rh2_sim.provenance import RUN_BLOCKS, without_run_blocks
 from rh2_sim.studies.executor import open_executor
 from rh2_sim.studies.mc_study import McStudy
 from rh2_sim.studies.montecarlo import run_montecarlo
@@ -31,6 +36,15 @@ encoder_outage_joints = ["right_ankle_pitch"]
 """
 
 
+def _same_but_run_blocks(a, b):
+    """The summaries ``a`` and ``b`` (paths) are identical, to the last bit of every
+    number, once the run blocks (which both have) are dropped."""
+    first, second = (json.loads(p.read_text()) for p in (a, b))
+    assert set(RUN_BLOCKS) <= set(first) and set(RUN_BLOCKS) <= set(second)
+    assert json.dumps(without_run_blocks(first)) == json.dumps(without_run_blocks(second))
+    return first, second
+
+
 def _same_npz(a, b):
     with np.load(a) as x, np.load(b) as y:
         assert sorted(x.files) == sorted(y.files)
@@ -45,7 +59,7 @@ def test_joint_twice_gives_identical_summary_and_arrays(tmp_path, capsys):
     for out in runs:
         assert main(["joint", "--scenario", str(scenario), "--controller", "pidff,ipid",
                      "--out", str(out)]) == 0
-    assert (runs[0] / "summary.json").read_bytes() == (runs[1] / "summary.json").read_bytes()
+    _same_but_run_blocks(runs[0] / "summary.json", runs[1] / "summary.json")
     _same_npz(runs[0] / "arrays.npz", runs[1] / "arrays.npz")
     with np.load(runs[0] / "arrays.npz") as z:
         assert not z["sample_valid"].all() and not z["command_delivered"].all()
@@ -58,14 +72,9 @@ def test_walk_twice_gives_identical_summary_and_arrays(tmp_path, capsys):
     for out in runs:
         assert main(["walk", str(scenario), "--out", str(out)]) == 0
     assert (runs[0] / "scenario.toml").read_bytes() == (runs[1] / "scenario.toml").read_bytes()
-    # the walk's summary.json carries its wall-clock `timing` block (issue 7's schema):
-    # everything else must be identical, to the last bit of every number
-    first, second = (json.loads((out / "summary.json").read_text()) for out in runs)
+    first, second = _same_but_run_blocks(runs[0] / "summary.json", runs[1] / "summary.json")
     assert set(first["timing"]) == {"sim_time_s", "wall_time_s", "realtime_factor"}
     assert first["timing"]["sim_time_s"] == second["timing"]["sim_time_s"]
-    first.pop("timing")
-    second.pop("timing")
-    assert json.dumps(first) == json.dumps(second)
     for name in ("joints.npz", "bodies.npz", "plan.npz"):
         _same_npz(runs[0] / name, runs[1] / name)
 
@@ -75,5 +84,4 @@ def test_montecarlo_summary_is_bit_identical_across_worker_counts(tmp_path):
     for workers in (1, 2):
         with open_executor(workers=workers) as ex:
             run_montecarlo(study, tmp_path / f"w{workers}", ex, progress=False)
-    assert (tmp_path / "w1" / "summary.json").read_bytes() == \
-        (tmp_path / "w2" / "summary.json").read_bytes()
+    _same_but_run_blocks(tmp_path / "w1" / "summary.json", tmp_path / "w2" / "summary.json")

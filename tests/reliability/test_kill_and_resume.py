@@ -4,6 +4,7 @@ complete."""
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -14,6 +15,7 @@ from pathlib import Path
 import pyarrow.parquet as pq
 
 from rh2_sim.cli import main
+from rh2_sim.provenance import without_run_blocks
 
 STUDY = ["montecarlo", "--samples", "16", "--batch-size", "2", "--duration", "0.1",
          "--pre-roll", "0.05", "--workers", "1", "--controllers", "pidff,ipid"]
@@ -57,7 +59,8 @@ def test_sigkill_then_sigint_then_resume_gives_the_uninterrupted_result(tmp_path
         assert not broken.exists()
         assert main([*STUDY, "--out", str(broken), "--resume"]) == 0
 
-    assert (broken / "summary.json").read_bytes() == (whole / "summary.json").read_bytes()
+    assert without_run_blocks(json.loads((broken / "summary.json").read_text())) == \
+        without_run_blocks(json.loads((whole / "summary.json").read_text()))
     assert pq.read_table(broken / "results.parquet").equals(
         pq.read_table(whole / "results.parquet"))
     assert not broken.with_name("broken.partial").exists()

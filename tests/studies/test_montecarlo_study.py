@@ -8,6 +8,7 @@ import pytest
 
 from rh2_sim.control import DriveCommand
 from rh2_sim.errors import ConfigError
+from rh2_sim.provenance import without_run_blocks
 from rh2_sim.studies.executor import open_executor
 from rh2_sim.studies.mc_case import make_case
 from rh2_sim.studies.mc_rows import simulate_cases
@@ -58,14 +59,15 @@ def test_same_result_with_one_or_two_workers_and_after_resume(tmp_path):
     with open_executor(workers=2) as ex:
         run_montecarlo(study, tmp_path / "c", ex, resume=True)
     run = json.loads((tmp_path / "c" / "run.json").read_text())
-    assert run == {**run, "batches_run": study.n_batches - 2, "batches_resumed": 2}
+    assert run["timing"] == {**run["timing"], "batches_run": study.n_batches - 2,
+                             "batches_resumed": 2}
     ref = _table(tmp_path / "a")
     assert ref.num_rows == study.samples * len(study.controllers)
     assert _table(tmp_path / "b").equals(ref)
     assert _table(tmp_path / "c").equals(ref)
+    a = without_run_blocks(json.loads((tmp_path / "a" / "summary.json").read_text()))
     for d in "bc":
-        assert (tmp_path / d / "summary.json").read_text() == \
-            (tmp_path / "a" / "summary.json").read_text()
+        assert without_run_blocks(json.loads((tmp_path / d / "summary.json").read_text())) == a
 
 
 def test_outputs_and_summary_keys(tmp_path):

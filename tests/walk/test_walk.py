@@ -56,7 +56,7 @@ def test_summary_has_the_required_keys_and_all_phases(default_walk):
     json.dumps(s)
     assert set(s["joints"]) == set(JOINT_NAMES)
     for m in s["joints"].values():
-        assert {"max_abs_error_deg", "rms_error_deg", "max_abs_load_nm"} <= set(m)
+        assert {"max_abs_error_deg", "rms_error_deg", "max_abs_spring_torque_nm"} <= set(m)
     assert set(s["timing"]) >= {"sim_time_s", "wall_time_s", "realtime_factor"}
     assert list(s["phases"]) == ["settle", "pre_roll", "maneuver", "final_double_support",
                                  "post_roll"]
