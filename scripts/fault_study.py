@@ -24,6 +24,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from rh2_sim.control import CONTROLLER_NAMES
+from rh2_sim.provenance import provenance
 from rh2_sim.rundir import atomic_run_dir, check_destination
 
 FRAME_LOSS = (0.0, 0.01, 0.05, 0.20)
@@ -136,6 +137,7 @@ def main() -> None:
             for j in JITTER_S]
     jobs += [("walk", (c, loss, False)) for c in CONTROLLER_NAMES for loss in WALK_FRAME_LOSS]
     jobs += [("walk", (c, 0.0, True)) for c in CONTROLLER_NAMES]
+    prov = provenance()
     start = time.perf_counter()
     with ProcessPoolExecutor(args.workers) as ex:
         results = list(ex.map(_run, jobs))
@@ -144,11 +146,12 @@ def main() -> None:
     walk_rows = [r for (kind, _), r in zip(jobs, results, strict=True) if kind == "walk"]
     tables = (f"## Single joint\n\n{joint_tables(joint_rows)}\n## Walk\n\n"
               f"{walk_table(walk_rows)}")
+    run_blocks = {"provenance": prov, "timing": {"wall_time_s": wall}}  # docs/outputs.md
     with atomic_run_dir(out) as tmp:
         (tmp / "summary.json").write_text(json.dumps(
-            {"joint": joint_rows, "walk": walk_rows}, indent=2) + "\n", "utf-8")
+            {"joint": joint_rows, "walk": walk_rows, **run_blocks}, indent=2) + "\n", "utf-8")
         (tmp / "tables.md").write_text(tables, "utf-8")
-        (tmp / "run.json").write_text(json.dumps({"wall_time_s": wall}) + "\n", "utf-8")
+        (tmp / "run.json").write_text(json.dumps(run_blocks, indent=2) + "\n", "utf-8")
     print(tables)
     print(f"{len(jobs)} runs in {wall:.0f} s -> {out}")
 

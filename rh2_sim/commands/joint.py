@@ -80,6 +80,7 @@ def run(args: argparse.Namespace) -> int:
     from rich.progress import Progress
 
     from rh2_sim.control import CONTROLLER_NAMES
+    from rh2_sim.provenance import provenance
     from rh2_sim.studies.benchmark import check_names, run_benchmark
     from rh2_sim.studies.figures import plot_fig5
     from rh2_sim.studies.gains import load_gains
@@ -91,8 +92,6 @@ def run(args: argparse.Namespace) -> int:
                               f"{'> 0' if flag == '--duration' else '>= 0'} [s]")
     if args.seed is not None and args.seed < 0:
         raise ConfigError(f"--seed = {args.seed!r} is invalid; allowed: an integer >= 0")
-    from rh2_sim.provenance import provenance
-
     scenario = load_scenario(args.scenario)
     names = CONTROLLER_NAMES if args.controller == "all" else check_names(
         [n.strip() for n in args.controller.split(",")])

@@ -12,6 +12,7 @@ import subprocess
 from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
 from datetime import UTC, datetime, timedelta
+from functools import partial
 from pathlib import Path
 
 import mujoco
@@ -221,3 +222,20 @@ def test_git_commit_is_null_without_git(monkeypatch):
     monkeypatch.setenv("PATH", "")
     assert git_commit() is None
     assert provenance(["x"])["git_commit"] is None
+
+
+def test_tune_files_carry_provenance_as_a_comment(tmp_path, monkeypatch, capsys):
+    import rh2_sim.studies.gains as gains
+    import rh2_sim.studies.identification as identification
+
+    model = tmp_path / "model.toml"
+    monkeypatch.setattr(gains, "MODEL_FILE", model)  # never rewrite the versioned file
+    short = partial(identification.IdentificationExperiment, duration_s=2.0)
+    monkeypatch.setattr(identification, "IdentificationExperiment", short)  # files, not fit
+    started = datetime.now(UTC)
+    argv = ["tune", "--identify-only", "--out", str(tmp_path / "gains.toml")]
+    assert main(argv) == 0
+    lines = [ln for ln in model.read_text().splitlines() if ln.startswith("# provenance: ")]
+    assert len(lines) == 1
+    _check_provenance(json.loads(lines[0].removeprefix("# provenance: ")), argv, started)
+    assert gains.load_identified_model(model).a1 > 0  # its reader is unchanged
