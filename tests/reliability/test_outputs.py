@@ -239,3 +239,20 @@ def test_tune_files_carry_provenance_as_a_comment(tmp_path, monkeypatch, capsys)
     assert len(lines) == 1
     _check_provenance(json.loads(lines[0].removeprefix("# provenance: ")), argv, started)
     assert gains.load_identified_model(model).a1 > 0  # its reader is unchanged
+
+
+def test_an_npz_header_refuses_arrays_it_cannot_describe(tmp_path):
+    from rh2_sim.npz_header import ArraySpec, save_npz
+
+    spec = {"a_m": ArraySpec("m", ("tick", "xyz"), "a position")}
+    two_d = {"a_m": np.zeros((4, 3))}
+    with pytest.raises(ValueError, match="without a unit"):
+        save_npz(tmp_path / "x.npz", {**two_d, "b": np.zeros(4)}, spec, {})
+    with pytest.raises(ValueError, match="dimensions"):
+        save_npz(tmp_path / "x.npz", {"a_m": np.zeros(4)}, spec, {})
+    with pytest.raises(ValueError, match="labels"):
+        save_npz(tmp_path / "x.npz", two_d, spec, {"xyz": "xy"})
+    assert not (tmp_path / "x.npz").exists()
+    head = read_header(save_npz(tmp_path / "x.npz", two_d, spec, {"xyz": "xyz"}))
+    assert head["arrays"]["a_m"] == {"unit": "m", "axes": ["tick", "xyz"], "shape": [4, 3],
+                                     "dtype": "float64", "description": "a position"}
