@@ -13,6 +13,7 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -27,6 +28,7 @@ __all__ = [
     "fsync_tree",
     "commit",
     "atomic_run_dir",
+    "default_run_dir",
 ]
 
 
@@ -151,3 +153,16 @@ def atomic_run_dir(out: str | Path, *, overwrite: bool = False) -> Iterator[Path
         commit(tmp, out, overwrite=overwrite)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def default_run_dir(command: str, name: str | None = None) -> Path:
+    """The default run directory ``runs/<command>[-<name>]-<YYYYmmdd-HHMMSS>`` (local time).
+
+    ``name`` (a scenario name, :func:`rh2_sim.user_inputs.check_run_name`) must keep it one
+    directory directly under ``runs/``; :class:`ConfigError` otherwise."""
+    stem = "-".join(p for p in (command, name, time.strftime("%Y%m%d-%H%M%S")) if p)
+    out = Path("runs") / stem
+    if out.parent != Path("runs") or "\0" in stem or len(stem) > 255:
+        raise ConfigError(f"the run name {stem!r} would leave runs/; give the scenario a "
+                          f"plain name or an explicit --out")
+    return out

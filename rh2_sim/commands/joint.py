@@ -5,11 +5,10 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
 from pathlib import Path
 
 from rh2_sim.errors import ConfigError
-from rh2_sim.rundir import atomic_run_dir, check_destination
+from rh2_sim.rundir import atomic_run_dir, check_destination, default_run_dir
 
 __all__ = ["add_arguments", "run"]
 
@@ -92,8 +91,7 @@ def run(args: argparse.Namespace) -> int:
     names = CONTROLLER_NAMES if args.controller == "all" else check_names(
         [n.strip() for n in args.controller.split(",")])
     gains = None if args.gains is None else load_gains(args.gains)
-    out = check_destination(
-        args.out or Path("runs") / f"joint-{scenario.name}-{time.strftime('%Y%m%d-%H%M%S')}")
+    out = check_destination(args.out or default_run_dir("joint", scenario.name))
     err = Console(stderr=True)
     total = (args.pre_roll if args.pre_roll is not None else scenario.pre_roll_s) + (
         args.duration if args.duration is not None else scenario.duration_s)

@@ -31,11 +31,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from rh2_sim.planning import load_scenario, plan_gait, plot_plan, scenario_to_toml
     from rh2_sim.planning.scenario_loader import resolve_scenario_path
-    from rh2_sim.rundir import atomic_run_dir, check_destination
+    from rh2_sim.rundir import atomic_run_dir, check_destination, default_run_dir
 
     scenario = load_scenario(resolve_scenario_path(args.scenario))
-    out = check_destination(
-        args.out or Path("runs") / f"plan-{scenario.name}-{time.strftime('%Y%m%d-%H%M%S')}")
+    out = check_destination(args.out or default_run_dir("plan", scenario.name))
     start = time.perf_counter()
     plan = plan_gait(scenario)
     elapsed_s = time.perf_counter() - start

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import time
 from pathlib import Path
 
 __all__ = ["add_arguments", "run"]
@@ -46,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     from rh2_sim.errors import ConfigError
     from rh2_sim.planning import load_scenario, plan_gait
     from rh2_sim.planning.scenario_loader import resolve_scenario_path
-    from rh2_sim.rundir import check_destination
+    from rh2_sim.rundir import check_destination, default_run_dir
     from rh2_sim.walk import WalkConfig, run_walk
     from rh2_sim.walk.metrics import summarize
     from rh2_sim.walk.report import print_comparison, print_walk
@@ -60,8 +59,7 @@ def run(args: argparse.Namespace) -> int:
     configs = {name: WalkConfig(scenario=scenario, controller=name, noise_seed=args.seed,
                                 physics_step_s=args.physics_step, gains_path=args.gains)
                for name in names}
-    stamp = time.strftime("%Y%m%d-%H%M%S")
-    out = check_destination(args.out or Path("runs") / f"walk-{scenario.name}-{stamp}")
+    out = check_destination(args.out or default_run_dir("walk", scenario.name))
     _check_rerun_path(args.rerun)
     plan = plan_gait(scenario)
     results = {}

@@ -19,8 +19,9 @@ import numpy as np
 import pinocchio as pin
 import placo
 
-from rh2_sim.errors import ConfigError, did_you_mean
+from rh2_sim.errors import ConfigError
 from rh2_sim.planning.scenario import LEGS, RobotSpec
+from rh2_sim.planning.urdf_check import validate_robot_urdf
 
 __all__ = ["HumanoidModel", "initial_guess_margin_rad"]
 
@@ -64,27 +65,18 @@ class HumanoidModel:
 
     def __init__(self, spec: RobotSpec):
         path = spec.urdf_path
-        if not path.is_file():
-            raise ConfigError(f"robot.urdf_path: no URDF file at {str(path)!r}")
+        validate_robot_urdf(spec)  # a URDF with spec's joints and frames, or a ConfigError
         self.spec = spec
-        with _without_placo_head_warning():
-            self.placo_robot = placo.HumanoidRobot(str(path))
-        self.model = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
+        try:
+            with _without_placo_head_warning():
+                self.placo_robot = placo.HumanoidRobot(str(path))
+            self.model = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
+        except (ValueError, RuntimeError) as exc:  # a URDF the parsers reject all the same
+            raise ConfigError(f"robot.urdf_path = {str(path)!r}: placo/Pinocchio cannot load "
+                              f"it: {' '.join(str(exc).split())}") from exc
         self.data = self.model.createData()
         if list(self.model.names) != list(self.placo_robot.model.names):
             raise ConfigError(f"placo and Pinocchio disagree on the joints of {str(path)!r}")
-        frames = [f.name for f in self.model.frames]
-        for leg in LEGS:
-            self._check_frame(f"robot.{leg}_sole_frame", spec.sole_frame(leg), frames)
-        self._check_frame("robot.trunk_frame", spec.trunk_frame, frames)
-        joints = list(self.model.names)[2:]
-        for name in spec.joint_names:
-            if name not in joints:
-                raise ConfigError(
-                    f"robot.joint_names: no joint {name!r} in the URDF; it has: "
-                    + ", ".join(joints)
-                    + did_you_mean(name, joints)
-                )
         ids = [self.model.getJointId(n) for n in spec.joint_names]
         self.q_index = np.array([self.model.joints[i].idx_q for i in ids])
         """Column of each planned joint in the configuration vector q (nq,)."""
@@ -107,13 +99,6 @@ class HumanoidModel:
             name: self.model.getFrameId(name)
             for name in (spec.left_sole_frame, spec.right_sole_frame, spec.trunk_frame)
         }
-
-    @staticmethod
-    def _check_frame(field: str, name: str, frames: list[str]) -> None:
-        if name not in frames:
-            raise ConfigError(
-                f"{field}: no frame {name!r} in the URDF" + did_you_mean(name, frames)
-            )
 
     @property
     def n_joint(self) -> int:

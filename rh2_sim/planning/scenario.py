@@ -20,6 +20,7 @@ from rh2_sim.params.validation import (
     check_positive,
     check_range,
 )
+from rh2_sim.user_inputs import check_name_list, check_path_text, check_run_name
 
 __all__ = [
     "StepSpec",
@@ -181,16 +182,15 @@ class RobotSpec:
     """Order of the columns of the joint references."""
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "urdf_path", Path(self.urdf_path))
-        object.__setattr__(self, "joint_names", tuple(self.joint_names))
+        object.__setattr__(self, "urdf_path", check_path_text("robot.urdf_path", self.urdf_path))
+        object.__setattr__(self, "joint_names",
+                           check_name_list("robot.joint_names", self.joint_names))
         check_range("robot.sole_length_m", self.sole_length_m, 0.01, 1.0)
         check_range("robot.sole_width_m", self.sole_width_m, 0.01, 1.0)
         for name in ("trunk_frame", "left_sole_frame", "right_sole_frame"):
             value = getattr(self, name)
             if not isinstance(value, str) or not value:
                 raise ParameterError(f"robot.{name}", value, "a non-empty frame name")
-        if len(set(self.joint_names)) != len(self.joint_names) or not self.joint_names:
-            raise ParameterError("robot.joint_names", self.joint_names, "distinct joint names")
 
     def sole_frame(self, leg: str) -> str:
         """Sole frame of ``leg`` (``"left"`` or ``"right"``)."""
@@ -274,6 +274,8 @@ class Scenario:
     """A complete, validated walking scenario."""
 
     name: str = "acyclic_step"
+    """Names the default run directory ``runs/<command>-<name>-<time>``: 1 to 64 of
+    A-Z a-z 0-9 . _ -, not starting with '.' (:data:`rh2_sim.user_inputs.NAME_RULE`)."""
     description: str = ""
     step: StepSpec = field(default_factory=StepSpec)
     timing: TimingSpec = field(default_factory=TimingSpec)
@@ -281,6 +283,9 @@ class Scenario:
     robot: RobotSpec = field(default_factory=RobotSpec)
     closed_loop: ClosedLoopSpec = field(default_factory=ClosedLoopSpec)
     faults: FaultsSpec = field(default_factory=FaultsSpec)
+
+    def __post_init__(self) -> None:
+        check_run_name("name", self.name)
 
     def to_dict(self) -> dict:
         """Plain nested dict (paths as strings), e.g. for a resolved TOML/JSON copy."""

@@ -17,6 +17,8 @@ from rh2_sim.planning.scenario import (
     StepSpec,
     TimingSpec,
 )
+from rh2_sim.planning.urdf_check import validate_robot_urdf
+from rh2_sim.user_inputs import check_path_text, read_utf8_text
 
 __all__ = ["load_scenario", "scenario_from_dict", "scenario_to_toml", "resolve_scenario_path",
            "GAITS_DIR"]
@@ -51,7 +53,7 @@ def _build(section: str, cls: type, values: object, base_dir: Path | None) -> ob
     _check_keys(f"[{section}]", values, valid)
     values = dict(values)
     if section == "robot" and "urdf_path" in values:
-        path = Path(str(values["urdf_path"]))
+        path = check_path_text("robot.urdf_path", values["urdf_path"])
         if not path.is_absolute() and base_dir is not None:
             path = (base_dir / path).resolve()
         values["urdf_path"] = path
@@ -92,20 +94,21 @@ def resolve_scenario_path(path: str | Path) -> Path:
 def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario TOML file.
 
-    Raises :class:`~rh2_sim.errors.ConfigError` for a missing or malformed file and unknown
-    keys (naming the valid ones), :class:`~rh2_sim.errors.ParameterError` for bad values.
+    Raises :class:`~rh2_sim.errors.ConfigError` for a missing, non-UTF-8 or malformed file,
+    unknown keys (naming the valid ones) and a ``robot.urdf_path`` that is not a URDF with
+    the scenario's joints and frames (:mod:`rh2_sim.planning.urdf_check`),
+    :class:`~rh2_sim.errors.ParameterError` for bad values.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ConfigError(f"cannot read scenario file {str(path)!r}: {exc.strerror}") from exc
+    text = read_utf8_text(path, "scenario file")
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"scenario file {str(path)!r} is not valid TOML: {exc}") from exc
     data.setdefault("name", path.stem)
-    return scenario_from_dict(data, base_dir=path.parent.resolve())
+    scenario = scenario_from_dict(data, base_dir=path.parent.resolve())
+    validate_robot_urdf(scenario.robot)  # before any planning
+    return scenario
 
 
 def _toml_value(value: object) -> str:

@@ -35,6 +35,7 @@ from pathlib import Path
 from rh2_sim.errors import ConfigError, did_you_mean
 from rh2_sim.params import BusFaults, BusParams
 from rh2_sim.params.validation import check_nonnegative, check_positive
+from rh2_sim.user_inputs import check_run_name, read_utf8_text
 
 __all__ = ["JointScenario", "SCENARIO_NAMES", "load_scenario", "scenario_to_toml"]
 
@@ -47,6 +48,8 @@ class JointScenario:
     """Reference, load, bus and run length of one benchmark."""
 
     name: str = "custom"
+    """Names the default run directory ``runs/joint-<name>-<time>``: 1 to 64 of
+    A-Z a-z 0-9 . _ -, not starting with '.' (:data:`rh2_sim.user_inputs.NAME_RULE`)."""
     description: str = ""
     gains: str = ""
     """Name of the tuned-gains file in ``rh2_sim/data/gains`` ("" = controller defaults)."""
@@ -67,6 +70,7 @@ class JointScenario:
     """Seed of the encoder-noise generator."""
 
     def __post_init__(self) -> None:
+        check_run_name("name", self.name)
         check_nonnegative("reference.amplitude_rad", self.reference_amplitude_rad)
         check_nonnegative("reference.frequency_hz", self.reference_frequency_hz)
         check_nonnegative("load.amplitude_nm", self.load_amplitude_nm)
@@ -126,7 +130,7 @@ def load_scenario(name_or_path: str | Path) -> JointScenario:
         if not path.is_file():
             raise ConfigError(f"scenario {text!r} is neither a file nor one of: "
                               f"{', '.join(SCENARIO_NAMES)}{did_you_mean(text, SCENARIO_NAMES)}")
-        raw, default = path.read_text("utf-8"), path.stem
+        raw, default = read_utf8_text(path, "scenario file"), path.stem
     try:
         data = tomllib.loads(raw)
     except tomllib.TOMLDecodeError as exc:

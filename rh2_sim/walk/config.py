@@ -9,6 +9,7 @@ from rh2_sim.control import CONTROLLER_NAMES
 from rh2_sim.errors import ConfigError, ParameterError, did_you_mean
 from rh2_sim.planning import Scenario
 from rh2_sim.plant.drive import delay_steps
+from rh2_sim.robot import JOINT_NAMES
 from rh2_sim.robot.robots import named_robot, robot_for_urdf
 
 __all__ = ["WalkConfig"]
@@ -64,6 +65,11 @@ class WalkConfig:
             object.__setattr__(self, "robot",
                                robot_for_urdf(self.scenario.robot.urdf_path) or "rh2")
         robot = named_robot(self.robot)
+        missing = [n for n in JOINT_NAMES if n not in self.scenario.robot.joint_names]
+        if missing:  # the walk drives all 12 leg joints from the plan's columns
+            raise ParameterError("robot.joint_names", list(self.scenario.robot.joint_names),
+                                 "names that include the 12 leg joints the walk drives; "
+                                 "missing: " + ", ".join(missing))
         object.__setattr__(self, "gains_path", Path(self.gains_path or robot.gains_path))
 
     @property

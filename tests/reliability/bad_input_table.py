@@ -8,7 +8,7 @@ and ``a_file``, a plain file).
 
 from __future__ import annotations
 
-FILES: dict[str, str] = {
+FILES: dict[str, str | bytes] = {
     "malformed": "[step\nstride = 1\n",
     "walk_unknown_key": "[step]\nstrid_m = 0.2\n",
     "walk_wrong_type": "[step]\nstride_m = \"big\"\n",
@@ -32,6 +32,35 @@ FILES: dict[str, str] = {
     "joint_fault_key": "[faults]\nsensor_jiter_s = 0.001\n",
     "joint_fault_rate": "[faults]\nsensor_frame_loss = -0.1\n",
     "not_a_domain": "{\"controllers\": 3}\n",
+    # -- scenario files, names and URDFs (issue 15) --
+    "scenario_binary": b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\xff\xfe\x00",
+    "scenario_latin1": b"name = \"caf\xe9\"\n",
+    "urdf_text": "a plain text file, not a robot\n",
+    "urdf_binary": b"\x7fELF\x02\x01\x01\x00\xff\xfe\x00\x00",
+    "urdf_empty": "",
+    "urdf_html": "<!DOCTYPE html>\n<html><body>a robot</body></html>\n",
+    "urdf_toml": "[robot]\nname = \"rh2\"\n",
+    "urdf_one_link": "<?xml version=\"1.0\"?>\n"
+                     "<robot name=\"one\"><link name=\"trunk\"/></robot>\n",
+    "walk_urdf_text": "[robot]\nurdf_path = \"urdf_text\"\n",
+    "walk_urdf_binary": "[robot]\nurdf_path = \"urdf_binary\"\n",
+    "walk_urdf_empty": "[robot]\nurdf_path = \"urdf_empty\"\n",
+    "walk_urdf_html": "[robot]\nurdf_path = \"urdf_html\"\n",
+    "walk_urdf_toml": "[robot]\nurdf_path = \"urdf_toml\"\n",
+    "walk_urdf_one_link": "[robot]\nurdf_path = \"urdf_one_link\"\n",
+    "walk_urdf_nul": "[robot]\nurdf_path = \"rh2\\u0000.urdf\"\n",
+    "walk_joint_names_int": "[robot]\njoint_names = 5\n",
+    "walk_joint_names_nested": "[robot]\njoint_names = [[1], [2]]\n",
+    "walk_joint_names_typo": "[robot]\njoint_names = [\"left_knee\", \"left_kne\"]\n",
+    "walk_joint_names_subset": "[robot]\njoint_names = [\"left_knee\"]\n",
+    "walk_name_nul": "name = \"a\\u0000b\"\n",
+    "walk_name_escape": "name = \"/../../../../tmp/ESCAPED\"\n",
+    "walk_name_nested": "name = \"a/b\"\n",
+    "walk_name_long": "name = \"" + "x" * 300 + "\"\n",
+    "joint_name_nul": "name = \"a\\u0000b\"\n",
+    "joint_name_escape": "name = \"/../../../../tmp/ESCAPED\"\n",
+    "joint_name_nested": "name = \"a/b\"\n",
+    "joint_name_long": "name = \"" + "x" * 300 + "\"\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -191,6 +220,61 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      "actuator data file", 2),
     ("model: unknown robot", ["model", "--check", "--robot", "asimo"],
      "invalid choice: 'asimo' (choose from 'rh2', 'talos')", 2),
+    # -- scenario files, names and URDFs (issue 15) --
+    ("plan: binary scenario file", ["plan", "{scenario_binary}"],
+     "is not UTF-8 text (byte 0x89 at offset 0); allowed: a UTF-8 TOML file", 2),
+    ("plan: Latin-1 scenario file", ["plan", "{scenario_latin1}"],
+     "is not UTF-8 text (byte 0xe9 at offset 11)", 2),
+    ("walk: binary scenario file", ["walk", "{scenario_binary}"], "is not UTF-8 text", 2),
+    ("joint: binary scenario file", ["joint", "--scenario", "{scenario_binary}"],
+     "is not UTF-8 text (byte 0x89 at offset 0); allowed: a UTF-8 TOML file", 2),
+    ("joint: Latin-1 scenario file", ["joint", "--scenario", "{scenario_latin1}"],
+     "is not UTF-8 text (byte 0xe9 at offset 11)", 2),
+    ("plan: urdf_path a text file", ["plan", "{walk_urdf_text}"],
+     "urdf_text' is invalid; allowed: a URDF file (UTF-8 XML whose root element is "
+     "<robot>); this file is not XML", 2),
+    ("plan: urdf_path a binary file", ["plan", "{walk_urdf_binary}"],
+     "urdf_binary' is not UTF-8 text (byte 0xff at offset 8); allowed: a URDF file", 2),
+    ("plan: urdf_path an empty file", ["plan", "{walk_urdf_empty}"],
+     "urdf_empty' is invalid; allowed: a URDF file (UTF-8 XML whose root element is "
+     "<robot>); this file is empty", 2),
+    ("plan: urdf_path an HTML file", ["plan", "{walk_urdf_html}"],
+     "urdf_html' is invalid; allowed: a URDF file (UTF-8 XML whose root element is "
+     "<robot>); its root element is <html>", 2),
+    ("plan: urdf_path a TOML file", ["plan", "{walk_urdf_toml}"],
+     "urdf_toml' is invalid; allowed: a URDF file (UTF-8 XML", 2),
+    ("plan: urdf_path a one-link URDF", ["plan", "{walk_urdf_one_link}"],
+     "it lacks movable joints of robot.joint_names: left_hip_yaw, left_hip_roll", 2),
+    ("walk: urdf_path a one-link URDF", ["walk", "{walk_urdf_one_link}"],
+     "its movable joints: none", 2),
+    ("plan: NUL in urdf_path", ["plan", "{walk_urdf_nul}"],
+     "robot.urdf_path = 'rh2\\x00.urdf' is invalid; allowed: a file path without control "
+     "characters", 2),
+    ("plan: joint_names a number", ["plan", "{walk_joint_names_int}"],
+     "robot.joint_names = 5 is invalid; allowed: a non-empty list of names (strings)", 2),
+    ("plan: joint_names nested lists", ["plan", "{walk_joint_names_nested}"],
+     "robot.joint_names = [[1], [2]] is invalid; allowed: a non-empty list of names", 2),
+    ("plan: joint_names not in the URDF", ["plan", "{walk_joint_names_typo}"],
+     "lacks movable joints of robot.joint_names: left_kne (did you mean 'left_knee'?)", 2),
+    ("walk: joint_names without every leg joint", ["walk", "{walk_joint_names_subset}"],
+     "allowed: names that include the 12 leg joints the walk drives; missing: left_hip_yaw",
+     2),
+    ("plan: NUL in name", ["plan", "{walk_name_nul}"],
+     "name = 'a\\x00b' is invalid; allowed: 1 to 64 characters of A-Z a-z 0-9 . _ -", 2),
+    ("plan: name escaping runs/", ["plan", "{walk_name_escape}"],
+     "name = '/../../../../tmp/ESCAPED' is invalid; allowed: 1 to 64 characters", 2),
+    ("plan: name with a slash", ["plan", "{walk_name_nested}"],
+     "name = 'a/b' is invalid; allowed: 1 to 64 characters", 2),
+    ("plan: 300-character name", ["plan", "{walk_name_long}"],
+     "is invalid; allowed: 1 to 64 characters", 2),
+    ("joint: NUL in name", ["joint", "--scenario", "{joint_name_nul}"],
+     "name = 'a\\x00b' is invalid; allowed: 1 to 64 characters", 2),
+    ("joint: name escaping runs/", ["joint", "--scenario", "{joint_name_escape}"],
+     "name = '/../../../../tmp/ESCAPED' is invalid; allowed: 1 to 64 characters", 2),
+    ("joint: name with a slash", ["joint", "--scenario", "{joint_name_nested}"],
+     "name = 'a/b' is invalid; allowed: 1 to 64 characters", 2),
+    ("joint: 300-character name", ["joint", "--scenario", "{joint_name_long}"],
+     "is invalid; allowed: 1 to 64 characters", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 

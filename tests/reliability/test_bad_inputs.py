@@ -22,8 +22,11 @@ def _argv(argv: list[str], tmp) -> list[str]:
 
 
 def _files(tmp) -> None:
-    for name, text in FILES.items():
-        (tmp / name).write_text(text, encoding="utf-8")
+    for name, text in FILES.items():  # bytes: a binary or non-UTF-8 file
+        if isinstance(text, bytes):
+            (tmp / name).write_bytes(text)
+        else:
+            (tmp / name).write_text(text, encoding="utf-8")
     (tmp / "finished").mkdir()
     (tmp / "finished" / "summary.json").write_text("earlier result\n")
     (tmp / "a_file").write_text("not a directory\n")
