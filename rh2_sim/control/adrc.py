@@ -7,7 +7,8 @@ extended state observer (ESO) in current-estimator form tracks z = (θ_l, θ̇_l
 
 Φ the exact discretisation of the chain of three integrators, Γ = b0 (dt²/2, dt, 0), and L
 placing the three poles of the error dynamics ``(I − L C) Φ`` at ``exp(−ω_o dt)`` (discrete
-bandwidth parameterisation, Miklosovic–Radke–Gao 2006). Control law (ERRATA 1 signs):
+bandwidth parameterisation, Miklosovic–Radke–Gao 2006). Control law (signs:
+docs/paper-readings.md §1):
 
 ``v = [ω_c² (θ_d − ẑ₁) + 2 ω_c (θ̇_d − ẑ₂) + θ̈_d(t + T_ca) − ẑ₃] / b0``,
 

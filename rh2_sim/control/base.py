@@ -4,8 +4,8 @@ Controllers run on the control clock (every ``BusParams.cycle_s``) and know noth
 MuJoCo: arrays in, arrays out, all of shape ``(n_sim, n_joint)``. The same object drives one
 joint, the 12 leg joints, or 1 000 Monte Carlo samples at once.
 
-Sign convention (ERRATA 1): the tracking error is ``e = θ_d − θ_l`` and every feedback term
-enters with a ``+K e``; a positive error raises the set-point.
+Sign convention (docs/paper-readings.md §1): the tracking error is ``e = θ_d − θ_l`` and
+every feedback term enters with a ``+K e``; a positive error raises the set-point.
 
 Timing: at tick ``t`` the controller gets the absolute-encoder sample taken at ``t − T_sc``
 (noisy) and the reference at two instants: ``ref_measured`` at ``t − T_sc`` (aligned with

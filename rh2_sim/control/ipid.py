@@ -45,8 +45,8 @@ class IpidGains:
     kd: float = 0.0
     """K_D [s]."""
     estimator: str = "integral"
-    """F estimator: ``"integral"`` (ERRATA 3, default) or ``"derivative"`` (θ̂^(ν) − α v
-    with v taken at the estimator's delay T/2)."""
+    """F estimator: ``"integral"`` (docs/paper-readings.md §3, default) or ``"derivative"``
+    (θ̂^(ν) − α v with v taken at the estimator's delay T/2)."""
     input_delay_ticks: int = 0
     """Extra ticks between a command and the interval it is paired with in F̂ [-]."""
     setpoint_rate: str = "setpoint"
@@ -80,7 +80,8 @@ class IpidController:
 
     F̂ is re-estimated every tick from the last window of held measurements and of the
     commands actually sent (after saturation), so saturation cannot wind F̂ up. With
-    θ_l^(ν) = F + α v the loop gives e^(ν) = −α(K_P e + K_I ∫e + K_D ė) (ERRATA 1 signs).
+    θ_l^(ν) = F + α v the loop gives e^(ν) = −α(K_P e + K_I ∫e + K_D ė) (signs:
+    docs/paper-readings.md §1).
     """
 
     name = "ipid"

@@ -30,8 +30,8 @@ class PidController:
     """Send the reference at the actuation instant t + T_ca as the driver's set-point.
 
     ``v = θ_d(t + T_ca)``, ``dv/dt = θ̇_d(t + T_ca)``, ``d²v/dt² = θ̈_d(t + T_ca)``; the
-    driver's PID on the motor encoder (Siciliano, ERRATA 4) does all the work, and the
-    absolute encoder is ignored. Stateless.
+    driver's PID on the motor encoder (Siciliano, docs/paper-readings.md §4) does all the work,
+    and the absolute encoder is ignored. Stateless.
     """
 
     name = "pid"

@@ -23,7 +23,8 @@ class PidffGains(HlpidGains):
 
 
 class PidffController(HlpidController):
-    """``v = a1 θ̈_d + a2 θ̇_d + a3 θ_d + PID(e)`` (Eq. 13–15, Eq. 14 read as ERRATA 6).
+    """``v = a1 θ̈_d + a2 θ̇_d + a3 θ_d + PID(e)`` (Eq. 13–15, Eq. 14 read as
+    docs/paper-readings.md §6).
 
     The feedforward uses the reference at the actuation instant t + T_ca, advanced by the
     model's input delay d with a second-order Taylor step (the reference's jerk is not

@@ -1,4 +1,4 @@
-"""Mboup algebraic differentiators as causal FIR filters (ERRATA 2)."""
+"""Mboup algebraic differentiators as causal FIR filters (docs/paper-readings.md §2)."""
 
 from __future__ import annotations
 
@@ -23,8 +23,8 @@ class AlgebraicDifferentiator:
     degree q fitted over the window (a discrete Jacobi/Mboup estimator). It is exact for
     polynomials of degree ≤ q at any lag and, at the default lag, of degree q + 1 too:
 
-    - ``order=1, degree=1`` (default): the slope form of ERRATA 2, delay τ = T/2, exact on
-      quadratics' derivative at t − T/2, zero DC gain, unit ramp gain;
+    - ``order=1, degree=1`` (default): the slope form of docs/paper-readings.md §2, delay
+      τ = T/2, exact on quadratics' derivative at t − T/2, zero DC gain, unit ramp gain;
     - ``order=2, degree=2``: second derivative, delay T/2;
     - ``order=1, degree=2``: **reduced delay** τ ≈ 0.28 T (exact on cubics), at the price
       of a larger noise gain (see :attr:`noise_gain`).

@@ -2,8 +2,9 @@
 
 Every kernel is returned **newest first**: ``w[j]`` multiplies the sample ``x(t − j·dt)``,
 ``j = 0 … n − 1``; the window spans ``T = (n − 1)·dt``. The continuous estimators of the
-article (ERRATA 2) are the limits of these discrete least-squares forms, which, unlike a
-trapezoidal discretisation of the integrals, are exact on sampled polynomials for any n.
+article (docs/paper-readings.md §2) are the limits of these discrete least-squares forms,
+which, unlike a trapezoidal discretisation of the integrals, are exact on sampled
+polynomials for any n.
 
 - :func:`derivative_weights` — order-k derivative of the degree-q least-squares polynomial
   over the window, evaluated at a lag τ. For ``k = q = 1`` this is the slope form

@@ -1,4 +1,5 @@
-r"""Estimator of F in the ultra-local model ``y^(ν) = F + α u`` (ERRATA 3), ν ∈ {1, 2}.
+r"""Estimator of F in the ultra-local model ``y^(ν) = F + α u`` (docs/paper-readings.md §3),
+ν ∈ {1, 2}.
 
 Derivation (annihilator, window-local time σ ∈ [0, T], σ = 0 the oldest sample). F is
 taken constant over the window. Multiply the model by a weight g(σ) that vanishes with
@@ -6,7 +7,7 @@ its first ν − 1 derivatives at both ends and integrate by parts ν times: the
 initial conditions drop out and
 
 - ν = 1, ``g = σ(T − σ)``, ``∫g = T³/6``:
-  ``F̂ = −(6/T³) ∫₀ᵀ [(T − 2σ) y(σ) + α σ(T − σ) u(σ)] dσ`` (ERRATA 3);
+  ``F̂ = −(6/T³) ∫₀ᵀ [(T − 2σ) y(σ) + α σ(T − σ) u(σ)] dσ``;
 - ν = 2, ``g = σ²(T − σ)²``, ``∫g = T⁵/30``, ``g'' = 2(T² − 6Tσ + 6σ²)``:
   ``F̂ = (30/T⁵) ∫₀ᵀ [2(T² − 6Tσ + 6σ²) y(σ) − α σ²(T − σ)² u(σ)] dσ``.
 

@@ -1,4 +1,4 @@
-"""Motor-driver inner loop parameters (paper Sec. 4.1, ERRATA 4)."""
+"""Motor-driver inner loop parameters (paper Sec. 4.1, read as docs/paper-readings.md §4)."""
 
 from __future__ import annotations
 
@@ -15,8 +15,8 @@ class DriveParams:
     """Siciliano position/velocity loop on the motor encoder, run by the driver.
 
     ``V = K_b dr/dt + (R_m J_m / K_t)(d²r/dt² + K_D ė + K_P e + K_I ∫e)``, ``e = r − θ_m``,
-    with ``K_P = ω_n²``, ``K_D = 2 η ω_n``, ``K_I = k_i ω_n³`` (ERRATA 4's reading of the
-    garbled gains) and r = N v the motor-side image of the set-point v.
+    with ``K_P = ω_n²``, ``K_D = 2 η ω_n``, ``K_I = k_i ω_n³`` (the reading of the garbled
+    gains, docs/paper-readings.md §4) and r = N v the motor-side image of the set-point v.
 
     The paper gives neither ω_n nor η. The defaults put the loop at 40 Hz, critically
     damped, below the motor's electrical corner (R/L ≈ 590 Hz) and well above the 5 Hz

@@ -35,10 +35,10 @@ def friction_bias_on_purpose() -> Iterator[None]:
 class FrictionParams:
     """``τ_fr = f_t dθ_m/dt + C_t sign(dθ_m/dt) + ΔC_t`` on the motor shaft (Eq. 6).
 
-    Where f_t acts is a documented choice (ERRATA): Table 2's 6.5e-3 N·m·s/rad on the motor
-    shaft would cap the motor near 55 rad/s, so by default it is read as the joint-side
-    coefficient f_c and reflected to the motor as f_t / (α_m N²). ``viscous_side="motor"``
-    gives the literal reading.
+    Where f_t acts is a documented choice (docs/paper-readings.md §8): Table 2's 6.5e-3
+    N·m·s/rad on the motor shaft would cap the motor near 55 rad/s, so by default it is read
+    as the joint-side coefficient f_c and reflected to the motor as f_t / (α_m N²).
+    ``viscous_side="motor"`` gives the literal reading.
 
     ΔC_t is a constant torque on the motor shaft. While the shaft turns, Coulomb friction is
     C_t + ΔC_t forwards and C_t − ΔC_t backwards; at rest the breakaway torques are

@@ -14,7 +14,7 @@ class GearParams:
     """``dθ_t/dt = dθ_m/dt / N`` and ``τ_t = α_m N τ_m`` (Eq. 2).
 
     The paper gives neither value. N = 100 is a common Harmonic Drive ratio (CSF-17-100);
-    α_m = 1 (no torque loss) is the natural default (ERRATA).
+    α_m = 1 (no torque loss) is the natural default (docs/paper-readings.md §9).
     """
 
     ratio: float = 100.0

@@ -11,11 +11,12 @@ __all__ = ["MotorParams"]
 
 @dataclass(frozen=True)
 class MotorParams:
-    """Armature-controlled DC motor, paper Eq. 1 (second K_b read as K_t, ERRATA 5).
+    """Armature-controlled DC motor, paper Eq. 1 (second K_b read as K_t,
+    docs/paper-readings.md §5).
 
     ``L di/dt = -R i + E u_m - K_b dθ_m/dt`` and ``J_m d²θ_m/dt² = α_m K_t i - …``.
-    K_t and K_b are kept separate as Table 2 prints them (ERRATA: they should be equal in SI
-    units for one motor).
+    K_t and K_b are kept separate as Table 2 prints them (they should be equal in SI units for
+    one motor; docs/paper-readings.md §7).
     """
 
     resistance_ohm: float = 4.75

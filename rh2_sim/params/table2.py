@@ -3,7 +3,7 @@
 Each row maps a symbol to the field it sets. Paths are rooted at ``fixture`` (a
 :class:`~rh2_sim.params.JointFixtureParams`), ``bus`` (a :class:`~rh2_sim.params.BusParams`)
 or ``signal`` (the benchmark's reference and load signals). Values are in SI units; the
-printed units are corrected as ERRATA says (A_d is 25 N·m, not rad).
+printed units are corrected (docs/paper-readings.md §10: A_d is 25 N·m, not rad).
 """
 
 from __future__ import annotations

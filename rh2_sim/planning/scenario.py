@@ -81,7 +81,8 @@ class TimingSpec:
     final_double_support_s: float = 0.6
     post_roll_s: float = 0.3
     planning_dt_s: float = 0.01
-    """Time step of the LIPM/ZMP planner [s] (WALK-NOTES: 10 ms, not 50 ms)."""
+    """Time step of the LIPM/ZMP planner [s] (10 ms, not 50 ms:
+    docs/paper-readings.md §16)."""
     control_dt_s: float = 0.0024
     """Control clock on which the references are sampled [s] (paper: 2.4 ms CPU cycle)."""
 

@@ -4,7 +4,7 @@ Decision variables: the CoM jerk of both horizontal axes on the planning grid ov
 moving part of the step (double support, single support, final double support).
 Hard constraints: the ZMP lies inside the support polygon, shrunk by the margin, at every
 planning knot *and* every control-clock sample (so the plan's ZMP — not only the LIPM's
-knots — respects the sole, WALK-NOTES); the CoM starts and ends at rest. Cost: ZMP
+knots — respects the sole, docs/paper-readings.md §16); the CoM starts and ends at rest. Cost: ZMP
 tracking of the support centres plus a small jerk regulariser. Solved with placo's QP
 (``placo.Problem``). A whole-step problem (not a receding-horizon preview) fits an acyclic
 half step: it starts and ends standing.

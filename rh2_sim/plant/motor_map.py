@@ -2,7 +2,7 @@
 
 MuJoCo's dcmotor has one motor constant K for torque and back-EMF. To keep the paper's
 K_t ≠ K_b (and the torque transfer α_m) exact, the model uses ``K = √(α_m K_t K_b)`` and
-scales voltage and current by ``s = √(α_m K_t / K_b)`` (ERRATA, Table 2): with the MuJoCo
+scales voltage and current by ``s = √(α_m K_t / K_b)`` (docs/paper-readings.md §7): with the MuJoCo
 current ``i' = s i`` and voltage ``V' = s V``,
 
     L di'/dt = V' − R i' − K dθ_m/dt   ⇔   L di/dt = V − R i − K_b dθ_m/dt

@@ -30,7 +30,7 @@ __all__ = ["build_spec", "to_mjcf", "DriveBuilder", "FLOOR_NAME", "ROOT_JOINT_NA
 FLOOR_NAME = "floor"
 ROOT_JOINT_NAME = "root"
 DEFAULT_TIMESTEP_S = 0.0002
-"""Physics step [s]: WALK-NOTES saw 0.2 and 0.4 ms agree (implicitfast); 0.2 ms also
+"""Physics step [s]: 0.2 and 0.4 ms agree (implicitfast, docs/paper-readings.md §16); 0.2 ms also
 resolves the motors' electrical time constant L/R ≈ 0.27 ms."""
 CORNERS_PER_SOLE = 4
 """A flat sole box on the floor gives MuJoCo's box–plane collision four corner contacts:

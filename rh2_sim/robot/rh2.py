@@ -1,7 +1,7 @@
 """The RH-2 legs: geometry, masses and joint limits (the one source of truth).
 
 The paper gives no dimensions (its Fig. 7 only), so the numbers come from TEO, RH-2's
-successor built by the same lab (``paper/ERRATA.md``): thigh 0.33 m, shank 0.30 m,
+successor built by the same lab (docs/paper-readings.md §15): thigh 0.33 m, shank 0.30 m,
 ankle-to-sole 0.12 m, hip spacing 0.29 m, about 56 kg in total. Link masses are a plausible
 split of that total (motor + Harmonic Drive units ≈ 1–1.5 kg each, aluminium structure);
 the trunk carries the rest (upper body, arms, batteries, computers) so that the total is

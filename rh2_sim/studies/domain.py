@@ -13,7 +13,7 @@ Search, on the factor f = value / nominal and outward from f = 1 on each side:
 1. bracket: f = 2, 4, … ``max_factor`` upwards and 1/2, 1/4, … 1/``max_factor``
    downwards, then f = 0 where the parameter may be 0 (delays, friction terms); the first
    unstable point ends the side; no unstable point means the side is capped (the paper's
-   128 × nominal, ERRATA);
+   128 × nominal, docs/paper-readings.md §11);
 2. refine: ``rounds`` times, ``points`` interior points (geometric, linear towards 0) of
    the bracket [last stable, first unstable]; the bracket shrinks by (points + 1)^rounds.
 

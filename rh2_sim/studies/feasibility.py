@@ -1,4 +1,5 @@
-"""How large a sine the nominal joint can follow without saturating its motor (ERRATA).
+"""How large a sine the nominal joint can follow without saturating its motor
+(docs/paper-readings.md §14).
 
 Steady state, linear part by phasors. For perfect tracking θ_l = A sin(ωt) the link needs
 the spring torque ``τ_s = J_l θ̈_l`` (Eq. 7), so the transmission output leads it by the

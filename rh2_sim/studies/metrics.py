@@ -5,7 +5,7 @@ reduces over it, so a recording of shape ``(n_tick, n_sim, n_joint)`` gives one 
 drive.
 
 Control-signal spectrum. Table 1's "Control FFT mean (Hz)" cannot be a frequency (values of
-0.008–0.018 Hz for a 5 Hz loop, ERRATA); two readings are reported:
+0.008–0.018 Hz for a 5 Hz loop, docs/paper-readings.md §13); two readings are reported:
 
 - :func:`control_fft_mean`: the mean of the single-sided amplitude spectrum
   ``A_0 = |X_0|/N``, ``A_k = 2|X_k|/N`` (k = 1 … ⌊N/2⌋) over all its bins, in the

@@ -1,7 +1,7 @@
 """Monte Carlo draws (paper Sec. 5.1), one sample at a time from the master seed.
 
-Reading of the garbled σ formula (ERRATA): each of the twelve physical parameters p_i is
-drawn from a normal distribution centred on its nominal value with
+Reading of the garbled σ formula (docs/paper-readings.md §12): each of the twelve physical
+parameters p_i is drawn from a normal distribution centred on its nominal value with
 
     σ_i = min(|p_max,i − p_nom,i|, |p_nom,i − p_min,i|) / 3,
 

@@ -29,7 +29,7 @@ def test_slope_zero_dc_and_unit_ramp_gain(n):
     assert abs(w.sum()) < EXACT / DT
     assert abs(w @ (5.0 - lags) - 1.0) < EXACT  # ramp x(t − τ) = 5 + (t − τ) at t = 0
     continuous_limit = 6.0 * ((n - 1) * DT - 2.0 * lags) / ((n - 1) * DT) ** 3 * DT
-    if n == 64:  # the discrete form tends to ERRATA 2's kernel (6/T³)(T − 2τ) dτ
+    if n == 64:  # the discrete form tends to docs/paper-readings.md §2's kernel (6/T³)(T − 2τ) dτ
         assert np.max(np.abs(w - continuous_limit)) < 0.05 * np.max(np.abs(w))
 
 

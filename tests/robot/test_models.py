@@ -63,7 +63,7 @@ def test_only_soles_can_touch_the_floor(mj_model):
 
 def test_trunk_clears_the_thighs(mj_model, pin_model):
     """The trunk's solids cannot reach a thigh anywhere in the joint ranges (they never
-    collide anyway: this guards the visual shape, WALK-NOTES' pitfall)."""
+    collide anyway: this guards the visual shape, a pitfall of docs/paper-readings.md §16)."""
     m, d = mj_model, mujoco.MjData(mj_model)
     trunk = [g for g in range(m.ngeom) if m.geom_bodyid[g] == m.body("trunk").id]
     thighs = [m.geom(f"{s}_thigh_visual0").id for s in ("left", "right")]
