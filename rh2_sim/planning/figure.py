@@ -4,13 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from rh2_sim.planning.gait_plan import GaitPlan  # noqa: E402
+from rh2_sim.planning.gait_plan import GaitPlan
+from rh2_sim.plotting import new_figure
 
 __all__ = ["plot_plan"]
 
@@ -31,7 +28,8 @@ def _shade_phases(ax, plan: GaitPlan) -> None:
 def plot_plan(plan: GaitPlan, path: str | Path) -> Path:
     """Write a PNG of ``plan`` to ``path`` and return it."""
     t = plan.time_s
-    fig, axes = plt.subplots(2, 2, figsize=(13, 9), constrained_layout=True)
+    fig = new_figure(figsize=(13, 9), layout="constrained")
+    axes = fig.subplots(2, 2)
     ax = axes[0, 0]
     _shade_phases(ax, plan)
     for name, colour in (("left", "tab:blue"), ("right", "tab:red")):
@@ -89,5 +87,4 @@ def plot_plan(plan: GaitPlan, path: str | Path) -> Path:
     )
     path = Path(path)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path

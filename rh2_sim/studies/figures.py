@@ -16,16 +16,14 @@ _COLORS = {"pid": "tab:gray", "hlpid": "tab:orange", "pidff": "tab:green", "ipid
 
 def plot_fig5(result: BenchmarkResult, path: str | Path, span_s: float = 1.0) -> Path:
     """Write Fig. 5 as PNG: ``span_s`` [s] around the end of the pre-roll (shaded)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from rh2_sim.plotting import new_figure
 
     rec, s = result.recording, result.scenario
     t0 = max(0.0, s.pre_roll_s - 0.4 * span_s)
     keep = (rec.time_s >= t0) & (rec.time_s < t0 + span_s)
     t = rec.time_s[keep]
-    fig, axes = plt.subplots(3, 1, figsize=(10, 8.5), sharex=True, constrained_layout=True)
+    fig = new_figure(figsize=(10, 8.5), layout="constrained")
+    axes = fig.subplots(3, 1, sharex=True)
     axes[0].plot(t, rec.reference_rad[keep, 0, 0], "k--", lw=2.0, label="reference θ_d")
     for k, name in enumerate(result.names):
         c = _COLORS.get(name)
@@ -53,5 +51,4 @@ def plot_fig5(result: BenchmarkResult, path: str | Path, span_s: float = 1.0) ->
                  f"{s.load_frequency_hz:g} Hz")
     path = Path(path)
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path

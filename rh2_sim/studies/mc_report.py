@@ -59,15 +59,13 @@ def summarize(table: pa.Table, controllers, valid_j_tot: float) -> dict:
 def plot_fig6(table: pa.Table, controllers, valid_j_tot: float, path: Path,
               j_max: float = FIG6_J_MAX, bins: int = 50) -> None:
     """One histogram of J_tot per controller, all on the same axes (PNG at ``path``)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from rh2_sim.plotting import new_figure
 
     ctrl = table.column("controller").to_numpy(zero_copy_only=False)
     j_all = table.column("j_tot").to_numpy()
     edges = np.linspace(0.0, j_max, bins + 1)
-    fig, axes = plt.subplots(len(controllers), 1, sharex=True, sharey=True,
-                             figsize=(7.0, 2.4 * len(controllers) + 0.6), squeeze=False)
+    fig = new_figure(figsize=(7.0, 2.4 * len(controllers) + 0.6))
+    axes = fig.subplots(len(controllers), 1, sharex=True, sharey=True, squeeze=False)
     width = edges[1] - edges[0]
     for k, (ax, name) in enumerate(zip(axes[:, 0], controllers, strict=True)):
         j = j_all[ctrl == name]
@@ -84,4 +82,3 @@ def plot_fig6(table: pa.Table, controllers, valid_j_tot: float, path: Path,
     axes[-1, 0].set_xlabel("J_tot = mean|e| / mean|θ_d|")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
-    plt.close(fig)

@@ -17,15 +17,6 @@ _PHASE_COLORS = {"settle": "#eeeeee", "pre_roll": "#f4f4f4", "maneuver": "#e3f0f
                  "final_double_support": "#fbf1e0", "post_roll": "#f4f4f4"}
 
 
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def _shade(ax, result: WalkResult) -> None:
     for name, (a, b) in result.config.phase_windows_s.items():
         ax.axvspan(a, b, color=_PHASE_COLORS[name], zorder=0, lw=0)
@@ -36,11 +27,13 @@ def _shade(ax, result: WalkResult) -> None:
 def plot_fig8(result: WalkResult, path: str | Path) -> Path:
     """Swing leg's knee, ankle roll, ankle pitch: θ_d and θ_l [deg], error [deg] and load
     (spring torque) [N·m], phases shaded (blue: maneuver, orange: final double support)."""
-    plt = _pyplot()
+    from rh2_sim.plotting import new_figure
+
     side = result.config.scenario.step.swing_leg
     t = result.time_s
     rec = result.joints
-    fig, axes = plt.subplots(len(FIG8_JOINTS), 2, figsize=(12, 8.5), sharex=True)
+    fig = new_figure(figsize=(12, 8.5))
+    axes = fig.subplots(len(FIG8_JOINTS), 2, sharex=True)
     for row, jt in enumerate(FIG8_JOINTS):
         j = result.legs.joint_names.index(f"{side}_{jt}")
         a, b = axes[row]
@@ -66,7 +59,6 @@ def plot_fig8(result: WalkResult, path: str | Path) -> Path:
                  "swing-leg knee and ankle tracking and loads (blue: maneuver)")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return Path(path)
 
 
@@ -81,7 +73,9 @@ def _side_view(ax, result: WalkResult) -> None:
     trunk = names.index("trunk")
     w = result.config.phase_windows_s
     times = np.arange(w["pre_roll"][0], w["final_double_support"][1] + 1e-9, 0.1)
-    cmap = _pyplot().get_cmap("viridis")
+    import matplotlib
+
+    cmap = matplotlib.colormaps["viridis"]
     for n, ts in enumerate(times):
         k = int(np.argmin(np.abs(result.time_s - ts)))
         color = cmap(n / max(len(times) - 1, 1))
@@ -104,13 +98,14 @@ def _side_view(ax, result: WalkResult) -> None:
 def plot_fig9(result: WalkResult, path: str | Path) -> Path:
     """Swing sole x and z against the plan [m], its error (x, y, z) [mm] and a side-view
     schematic of the robot's evolution."""
-    plt = _pyplot()
+    from rh2_sim.plotting import new_figure
+
     side = result.config.scenario.step.swing_leg
     t = result.time_s
     act = result.bodies.sole_m(side)
     ref = foot_reference_m(result, side)
     err = foot_error_m(result, side)
-    fig = plt.figure(figsize=(13, 8.5))
+    fig = new_figure(figsize=(13, 8.5))
     grid = fig.add_gridspec(3, 2, width_ratios=(1.0, 1.1))
     labels = (("(a)", 0, "x"), ("(b)", 2, "z"))
     for row, (tag, i, axis) in enumerate(labels):
@@ -136,5 +131,4 @@ def plot_fig9(result: WalkResult, path: str | Path) -> Path:
                  f"{side} foot trajectory and robot evolution")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return Path(path)
