@@ -20,6 +20,7 @@ from rh2_sim.planning.robot import HumanoidModel
 from rh2_sim.planning.scenario import Scenario
 from rh2_sim.planning.task_rates import TaskRates
 from rh2_sim.planning.zmp_planner import plan_com
+from rh2_sim.resources import recorded_path
 
 __all__ = ["plan_gait", "control_times_s"]
 
@@ -97,7 +98,7 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None) -> GaitPla
     timing = scenario.timing
     metadata = {
         "scenario": scenario.name,
-        "urdf_path": str(scenario.robot.urdf_path),
+        "urdf_path": recorded_path(scenario.robot.urdf_path),
         "robot_mass_kg": robot.mass_kg,
         "duration_s": timing.duration_s,
         "control_dt_s": timing.control_dt_s,

@@ -20,6 +20,7 @@ from rh2_sim.params.validation import (
     check_positive,
     check_range,
 )
+from rh2_sim.resources import recorded_path, robot_models_dir
 
 __all__ = [
     "StepSpec",
@@ -161,9 +162,10 @@ class ComSpec:
 class RobotSpec:
     """Which robot, and the names the planner needs; nothing RH-2 specific is hard-coded."""
 
-    urdf_path: Path = Path(__file__).resolve().parents[2] / "models/rh2/rh2.urdf"
-    """URDF file (relative paths in a scenario file are relative to that file; default: the
-    repository's RH-2)."""
+    urdf_path: Path = robot_models_dir("rh2") / "rh2.urdf"
+    """URDF file (in a scenario file: ``package:models/<robot>/<robot>.urdf`` for a shipped
+    model, or a path, relative ones from that file's directory; default: the shipped
+    RH-2)."""
     trunk_frame: str = "trunk"
     left_sole_frame: str = "left_sole"
     right_sole_frame: str = "right_sole"
@@ -283,9 +285,10 @@ class Scenario:
     faults: FaultsSpec = field(default_factory=FaultsSpec)
 
     def to_dict(self) -> dict:
-        """Plain nested dict (paths as strings), e.g. for a resolved TOML/JSON copy."""
+        """Plain nested dict, e.g. for a resolved TOML/JSON copy; the URDF as a
+        ``package:`` reference if shipped, else as an absolute path (valid from anywhere)."""
         out = asdict(self)
-        out["robot"]["urdf_path"] = str(self.robot.urdf_path)
+        out["robot"]["urdf_path"] = recorded_path(self.robot.urdf_path)
         out["robot"]["joint_names"] = list(self.robot.joint_names)
         out["faults"]["encoder_outages_s"] = [list(w) for w in self.faults.encoder_outages_s]
         out["faults"]["encoder_outage_joints"] = list(self.faults.encoder_outage_joints)

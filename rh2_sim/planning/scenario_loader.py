@@ -17,12 +17,11 @@ from rh2_sim.planning.scenario import (
     StepSpec,
     TimingSpec,
 )
+from rh2_sim.resources import GAITS_DIR, resolve_path
 
 __all__ = ["load_scenario", "scenario_from_dict", "scenario_to_toml", "resolve_scenario_path",
            "GAITS_DIR"]
 
-GAITS_DIR = Path(__file__).resolve().parents[2] / "gaits"
-"""The shipped scenario files (repository ``gaits/``)."""
 
 _SECTIONS: dict[str, type] = {
     "step": StepSpec,
@@ -51,15 +50,15 @@ def _build(section: str, cls: type, values: object, base_dir: Path | None) -> ob
     _check_keys(f"[{section}]", values, valid)
     values = dict(values)
     if section == "robot" and "urdf_path" in values:
-        path = Path(str(values["urdf_path"]))
-        if not path.is_absolute() and base_dir is not None:
-            path = (base_dir / path).resolve()
-        values["urdf_path"] = path
+        values["urdf_path"] = resolve_path(str(values["urdf_path"]), base_dir,
+                                           "robot.urdf_path")
     return cls(**values)
 
 
 def scenario_from_dict(data: dict, base_dir: Path | None = None) -> Scenario:
-    """Build a scenario from nested dicts; relative URDF paths are taken from ``base_dir``."""
+    """Build a scenario from nested dicts. ``robot.urdf_path``: ``package:<path>`` is a
+    shipped file (:mod:`rh2_sim.resources`), a relative path is taken from ``base_dir`` (the
+    scenario file's directory; ``None``: the working directory)."""
     valid = list(_TOP_LEVEL_VALUES) + list(_SECTIONS)
     _check_keys("the scenario's top level", data, valid)
     kwargs: dict[str, object] = {}

@@ -1,12 +1,14 @@
-"""Where the robot's data and generated model files live (repository ``models/rh2``)."""
+"""Where RH-2's data and generated model files live: the package's shipped copy of the
+repository's ``models/rh2`` (:mod:`rh2_sim.resources`), found in any installation."""
 
 from __future__ import annotations
 
-from pathlib import Path
+from rh2_sim.resources import robot_models_dir
 
 __all__ = ["MODELS_DIR", "URDF_PATH", "MJCF_PATH", "ACTUATORS_PATH"]
 
-MODELS_DIR = Path(__file__).resolve().parents[2] / "models" / "rh2"
+MODELS_DIR = robot_models_dir("rh2")
+"""Shipped ``models/rh2``."""
 URDF_PATH = MODELS_DIR / "rh2.urdf"
 """Generated URDF (Pinocchio, placo)."""
 MJCF_PATH = MODELS_DIR / "rh2.xml"

@@ -77,10 +77,18 @@ def named_robot(name: str) -> NamedRobot:
 
 
 def robot_for_urdf(urdf_path: str | Path) -> str | None:
-    """The name of the robot whose generated URDF is ``urdf_path``, or ``None`` (another
-    robot's URDF, e.g. a test biped)."""
+    """The name of the robot whose generated URDF is ``urdf_path`` (the shipped file, or a
+    byte-identical copy such as the repository's ``models/<robot>/<robot>.urdf``), or
+    ``None`` (another robot's URDF, e.g. a test biped)."""
     path = Path(urdf_path).resolve()
-    for name in ROBOT_NAMES:
-        if named_robot(name).urdf_path.resolve() == path:
-            return name
+    robots = [named_robot(name) for name in ROBOT_NAMES]
+    for robot in robots:
+        if robot.urdf_path.resolve() == path:
+            return robot.name
+    if not path.is_file():
+        return None
+    data = path.read_bytes()
+    for robot in robots:
+        if robot.urdf_path.is_file() and robot.urdf_path.read_bytes() == data:
+            return robot.name
     return None

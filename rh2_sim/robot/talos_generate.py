@@ -11,16 +11,17 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from rh2_sim.resources import robot_models_dir
 from rh2_sim.robot.actuators import load_actuators
 from rh2_sim.robot.mjcf import DriveBuilder, build_spec, to_mjcf
-from rh2_sim.robot.paths import MODELS_DIR
 from rh2_sim.robot.talos import talos_description, talos_leg_geometry, talos_velocity_limits_rad_s
 from rh2_sim.robot.urdf import to_urdf
 
 __all__ = ["TALOS_MODELS_DIR", "TALOS_URDF_PATH", "TALOS_MJCF_PATH", "TALOS_ACTUATORS_PATH",
            "TALOS_GAINS_PATH", "talos_generated_files"]
 
-TALOS_MODELS_DIR = MODELS_DIR.parent / "talos"
+TALOS_MODELS_DIR = robot_models_dir("talos")
+"""Shipped ``models/talos`` (:mod:`rh2_sim.resources`)."""
 TALOS_URDF_PATH = TALOS_MODELS_DIR / "talos.urdf"
 """Generated URDF (Pinocchio, placo)."""
 TALOS_MJCF_PATH = TALOS_MODELS_DIR / "talos.xml"

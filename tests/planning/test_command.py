@@ -14,7 +14,7 @@ HERE = Path(__file__).resolve().parent
 def test_plan_command_writes_run_directory(tmp_path, capsys):
     scenario = tmp_path / "step.toml"
     text = (HERE.parents[1] / "gaits" / "acyclic_step.toml").read_text(encoding="utf-8")
-    scenario.write_text(text.replace("../models/rh2/rh2.urdf", str(HERE / "biped_test.urdf")))
+    scenario.write_text(text.replace("package:models/rh2/rh2.urdf", str(HERE / "biped_test.urdf")))
     out = tmp_path / "run"
     assert main(["plan", str(scenario), "--out", str(out)]) == 0
     summary = json.loads((out / "summary.json").read_text())

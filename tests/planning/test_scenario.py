@@ -9,6 +9,7 @@ import pytest
 
 from rh2_sim.errors import ConfigError, ParameterError
 from rh2_sim.planning import load_scenario, scenario_to_toml
+from rh2_sim.robot.paths import URDF_PATH
 
 GAITS = Path(__file__).resolve().parents[2] / "gaits"
 PAPER = GAITS / "acyclic_step.toml"
@@ -26,7 +27,7 @@ def test_paper_step_values():
     assert (s.timing.double_support_s, s.timing.single_support_s) == (0.4, 0.5)
     assert s.timing.touchdown_s - s.timing.pre_roll_s == pytest.approx(0.9)
     assert s.timing.planning_dt_s == 0.01 and s.timing.control_dt_s == 0.0024
-    assert s.robot.urdf_path == (GAITS.parent / "models/rh2/rh2.urdf").resolve()
+    assert s.robot.urdf_path == URDF_PATH  # the shipped RH-2 (package:models/rh2/rh2.urdf)
     assert s.closed_loop.controller == "ipid"
 
 

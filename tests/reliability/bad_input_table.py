@@ -32,6 +32,9 @@ FILES: dict[str, str] = {
     "joint_fault_key": "[faults]\nsensor_jiter_s = 0.001\n",
     "joint_fault_rate": "[faults]\nsensor_frame_loss = -0.1\n",
     "not_a_domain": "{\"controllers\": 3}\n",
+    # -- shipped package data (issue 15) --
+    "walk_package_escape": "[robot]\nurdf_path = \"package:../../rh2.urdf\"\n",
+    "walk_package_missing": "[robot]\nurdf_path = \"package:models/rh2/rh3.urdf\"\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -191,6 +194,11 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      "actuator data file", 2),
     ("model: unknown robot", ["model", "--check", "--robot", "asimo"],
      "invalid choice: 'asimo' (choose from 'rh2', 'talos')", 2),
+    # -- shipped package data (issue 15) --
+    ("plan: package reference outside the package data", ["plan", "{walk_package_escape}"],
+     "robot.urdf_path 'package:../../rh2.urdf': a package reference must be", 2),
+    ("plan: package reference to no shipped file", ["plan", "{walk_package_missing}"],
+     "robot.urdf_path: no URDF file at", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
