@@ -5,7 +5,8 @@ the MJCF (MuJoCo) committed under ``models/rh2``; per-joint actuator data come f
 ``models/rh2/actuators.toml`` (:func:`load_actuators`). Talos (:func:`talos_description`,
 read from the installed ``example-robot-data``) goes the same way into ``models/talos``;
 :func:`named_robot` picks either by name. Regenerate the files with
-``python scripts/generate_models.py``.
+``python scripts/generate_models.py``. The code reads the package's copy of ``models/``
+(:mod:`rh2_sim.resources`), so an installed wheel has them.
 """
 
 from rh2_sim.robot.actuators import JointActuator, load_actuators
