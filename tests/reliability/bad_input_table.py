@@ -61,6 +61,9 @@ FILES: dict[str, str | bytes] = {
     "joint_name_escape": "name = \"/../../../../tmp/ESCAPED\"\n",
     "joint_name_nested": "name = \"a/b\"\n",
     "joint_name_long": "name = \"" + "x" * 300 + "\"\n",
+    # -- shipped package data (issue 15) --
+    "walk_package_escape": "[robot]\nurdf_path = \"package:../../rh2.urdf\"\n",
+    "walk_package_missing": "[robot]\nurdf_path = \"package:models/rh2/rh3.urdf\"\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -275,6 +278,11 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      "name = 'a/b' is invalid; allowed: 1 to 64 characters", 2),
     ("joint: 300-character name", ["joint", "--scenario", "{joint_name_long}"],
      "is invalid; allowed: 1 to 64 characters", 2),
+    # -- shipped package data (issue 15) --
+    ("plan: package reference outside the package data", ["plan", "{walk_package_escape}"],
+     "robot.urdf_path 'package:../../rh2.urdf': a package reference must be", 2),
+    ("plan: package reference to no shipped file", ["plan", "{walk_package_missing}"],
+     "robot.urdf_path: no URDF file at", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
