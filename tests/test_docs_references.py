@@ -12,7 +12,7 @@ import re
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-SCANNED = ["rh2_sim", "docs", "scripts", "tests", "README.md"]
+SCANNED = ["rh2_sim", "docs", "scripts", "tests", "models", "gaits", ".ci", "README.md"]
 SUFFIXES = {".py", ".md", ".toml", ".txt", ".cfg", ".json", ".yaml", ".yml", ".sh"}
 
 OUTSIDE = ["ERR" + "ATA", "WALK" + "-NOTES", "WALK" + "_NOTES", "../" + "shared"]
