@@ -77,6 +77,10 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"rh2-sim {args.command}: interrupted", file=sys.stderr)
         return 130
+    finally:  # a command that stopped early still frees the --out it claimed
+        from rh2_sim.claims import release_all
+
+        release_all()
 
 
 if __name__ == "__main__":

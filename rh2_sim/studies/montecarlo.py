@@ -56,7 +56,15 @@ def run_montecarlo(study: McStudy, out: str | Path, executor: Executor, *,
     Returns the summary (also written to ``out/summary.json``).
     """
     rd = RunDir.open(out, study.manifest(), resume=resume)
-    done = rd.done()
+    try:
+        return _run(study, rd, executor, progress, on_batch, max_in_flight)
+    finally:
+        rd.close()
+
+
+def _run(study: McStudy, rd: RunDir, executor: Executor, progress: bool | None,
+         on_batch: Callable[[int], None] | None, max_in_flight: int | None) -> dict:
+    done = rd.done(rows=lambda k: len(study.batch_indices(k)) * len(study.controllers))
     todo = [k for k in range(study.n_batches) if k not in done]
     n_done = sum(len(study.batch_indices(k)) for k in done)
     enabled = sys.stderr.isatty() if progress is None else progress

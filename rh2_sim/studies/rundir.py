@@ -1,31 +1,54 @@
 """Atomic, resumable run directories for batched studies.
 
-A study writes into ``<out>.partial/`` and renames it to ``<out>`` only when complete
-(:mod:`rh2_sim.rundir`), so ``<out>`` either does not exist or holds a finished study.
-Inside the partial directory:
+A study claims ``<out>`` (:mod:`rh2_sim.claims`: a second study on the same ``--out`` stops
+at once), writes into the stable ``<out>.partial/`` (so that ``--resume`` finds it) and
+renames it to ``<out>`` only when complete (:mod:`rh2_sim.rundir`), so ``<out>`` either does
+not exist or holds a finished study. Inside the partial directory:
 
-- ``manifest.json``: the study definition; a resume must present the same one;
+- ``manifest.json``: the study definition; a resume must present the same one. The partial
+  directory is created with its manifest in one rename, so a ``<out>.partial`` without a
+  readable manifest is not one of ours and is never written into or deleted;
 - ``batches/batch_<k>.parquet``: one file per finished batch, each written to a temporary
-  name and renamed, so a file that exists is complete.
+  name and renamed, so a file that exists is complete. A batch file that cannot be read
+  back (truncated, corrupted) is reported on one line naming it and computed again.
 
 After an interrupt, :meth:`RunDir.open` with ``resume=True`` reopens the partial directory
-and :meth:`RunDir.done` tells which batches need not run again.
+and :meth:`RunDir.done` tells which batches need not run again. Every refusal says how to
+go on: ``--resume``, or which directory to delete.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
+import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from rh2_sim.claims import release
 from rh2_sim.errors import ConfigError
-from rh2_sim.rundir import check_destination, commit, partial_path, write_atomic
+from rh2_sim.rundir import (
+    check_destination,
+    commit,
+    fsync_tree,
+    partial_path,
+    rename_no_replace,
+    temp_sibling,
+    write_atomic,
+)
 
 __all__ = ["RunDir"]
+
+_BATCH = re.compile(r"batch_(\d{5})\.parquet")
+
+
+def _canonical(manifest: dict) -> dict:
+    return json.loads(json.dumps(manifest))
 
 
 class RunDir:
@@ -38,46 +61,89 @@ class RunDir:
 
     @classmethod
     def open(cls, out: str | Path, manifest: dict, *, resume: bool = False) -> RunDir:
-        """Create (or, with ``resume``, reopen) the partial directory of ``out``."""
+        """Claim ``out`` and create (or, with ``resume``, reopen) its partial directory.
+        The claim is held until :meth:`finish` or :meth:`close`."""
         rd = cls(check_destination(out))
-        path = rd.partial / "manifest.json"
-        if rd.partial.exists():
-            if not resume:
-                raise ConfigError(f"{str(rd.partial)!r} holds an interrupted study; "
-                                  f"finish it with --resume or delete it")
-            if not path.is_file():  # killed before the manifest was written: nothing done
-                rd._create(manifest)
-                return rd
-            try:
-                old = json.loads(path.read_text("utf-8"))
-            except (OSError, ValueError) as exc:
-                raise ConfigError(f"--resume: {str(path)!r} is unreadable; delete "
-                                  f"{str(rd.partial)!r} and start again") from exc
-            if old != json.loads(json.dumps(manifest)):
-                diff = sorted(k for k in set(old) | set(manifest)
-                              if old.get(k) != json.loads(json.dumps(manifest.get(k))))
-                raise ConfigError(f"--resume: the study in {str(rd.partial)!r} differs in "
-                                  f"{', '.join(diff)}; rerun with its settings")
-        elif resume:
-            raise ConfigError(f"--resume: nothing to resume at {str(rd.partial)!r}")
-        else:
-            rd._create(manifest)
+        try:
+            rd._open(_canonical(manifest), resume)
+        except BaseException:
+            rd.close()
+            raise
         return rd
 
-    def _create(self, manifest: dict) -> None:
+    def _open(self, manifest: dict, resume: bool) -> None:
+        shown = repr(str(self.partial))
+        if not os.path.lexists(self.partial):
+            if resume:
+                raise ConfigError(f"--resume: nothing to resume at {shown}; run without "
+                                  f"--resume to start the study")
+            self._create(manifest)
+            return
+        path = self.partial / "manifest.json"
         try:
-            self.batches.mkdir(parents=True, exist_ok=True)
+            old = json.loads(path.read_text("utf-8"))
+            if not isinstance(old, dict):
+                raise ValueError("not a JSON object")
+        except (OSError, ValueError) as exc:
+            why = "has no manifest.json" if not path.is_file() else "has an unreadable " \
+                "manifest.json"
+            raise ConfigError(f"{shown} {why}, so it is no study that can resume; move or "
+                              f"delete {shown} to start, or choose another --out") from exc
+        diff = sorted(k for k in set(old) | set(manifest) if old.get(k) != manifest.get(k))
+        if resume and diff:
+            raise ConfigError(f"--resume: the study in {shown} differs in {', '.join(diff)}; "
+                              f"rerun with its settings, or delete {shown} to start this one")
+        if not resume:
+            n = len(self._batch_files())
+            if diff:
+                raise ConfigError(f"{shown} holds an interrupted study with other settings "
+                                  f"(differs in {', '.join(diff)}; {n} batches done); "
+                                  f"finish it with its settings and --resume, or delete "
+                                  f"{shown} to start this one")
+            raise ConfigError(f"{shown} holds this study, interrupted ({n} batches done); "
+                              f"finish it with --resume, or delete {shown} to start again")
+
+    def _create(self, manifest: dict) -> None:
+        """The partial directory appears with its manifest in one rename."""
+        try:
+            tmp = temp_sibling(self.out)
         except OSError as exc:
             raise ConfigError(f"cannot create output directory {str(self.out)!r}: "
                               f"{exc.strerror}") from exc
-        self.write_text("manifest.json", json.dumps(manifest, indent=2) + "\n")
+        try:
+            (tmp / "batches").mkdir()
+            write_atomic(tmp / "manifest.json", json.dumps(manifest, indent=2) + "\n")
+            fsync_tree(tmp)
+            rename_no_replace(tmp, self.partial)
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)  # created here; gone once renamed
 
     def batch_path(self, index: int) -> Path:
         return self.batches / f"batch_{index:05d}.parquet"
 
-    def done(self) -> set[int]:
-        """Indices of the batches already written."""
-        return {int(p.stem.split("_")[1]) for p in self.batches.glob("batch_*.parquet")}
+    def _batch_files(self) -> dict[int, Path]:
+        if not self.batches.is_dir():
+            return {}
+        return {int(m.group(1)): p for p in self.batches.iterdir()
+                if (m := _BATCH.fullmatch(p.name))}
+
+    def done(self, rows: Callable[[int], int] | None = None) -> set[int]:
+        """Indices of the batches already written and readable (with ``rows(k)`` rows, if
+        given). A batch file that cannot be read back is reported on stderr, on one line
+        naming it, and left out: its batch is computed again (and the file replaced)."""
+        good = set()
+        for k, path in sorted(self._batch_files().items()):
+            try:
+                n = pq.read_table(path).num_rows
+                if rows is not None and n != rows(k):
+                    raise ValueError(f"{n} rows instead of {rows(k)}")
+            except (OSError, ValueError, pa.ArrowException) as exc:
+                why = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+                print(f"rh2-sim: warning: --resume: batch file {str(path)!r} is unreadable "
+                      f"({why}); computing batch {k} again", file=sys.stderr)
+                continue
+            good.add(k)
+        return good
 
     def write_batch(self, index: int, table: pa.Table) -> None:
         """Write batch ``index`` atomically."""
@@ -100,7 +166,20 @@ class RunDir:
         return self.out / name
 
     def finish(self, keep_batches: bool = False) -> Path:
-        """Rename the partial directory to ``out`` (the study is complete)."""
-        if not keep_batches:
-            shutil.rmtree(self.batches)
-        return commit(self.partial, self.out)
+        """Rename the partial directory to ``out`` (the study is complete) and release the
+        claim. Only the batch files are removed (``batches/`` too once empty)."""
+        try:
+            if not keep_batches:
+                for path in self._batch_files().values():
+                    path.unlink()
+                try:
+                    self.batches.rmdir()
+                except OSError:  # something not ours is in there: keep it
+                    pass
+            return commit(self.partial, self.out)
+        finally:
+            self.close()
+
+    def close(self) -> None:
+        """Release the claim of ``out`` (the partial directory stays for ``--resume``)."""
+        release(self.out)
