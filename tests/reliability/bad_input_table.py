@@ -3,7 +3,7 @@
 ``python -m tests.reliability.bad_input_table`` prints it as Markdown for
 docs/reliability.md. ``{name}`` in a command line is a file of ``FILES`` written in the
 test's directory, ``{tmp}`` that directory (it also holds ``finished/``, a finished run,
-and ``a_file``, a plain file).
+``a_file``, a plain file, and ``dangling``, a symbolic link to nothing).
 """
 
 from __future__ import annotations
@@ -32,6 +32,8 @@ FILES: dict[str, str] = {
     "joint_fault_key": "[faults]\nsensor_jiter_s = 0.001\n",
     "joint_fault_rate": "[faults]\nsensor_frame_loss = -0.1\n",
     "not_a_domain": "{\"controllers\": 3}\n",
+    # -- run directories (issue 15) --
+    "userdir.partial": "a file of the user's, in the way of a study's partial directory\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -191,6 +193,17 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      "actuator data file", 2),
     ("model: unknown robot", ["model", "--check", "--robot", "asimo"],
      "invalid choice: 'asimo' (choose from 'rh2', 'talos')", 2),
+    # -- run directories (issue 15) --
+    ("walk: output is a dangling symlink", ["walk", "--out", "{tmp}/dangling"],
+     "/dangling' is a dangling symbolic link (to ", 2),
+    ("plan: output is a dangling symlink", ["plan", "--out", "{tmp}/dangling"],
+     "is a dangling symbolic link", 2),
+    ("montecarlo: output is a dangling symlink",
+     ["montecarlo", "--samples", "2", "--out", "{tmp}/dangling"],
+     "is a dangling symbolic link", 2),
+    ("montecarlo: a partial directory that is no study",
+     ["montecarlo", "--samples", "2", "--out", "{tmp}/userdir"],
+     "has no manifest.json, so it is no study that can resume; move or delete", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 

@@ -27,6 +27,7 @@ def _files(tmp) -> None:
     (tmp / "finished").mkdir()
     (tmp / "finished" / "summary.json").write_text("earlier result\n")
     (tmp / "a_file").write_text("not a directory\n")
+    (tmp / "dangling").symlink_to(tmp / "nowhere")
 
 
 @pytest.mark.parametrize("row", BAD_INPUTS, ids=[r[0] for r in BAD_INPUTS])
