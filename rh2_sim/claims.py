@@ -23,7 +23,7 @@ from pathlib import Path
 
 from rh2_sim.errors import ConfigError
 
-__all__ = ["Claim", "claim", "release", "release_all", "lock_path"]
+__all__ = ["Claim", "claim", "is_held", "release", "release_all", "lock_path"]
 
 
 @dataclass
@@ -101,6 +101,11 @@ def _lock(lock: Path, shown: str) -> int:
         except FileNotFoundError:
             pass
         os.close(fd)
+
+
+def is_held(out: str | Path) -> bool:
+    """Whether this process holds the claim of ``out``."""
+    return _key(out) in _HELD
 
 
 def claim(out: str | Path) -> Claim:

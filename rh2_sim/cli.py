@@ -5,7 +5,8 @@ Each subcommand lives in its own module ``rh2_sim.commands.<name>`` exposing
 subcommand runs, so ``rh2-sim --help`` stays fast. Errors raised as
 :class:`rh2_sim.errors.Rh2SimError` print one line and exit with status 2, operating-system
 errors (disk full, permissions) one line and status 1, an interrupt one line and status 130
-(the traceback only with ``--debug``).
+(the traceback only with ``--debug``). However a command ends, the output paths it claimed
+(:mod:`rh2_sim.claims`) are released.
 """
 
 from __future__ import annotations

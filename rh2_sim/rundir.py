@@ -23,14 +23,16 @@ from __future__ import annotations
 
 import ctypes
 import errno
+import glob
 import os
 import shutil
+import sys
 import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from rh2_sim.claims import claim, release
+from rh2_sim.claims import claim, is_held, release
 from rh2_sim.errors import ConfigError
 
 __all__ = [
@@ -103,8 +105,21 @@ def check_destination(out: str | Path, *, overwrite: bool = False) -> Path:
         raise ConfigError(f"output directory {str(out)!r} already holds a finished run; "
                           f"choose another --out or delete it")
     check_parent_writable(out, "output directory")
-    claim(out)
+    if not is_held(out):
+        claim(out)
+        _note_leftovers(out)
     return out
+
+
+def _note_leftovers(out: Path) -> None:
+    """Name (on stderr) the temporary directories of earlier, killed runs of ``out``: they
+    are not this run's, so they are left for the user to delete."""
+    if not out.parent.is_dir():
+        return
+    for p in sorted(out.parent.glob(f".{glob.escape(out.name)}.partial-*")):
+        if p.is_dir() and not p.is_symlink():
+            print(f"rh2-sim: note: {str(p)!r} is left over from an interrupted run of "
+                  f"{str(out)!r}; delete it", file=sys.stderr)
 
 
 def check_parent_writable(path: str | Path, what: str = "file") -> None:

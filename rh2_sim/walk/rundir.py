@@ -39,7 +39,8 @@ def write_run(result: WalkResult, summary: Mapping, out: Path, prefix: str = "")
 def write_run_dir(out: Path, results: Mapping[str, tuple[WalkResult, Mapping]],
                   comparison: Mapping | None = None) -> Path:
     """Write every run (one → files at top level; several → ``<controller>_`` prefixes)
-    into ``out`` atomically: a ``.partial`` sibling is filled, then renamed."""
+    into ``out`` atomically (:func:`rh2_sim.rundir.atomic_run_dir`: a temporary sibling of
+    this run is filled, then renamed)."""
     out = Path(out)
     with atomic_run_dir(out) as tmp:
         first = next(iter(results.values()))[0]

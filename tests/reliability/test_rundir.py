@@ -241,3 +241,16 @@ def test_a_truncated_batch_is_named_and_computed_again(tmp_path, capsys):
     assert len(err) == 1 and repr(str(bad)) in err[0] and "computing batch 1 again" in err[0]
     assert rd.done(rows=lambda k: 3) == set(), "a batch with the wrong row count is redone"
     rd.close()
+
+
+def test_a_killed_runs_temporary_directory_is_named_not_deleted(tmp_path, capsys):
+    out = tmp_path / "run"
+    left = tmp_path / ".run.partial-999999-abcd"
+    left.mkdir()
+    (left / "plan.npz").write_bytes(b"half")
+    with atomic_run_dir(out) as tmp:
+        (tmp / "summary.json").write_text("{}")
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and repr(str(left)) in err[0] and "delete it" in err[0], err
+    assert (left / "plan.npz").read_bytes() == b"half"
+    assert _names(tmp_path) == [left.name, "run"]
