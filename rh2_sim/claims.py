@@ -26,7 +26,7 @@ from rh2_sim.errors import ConfigError
 __all__ = ["Claim", "claim", "is_held", "release", "release_all", "lock_path"]
 
 
-@dataclass
+@dataclass(frozen=True)
 class Claim:
     """The lock on ``out`` held by this process (``fd`` is the locked lock file)."""
 

@@ -102,6 +102,7 @@ class RunDir:
                                   f"{shown} to start this one")
             raise ConfigError(f"{shown} holds this study, interrupted ({n} batches done); "
                               f"finish it with --resume, or delete {shown} to start again")
+        self.batches.mkdir(exist_ok=True)  # ours (its manifest says so)
 
     def _create(self, manifest: dict) -> None:
         """The partial directory appears with its manifest in one rename."""
