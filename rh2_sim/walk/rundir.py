@@ -53,8 +53,9 @@ def write_run(result: WalkResult, summary: Mapping, out: Path, prefix: str = "",
 def write_run_dir(out: Path, results: Mapping[str, tuple[WalkResult, Mapping]],
                   comparison: Mapping | None = None, provenance: Mapping | None = None) -> Path:
     """Write every run (one → files at top level; several → ``<controller>_`` prefixes)
-    into ``out`` atomically: a ``.partial`` sibling is filled, then renamed. ``provenance``
-    (default: taken now) goes into every summary and the comparison."""
+    into ``out`` atomically (:func:`rh2_sim.rundir.atomic_run_dir`: a temporary sibling of
+    this run is filled, then renamed). ``provenance`` (default: taken now) goes into every
+    summary and the comparison."""
     out = Path(out)
     provenance = dict(provenance or take_provenance())
     with atomic_run_dir(out) as tmp:

@@ -3,7 +3,7 @@
 ``python -m tests.reliability.bad_input_table`` prints it as Markdown for
 docs/reliability.md. ``{name}`` in a command line is a file of ``FILES`` written in the
 test's directory, ``{tmp}`` that directory (it also holds ``finished/``, a finished run,
-and ``a_file``, a plain file).
+``a_file``, a plain file, and ``dangling``, a symbolic link to nothing).
 """
 
 from __future__ import annotations
@@ -64,6 +64,8 @@ FILES: dict[str, str | bytes] = {
     # -- shipped package data (issue 15) --
     "walk_package_escape": "[robot]\nurdf_path = \"package:../../rh2.urdf\"\n",
     "walk_package_missing": "[robot]\nurdf_path = \"package:models/rh2/rh3.urdf\"\n",
+    # -- run directories (issue 15) --
+    "userdir.partial": "a file of the user's, in the way of a study's partial directory\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -283,6 +285,17 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      "robot.urdf_path 'package:../../rh2.urdf': a package reference must be", 2),
     ("plan: package reference to no shipped file", ["plan", "{walk_package_missing}"],
      "robot.urdf_path: no URDF file at", 2),
+    # -- run directories (issue 15) --
+    ("walk: output is a dangling symlink", ["walk", "--out", "{tmp}/dangling"],
+     "/dangling' is a dangling symbolic link (to ", 2),
+    ("plan: output is a dangling symlink", ["plan", "--out", "{tmp}/dangling"],
+     "is a dangling symbolic link", 2),
+    ("montecarlo: output is a dangling symlink",
+     ["montecarlo", "--samples", "2", "--out", "{tmp}/dangling"],
+     "is a dangling symbolic link", 2),
+    ("montecarlo: a partial directory that is no study",
+     ["montecarlo", "--samples", "2", "--out", "{tmp}/userdir"],
+     "has no manifest.json, so it is no study that can resume; move or delete", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
