@@ -150,6 +150,6 @@ def test_a_truncated_batch_file_is_computed_again_on_resume(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and repr(str(bad)) in err[0], err
     assert "computing batch 1 again" in err[0]
-    assert json.loads((broken / "run.json").read_text())["batches_run"] == 2
+    assert json.loads((broken / "run.json").read_text())["timing"]["batches_run"] == 2
     assert pq.read_table(broken / "results.parquet").equals(
         pq.read_table(whole / "results.parquet"))
