@@ -2,10 +2,13 @@
 
 Each subcommand lives in its own module ``rh2_sim.commands.<name>`` exposing
 ``add_arguments(parser)`` and ``run(args) -> int``; modules are imported only when their
-subcommand runs, so ``rh2-sim --help`` stays fast. Errors raised as
-:class:`rh2_sim.errors.Rh2SimError` print one line and exit with status 2, operating-system
-errors (disk full, permissions) one line and status 1, an interrupt one line and status 130
-(the traceback only with ``--debug``).
+subcommand runs, so ``rh2-sim --help`` stays fast. Shared options (``--scenario``,
+``--controllers``, ``--no-progress``) come from :mod:`rh2_sim.commands.options`.
+
+Exit status: 0 done; 2 bad input (an :class:`rh2_sim.errors.Rh2SimError`, one line, nothing
+written); 1 an operating-system error (disk full, permissions), one line; 3 a requested run
+fell or diverged (``walk``: results written and marked); 130 interrupted. ``--debug``
+(before or after the subcommand) shows the traceback instead of the one line.
 """
 
 from __future__ import annotations
@@ -32,6 +35,9 @@ COMMANDS: dict[str, str] = {
 """Subcommand name -> one-line help; the module is ``rh2_sim.commands.<name>``."""
 
 
+_DEBUG_HELP = "show the traceback on errors instead of one line"
+
+
 def _module(name: str):
     return importlib.import_module(f"rh2_sim.commands.{name}")
 
@@ -43,13 +49,16 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
         description="Joint motion control of the RH-2 humanoid under real actuator effects.",
     )
     parser.add_argument("--version", action="version", version=f"rh2-sim {__version__}")
-    parser.add_argument("--debug", action="store_true", help="show tracebacks on errors")
+    parser.add_argument("--debug", action="store_true", help=_DEBUG_HELP)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     chosen = next((a for a in (argv or []) if a in COMMANDS), None)
     for name, help_text in COMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
         if name == chosen:
             _module(name).add_arguments(p)
+            # also after the subcommand; SUPPRESS keeps a --debug given before it
+            p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                           help=_DEBUG_HELP)
     return parser
 
 

@@ -7,30 +7,40 @@ import json
 import time
 from pathlib import Path
 
+from rh2_sim.commands.options import add_controllers, add_no_progress, add_scenario
+
 __all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--controllers", default="pidff,ipid",
-                        help="comma-separated controllers (pidff,ipid)")
-    parser.add_argument("--scenario", default="feasible",
-                        help="benchmark scenario: reference, load, bus, gains (feasible)")
-    parser.add_argument("--params", default=None,
-                        help="comma-separated Table 2 symbols (the twelve physical ones)")
-    parser.add_argument("--duration", type=float, default=4.0, help="measured window [s] (4)")
-    parser.add_argument("--pre-roll", type=float, default=1.0, help="settling period [s] (1)")
+    add_scenario(parser, "feasible", "paper | feasible | PATH to a benchmark scenario TOML")
+    add_controllers(parser, "pidff,ipid", "pid, hlpid, pidff, ipid, ipid2, adrc")
+    parser.add_argument("--params", default=None, metavar="SYM[,SYM]",
+                        help="comma-separated Table 2 symbols (default: the twelve physical "
+                             "ones)")
+    parser.add_argument("--duration", type=float, default=4.0, metavar="S",
+                        help="measured window [s] (default: 4)")
+    parser.add_argument("--pre-roll", type=float, default=1.0, metavar="S",
+                        help="settling period [s] (default: 1)")
     parser.add_argument("--j-tot-max", type=float, default=1.0,
-                        help="stable: J_tot <= this over the window (1)")
-    parser.add_argument("--cap", type=float, default=128.0, help="search cap factor (128)")
-    parser.add_argument("--rounds", type=int, default=2, help="refinement rounds (2)")
-    parser.add_argument("--points", type=int, default=7, help="points per round (7)")
-    parser.add_argument("--workers", type=int, default=None, help="local processes (all cores)")
-    parser.add_argument("--scheduler", default=None, help="Dask scheduler address")
-    parser.add_argument("--out", type=Path, default=None,
+                        help="stable: J_tot <= this over the window (default: 1)")
+    parser.add_argument("--cap", type=float, default=128.0,
+                        help="search cap factor (default: 128)")
+    parser.add_argument("--rounds", type=int, default=2,
+                        help="refinement rounds (default: 2)")
+    parser.add_argument("--points", type=int, default=7, help="points per round (default: 7)")
+    parser.add_argument("--workers", type=int, default=None,
+                        help="local processes (default: all cores)")
+    parser.add_argument("--scheduler", default=None,
+                        help="Dask scheduler address (default: none, local processes)")
+    parser.add_argument("--out", type=Path, default=None, metavar="DIR",
                         help="run directory (default: runs/domain-<timestamp>)")
+    add_no_progress(parser)
 
 
 def run(args: argparse.Namespace) -> int:
+    from rh2_sim.commands.options import controller_names
+    from rh2_sim.progress import progress_bar, progress_enabled
     from rh2_sim.rundir import atomic_run_dir, check_destination
     from rh2_sim.studies.domain import DomainSearch, search_domains
     from rh2_sim.studies.domain_report import domain_summary, domain_table
@@ -40,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
     from rh2_sim.studies.scenario import load_scenario
 
     scenario = load_scenario(args.scenario)
-    names = tuple(n.strip() for n in args.controllers.split(",") if n.strip())
+    names = controller_names(args.controllers)
     symbols = PHYSICAL if args.params is None else tuple(
         s.strip() for s in args.params.split(","))
     gains, model, notes = controller_setup(scenario, names)
@@ -53,8 +63,11 @@ def run(args: argparse.Namespace) -> int:
         args.out or Path("runs") / f"domain-{time.strftime('%Y%m%d-%H%M%S')}")
     print("; ".join(notes))
     start = time.perf_counter()
-    with open_executor(args.scheduler, args.workers) as ex:
-        result = search_domains(search, ex)
+    bar, task = progress_bar("domain", 1, unit="probes",
+                             enabled=progress_enabled(args.no_progress))
+    with open_executor(args.scheduler, args.workers) as ex, bar:
+        result = search_domains(search, ex, on_probes=lambda done, total: bar.update(
+            task, completed=done, total=total))
     wall = time.perf_counter() - start
     summary = domain_summary(result, search)
     summary.update(scenario=scenario.name, notes=notes)

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from pathlib import Path
 
+from rh2_sim.commands.options import add_controllers, add_no_progress, add_scenario
 from rh2_sim.errors import ConfigError
 from rh2_sim.rundir import atomic_run_dir, check_destination
 
@@ -20,23 +22,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "reference A_u sin(2π f_u t) [rad], load A_d sin(2π f_d t) [N·m], 2.4 ms cycle, "
         "T_sc 2 ms, T_ca 4 ms, encoder noise σ 5e-5 rad (scenario file). Prints Table 1 and "
         "writes a run directory: scenario.toml, summary.json, arrays.npz, fig5.png.")
-    parser.add_argument("--scenario", default="feasible",
-                        help="paper | feasible | PATH to a scenario TOML (default: feasible)")
-    parser.add_argument("--controller", default="all",
-                        help="all | NAME[,NAME] of pid, hlpid, pidff, ipid, ipid2, adrc "
-                             "(default: all)")
+    add_scenario(parser, "feasible", "paper | feasible | PATH to a scenario TOML")
+    add_controllers(parser, "all", "pid, hlpid, pidff, ipid, ipid2, adrc")
     parser.add_argument("--duration", type=float, default=None, metavar="S",
-                        help="measured window after the pre-roll [s] (default: scenario's, 10)")
+                        help="measured window after the pre-roll [s] (default: the scenario's, 10)")
     parser.add_argument("--pre-roll", type=float, default=None, metavar="S",
                         help="settling period before the window, simulated and reported "
-                             "[s] (default: scenario's, 1)")
+                             "[s] (default: the scenario's, 1)")
     parser.add_argument("--seed", type=int, default=None,
-                        help="encoder-noise seed (default: scenario's, 0)")
-    parser.add_argument("--gains", default=None,
-                        help="gains file name or PATH ('' = controller defaults; default: the "
-                             "scenario's tuned gains in rh2_sim/data/gains)")
+                        help="encoder-noise seed (default: the scenario's, 0)")
+    parser.add_argument("--gains", default=None, metavar="NAME|PATH",
+                        help="gains file name or PATH, '' for the controllers' defaults "
+                             "(default: the scenario's tuned gains in rh2_sim/data/gains)")
     parser.add_argument("--out", type=Path, default=None, metavar="DIR",
                         help="run directory (default: runs/joint-<scenario>-<timestamp>)")
+    add_no_progress(parser)
 
 
 def _table(result):
@@ -46,7 +46,8 @@ def _table(result):
                     f"[{result.scenario.pre_roll_s:g}, "
                     f"{result.scenario.pre_roll_s + result.scenario.duration_s:g}) s")
     for col in ("controller", "mean|e| [rad]", "median|e| [rad]", "max|e| [rad]",
-                "RMS e [rad]", "FFT mean u_m", "centroid [Hz]", "saturated", "pre-roll mean|e|"):
+                "RMS e [rad]", "FFT mean u_m [-]", "centroid [Hz]", "saturated [%]",
+                "pre-roll mean|e| [rad]"):
         t.add_column(col, justify="right")
     for n in result.names:
         m, p = result.metrics[n], result.pre_roll_metrics.get(n)
@@ -54,7 +55,7 @@ def _table(result):
                   f"{m.mean_abs_error_rad:.5f}", f"{m.median_abs_error_rad:.5f}",
                   f"{m.max_abs_error_rad:.5f}", f"{m.rms_error_rad:.5f}",
                   f"{m.control_fft_mean:.5f}", f"{m.control_spectral_centroid_hz:.1f}",
-                  f"{m.saturation_fraction:.1%}",
+                  f"{100 * m.saturation_fraction:.1f}",
                   "-" if p is None else f"{p.mean_abs_error_rad:.5f}")
     return t
 
@@ -74,31 +75,35 @@ def _fault_record(result) -> dict:
 
 def run(args: argparse.Namespace) -> int:
     from rich.console import Console
-    from rich.progress import Progress
 
-    from rh2_sim.control import CONTROLLER_NAMES
-    from rh2_sim.studies.benchmark import check_names, run_benchmark
+    from rh2_sim.commands.options import controller_names
+    from rh2_sim.memory import check_fits, format_seconds
+    from rh2_sim.progress import progress_bar, progress_enabled
+    from rh2_sim.simulation.recording import Recording
+    from rh2_sim.studies.benchmark import run_benchmark
     from rh2_sim.studies.figures import plot_fig5
     from rh2_sim.studies.gains import load_gains
     from rh2_sim.studies.scenario import load_scenario, scenario_to_toml
 
     for flag, v in (("--duration", args.duration), ("--pre-roll", args.pre_roll)):
-        if v is not None and not (v >= 0 and (flag != "--duration" or v > 0)):
+        if v is not None and not (math.isfinite(v) and v >= 0
+                                  and (flag != "--duration" or v > 0)):
             raise ConfigError(f"{flag} = {v!r} is invalid; allowed: a number "
-                              f"{'> 0' if flag == '--duration' else '>= 0'} [s]")
+                              f"{'> 0' if flag == '--duration' else '>= 0'} [s], finite")
     if args.seed is not None and args.seed < 0:
         raise ConfigError(f"--seed = {args.seed!r} is invalid; allowed: an integer >= 0")
     scenario = load_scenario(args.scenario)
-    names = CONTROLLER_NAMES if args.controller == "all" else check_names(
-        [n.strip() for n in args.controller.split(",")])
+    names = controller_names(args.controllers)
     gains = None if args.gains is None else load_gains(args.gains)
     out = check_destination(
         args.out or Path("runs") / f"joint-{scenario.name}-{time.strftime('%Y%m%d-%H%M%S')}")
-    err = Console(stderr=True)
-    total = (args.pre_roll if args.pre_roll is not None else scenario.pre_roll_s) + (
-        args.duration if args.duration is not None else scenario.duration_s)
-    with Progress(console=err, disable=not sys.stderr.isatty(), transient=True) as bar:
-        task = bar.add_task(f"simulating {len(names)} controllers", total=total)
+    duration = args.duration if args.duration is not None else scenario.duration_s
+    total = (args.pre_roll if args.pre_roll is not None else scenario.pre_roll_s) + duration
+    check_fits(f"joint --duration {format_seconds(duration)} s with {len(names)} controllers",
+               Recording.bytes_for(total / scenario.bus.cycle_s, len(names)))
+    bar, task = progress_bar(f"simulating {len(names)} controllers", total, unit="s",
+                             enabled=progress_enabled(args.no_progress), transient=True)
+    with bar:
         result = run_benchmark(scenario, names, gains=gains, duration_s=args.duration,
                                pre_roll_s=args.pre_roll, seed=args.seed,
                                on_tick=lambda k, t: bar.update(task, completed=t)

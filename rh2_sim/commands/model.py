@@ -54,10 +54,10 @@ def run(args: argparse.Namespace) -> int:
     print(f"{robot.label}: mass {description.total_mass_kg:.2f} kg, standing CoM height "
           f"{com[2]:.3f} m, trunk at {pose.base_position_m[2]:.3f} m")
     w = max(10, *(len(a.motor_name) + 1 for a in actuators.values()))
-    print(f"{'joint':<18}{'lower':>8}{'upper':>8}{'stand':>8}  {'motor':<{w + 1}}{'N':>5}"
+    print(f"{'joint':<18}{'lower':>8}{'upper':>8}{'stand':>8}  {'motor':<{w}}{'N':>5}"
           f"{'c':>8}{'speed':>7}{'static':>8}{'cont.':>7}{'peak':>7}{'m_cont':>8}{'m_peak':>8}")
-    print(f"{'':<18}{'[rad]':>8}{'[rad]':>8}{'[rad]':>8}  {'':<{w}}{'':>5}{'[Nm/r]':>8}"
-          f"{'[r/s]':>7}{'[Nm]':>8}{'[Nm]':>7}{'[Nm]':>7}")
+    print(f"{'':<18}{'[rad]':>8}{'[rad]':>8}{'[rad]':>8}  {'':<{w}}{'[-]':>5}{'[Nm/r]':>8}"
+          f"{'[r/s]':>7}{'[Nm]':>8}{'[Nm]':>7}{'[Nm]':>7}{'[%]':>8}{'[%]':>8}")
     sizing = size_actuators(actuators, model=model, standing=pose,
                             single_support=robot.single_support_pose)
     for joint, q, s in zip(description.joints, pose.joint_positions_rad, sizing, strict=True):

@@ -7,39 +7,45 @@ import json
 import time
 from pathlib import Path
 
+from rh2_sim.commands.options import add_controllers, add_no_progress, add_scenario
+
 __all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--samples", type=int, default=1000, help="number of samples (1000)")
-    parser.add_argument("--seed", type=int, default=0, help="master seed (0)")
-    parser.add_argument("--controllers", default="pidff,ipid",
-                        help="comma-separated controllers (pidff,ipid)")
-    parser.add_argument("--scenario", default="feasible",
-                        help="benchmark scenario for bus, gains and run length (feasible)")
-    parser.add_argument("--duration", type=float, default=None,
+    add_scenario(parser, "feasible", "benchmark scenario for bus, gains and run length: "
+                                     "paper | feasible | PATH to a scenario TOML")
+    add_controllers(parser, "pidff,ipid", "pid, hlpid, pidff, ipid, ipid2, adrc")
+    parser.add_argument("--samples", type=int, default=1000,
+                        help="number of samples (default: 1000)")
+    parser.add_argument("--seed", type=int, default=0, help="master seed (default: 0)")
+    parser.add_argument("--duration", type=float, default=None, metavar="S",
                         help="measured window [s] (default: the scenario's)")
-    parser.add_argument("--pre-roll", type=float, default=None,
+    parser.add_argument("--pre-roll", type=float, default=None, metavar="S",
                         help="settling period before the window [s] (default: the scenario's)")
     parser.add_argument("--batch-size", type=int, default=100,
-                        help="samples per batch, one MuJoCo model each (100)")
+                        help="samples per batch, one MuJoCo model each (default: 100)")
     parser.add_argument("--valid-j-tot", type=float, default=0.2,
-                        help="valid sample: J_tot <= this (0.2)")
+                        help="valid sample: J_tot <= this (default: 0.2)")
     parser.add_argument("--physics-step", type=float, default=None, metavar="S",
-                        help="MuJoCo step [s], a divisor of the control cycle (0.0002; its "
-                             "convergence table is in docs/performance.md)")
+                        help="MuJoCo step [s], a divisor of the control cycle; its "
+                             "convergence table is in docs/performance.md (default: 0.0002)")
     parser.add_argument("--integrator", choices=("euler", "implicitfast"), default=None,
-                        help="MuJoCo integrator (euler; the benchmark's is implicitfast)")
+                        help="MuJoCo integrator; the benchmark's is implicitfast "
+                             "(default: euler)")
     parser.add_argument("--domain", type=Path, default=None,
                         help="summary.json of `rh2-sim domain`: draw within the intersection "
                              "of its controllers' domains (default: the paper's Table 2)")
-    parser.add_argument("--workers", type=int, default=None, help="local processes (all cores)")
+    parser.add_argument("--workers", type=int, default=None,
+                        help="local processes (default: all cores)")
     parser.add_argument("--scheduler", default=None,
-                        help="Dask scheduler address (tcp://host:8786); needs rh2-sim[cluster]")
-    parser.add_argument("--out", type=Path, default=None,
+                        help="Dask scheduler address tcp://host:8786, needs rh2-sim[cluster] "
+                             "(default: none, local processes)")
+    parser.add_argument("--out", type=Path, default=None, metavar="DIR",
                         help="run directory (default: runs/montecarlo-<timestamp>)")
     parser.add_argument("--resume", action="store_true",
                         help="finish the interrupted study in --out")
+    add_no_progress(parser)
 
 
 def _distribution(path: Path | None):
@@ -51,7 +57,9 @@ def _distribution(path: Path | None):
 
 
 def run(args: argparse.Namespace) -> int:
+    from rh2_sim.commands.options import controller_names
     from rh2_sim.errors import ConfigError
+    from rh2_sim.progress import progress_enabled
     from rh2_sim.studies.executor import open_executor
     from rh2_sim.studies.mc_setup import controller_setup
     from rh2_sim.studies.mc_study import McStudy
@@ -61,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
     if args.resume and args.out is None:
         raise ConfigError("--resume needs the --out directory of the interrupted study")
     scenario = load_scenario(args.scenario)
-    names = tuple(n.strip() for n in args.controllers.split(",") if n.strip())
+    names = controller_names(args.controllers)
     gains, model, notes = controller_setup(scenario, names)
     study = McStudy(
         samples=args.samples, seed=args.seed, controllers=names, batch_size=args.batch_size,
@@ -76,7 +84,8 @@ def run(args: argparse.Namespace) -> int:
     print("; ".join(notes))
     start = time.perf_counter()
     with open_executor(args.scheduler, args.workers) as ex:
-        summary = run_montecarlo(study, out, ex, resume=args.resume)
+        summary = run_montecarlo(study, out, ex, resume=args.resume,
+                                 progress=progress_enabled(args.no_progress))
     wall = time.perf_counter() - start
     print(json.dumps(summary["controllers"], indent=2))
     print(f"{study.samples} samples x {len(names)} controllers in {wall:.1f} s "

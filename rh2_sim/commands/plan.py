@@ -7,33 +7,28 @@ import json
 import time
 from pathlib import Path
 
+from rh2_sim.commands.options import add_scenario
+
 __all__ = ["add_arguments", "run"]
 
 DEFAULT_SCENARIO = Path("gaits/acyclic_step.toml")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "scenario",
-        nargs="?",
-        type=Path,
-        default=DEFAULT_SCENARIO,
-        help=f"scenario TOML file (default: {DEFAULT_SCENARIO})",
-    )
-    parser.add_argument(
-        "--out",
-        type=Path,
-        default=None,
+    add_scenario(parser, DEFAULT_SCENARIO, "scenario TOML file or shipped scenario name",
+                 positional=True)
+    parser.add_argument("--out", type=Path, default=None, metavar="DIR",
         help="run directory to write (default: runs/plan-<scenario>-<timestamp>)",
     )
 
 
 def run(args: argparse.Namespace) -> int:
+    from rh2_sim.commands.options import scenario_arg
     from rh2_sim.planning import load_scenario, plan_gait, plot_plan, scenario_to_toml
     from rh2_sim.planning.scenario_loader import resolve_scenario_path
     from rh2_sim.rundir import atomic_run_dir, check_destination
 
-    scenario = load_scenario(resolve_scenario_path(args.scenario))
+    scenario = load_scenario(resolve_scenario_path(Path(scenario_arg(args))))
     out = check_destination(
         args.out or Path("runs") / f"plan-{scenario.name}-{time.strftime('%Y%m%d-%H%M%S')}")
     start = time.perf_counter()

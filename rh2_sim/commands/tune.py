@@ -11,6 +11,7 @@ import sys
 from dataclasses import asdict, replace
 from pathlib import Path
 
+from rh2_sim.commands.options import add_controllers, add_scenario
 from rh2_sim.errors import ConfigError
 from rh2_sim.rundir import check_parent_writable, write_atomic
 
@@ -18,17 +19,14 @@ __all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--scenario", default="feasible",
-                        help="paper | feasible | PATH to a scenario TOML (default: feasible)")
-    parser.add_argument("--controller", default="all",
-                        help="all | NAME[,NAME] of hlpid, pidff, ipid, ipid2, adrc (pid has no "
-                             "gains)")
+    add_scenario(parser, "feasible", "paper | feasible | PATH to a scenario TOML")
+    add_controllers(parser, "all", "hlpid, pidff, ipid, ipid2, adrc; pid has no gains")
     parser.add_argument("--budget", type=float, default=60.0,
                         help="wall-clock budget per controller [s] (default: 60)")
     parser.add_argument("--max-saturation", type=float, default=0.05, metavar="S",
                         help="constraint: fraction of ticks with the motor voltage clamped "
-                             "≤ S (default: 0.05; 1 disables it, e.g. for the paper-literal "
-                             "scenario, which saturates by construction)")
+                             "≤ S; 1 disables it, e.g. for the paper-literal scenario, which "
+                             "saturates by construction (default: 0.05)")
     parser.add_argument("--seed", type=int, default=None,
                         help="encoder-noise seed (default: the scenario's)")
     parser.add_argument("--identify-only", action="store_true",
@@ -58,8 +56,8 @@ def run(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     if args.seed is not None:
         scenario = replace(scenario, seed=args.seed)
-    names = CONTROLLER_NAMES if args.controller == "all" else check_names(
-        args.controller.split(","))
+    names = CONTROLLER_NAMES if args.controllers == "all" else check_names(
+        args.controllers.split(","))
     settings = TuneSettings(budget_s=args.budget, max_saturation=args.max_saturation)
     out = args.out or gains_path(scenario.name)
     check_parent_writable(out, "gains file")  # before any file is rewritten

@@ -13,11 +13,11 @@ __all__ = ["add_arguments", "run", "viewer_command"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("recording", type=Path, help="a .rrd file written by `rh2-sim walk "
-                                                     "--rerun`")
+    parser.add_argument("recording", type=Path, metavar="FILE.rrd",
+                        help="a Rerun recording written by `rh2-sim walk --rerun FILE.rrd`")
     parser.add_argument("--web", action="store_true",
                         help="use the web viewer even when a display exists")
-    parser.add_argument("--port", type=int, default=9090, help="web viewer port (default 9090)")
+    parser.add_argument("--port", type=int, default=9090, help="web viewer port (default: 9090)")
 
 
 def viewer_command(recording: Path, web: bool, port: int) -> list[str]:
@@ -32,8 +32,13 @@ def viewer_command(recording: Path, web: bool, port: int) -> list[str]:
 def run(args: argparse.Namespace) -> int:
     from rh2_sim.errors import ConfigError
 
-    if not args.recording.is_file():
-        raise ConfigError(f"no such recording: {str(args.recording)!r}")
+    rec = args.recording
+    if rec.suffix != ".rrd":
+        raise ConfigError(f"{str(rec)!r} is not a Rerun recording: `rh2-sim view` needs the "
+                          f".rrd file that `rh2-sim walk --rerun FILE.rrd` writes")
+    if not rec.is_file():
+        raise ConfigError(f"no such recording: {str(rec)!r}"
+                          + (" (it is a directory)" if rec.is_dir() else ""))
     cmd = viewer_command(args.recording, args.web, args.port)
     print(" ".join(cmd))
     return subprocess.call(cmd)

@@ -61,6 +61,17 @@ class Recording:
         """Write every array to a compressed NPZ file."""
         np.savez_compressed(path, **{f.name: getattr(self, f.name) for f in fields(self)})
 
+    BOOL_FIELDS = ("saturated", "sample_valid", "command_delivered")
+    """The fields of one byte per sample (the others are float64)."""
+
+    @classmethod
+    def bytes_for(cls, n_tick: float, n_channel: int) -> float:
+        """Bytes a recording of ``n_tick`` ticks of ``n_channel`` joints (n_sim × n_joint)
+        takes: 8 per tick for the time, 8 per float sample, 1 per boolean sample."""
+        per = sum(1 if f.name in cls.BOOL_FIELDS else 8 for f in fields(cls)
+                  if f.name != "time_s")
+        return float(n_tick) * (8 + per * n_channel)
+
     @classmethod
     def load(cls, path: str | Path) -> Recording:
         with np.load(path) as z:

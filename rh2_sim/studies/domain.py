@@ -25,7 +25,9 @@ is one multi-fixture MuJoCo model; controllers run in parallel through the execu
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import math
+from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import as_completed
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -70,8 +72,8 @@ class DomainSearch:
             raise ConfigError("--params: no Table 2 symbol given; choose from: "
                               + ", ".join(PHYSICAL))
         for name, ok, allowed in (
-                ("duration_s", self.duration_s > 0, "a number > 0 [s]"),
-                ("pre_roll_s", self.pre_roll_s >= 0, "a number >= 0 [s]"),
+                ("duration_s", 0 < self.duration_s < math.inf, "a number > 0 [s], finite"),
+                ("pre_roll_s", 0 <= self.pre_roll_s < math.inf, "a number >= 0 [s], finite"),
                 ("j_tot_max", self.j_tot_max > 0, "a number > 0"),
                 ("max_factor", self.max_factor >= 2, "a number >= 2"),
                 ("rounds", _is_int(self.rounds) and self.rounds >= 0, "an integer >= 0"),
@@ -111,21 +113,42 @@ def _interior(lo: float, hi: float, n: int) -> list[float]:
     return list(lo + (hi - lo) * t)
 
 
-def _run(executor, search, jobs: dict) -> dict:
+class _Count:
+    """Probes done and (an upper bound of) the probes to run, reported to ``on_probes``."""
+
+    def __init__(self, total: int, on_probes: Callable[[int, int], None] | None):
+        self.done, self.total, self.on_probes = 0, total, on_probes
+
+    def add(self, done: int = 0, fewer: int = 0) -> None:
+        self.done += done
+        self.total -= fewer
+        if self.on_probes is not None:
+            self.on_probes(self.done, self.total)
+
+
+def _run(executor, search, jobs: dict, count: _Count) -> dict:
     """``jobs``: controller → list of (symbol, factor); returns the same keys → stable flags."""
-    futures = {c: executor.submit(probe, search, c, pts) for c, pts in jobs.items() if pts}
-    return {c: f.result() for c, f in futures.items()}
+    futures = {executor.submit(probe, search, c, pts): c for c, pts in jobs.items() if pts}
+    for f in as_completed(futures):
+        count.add(done=len(jobs[futures[f]]))
+    return {c: f.result() for f, c in futures.items()}
 
 
-def search_domains(search: DomainSearch, executor) -> dict:
+def search_domains(search: DomainSearch, executor,
+                   on_probes: Callable[[int, int], None] | None = None) -> dict:
     """Per controller and symbol: ``{"nominal_stable", "lower", "upper", "lower_capped",
     "upper_capped", "lower_unstable", "upper_unstable"}`` (values in SI units; ``*_unstable``
-    is the nearest unstable value found, None if capped)."""
+    is the nearest unstable value found, None if capped).
+
+    ``on_probes(done, total)`` is called as probes finish (``total``: an upper bound of all
+    the probes, lowered as refinement rounds turn out smaller)."""
     sides = [(s, side) for s in search.symbols for side in (-1, 1)]
     jobs = {c: [(s, 1.0) for s in search.symbols[:1]] +
             [(s, f) for s, side in sides for f in _bracket_factors(search, s, side)]
             for c in search.controllers}
-    flags = _run(executor, search, jobs)
+    per_round = len(search.controllers) * len(sides) * search.points
+    count = _Count(sum(map(len, jobs.values())) + search.rounds * per_round, on_probes)
+    flags = _run(executor, search, jobs, count)
     state = {}
     for c in search.controllers:
         it = iter(flags[c])
@@ -144,7 +167,8 @@ def search_domains(search: DomainSearch, executor) -> dict:
         for (c, s, _side), (fs, fu, ok) in state.items():
             if ok and fu is not None:
                 jobs[c] += [(s, f) for f in _interior(fs, fu, search.points)]
-        flags = {c: iter(v) for c, v in _run(executor, search, jobs).items()}
+        count.add(fewer=per_round - sum(map(len, jobs.values())))
+        flags = {c: iter(v) for c, v in _run(executor, search, jobs, count).items()}
         for (c, _s, _side), st in state.items():
             if not (st[2] and st[1] is not None):
                 continue

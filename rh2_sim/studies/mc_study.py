@@ -8,6 +8,7 @@ from :func:`~rh2_sim.studies.sampling.draw_sample` by its index alone.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
 
@@ -69,8 +70,10 @@ class McStudy:
                 raise ConfigError(f"{name} = {v!r} is invalid; allowed: an integer >= 1")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ConfigError(f"seed = {self.seed!r} is invalid; allowed: an integer >= 0")
-        if not (self.duration_s > 0 and self.pre_roll_s >= 0 and self.valid_j_tot > 0):
-            raise ConfigError("need duration_s > 0, pre_roll_s >= 0 and valid_j_tot > 0; got "
+        if not (0 < self.duration_s < math.inf and 0 <= self.pre_roll_s < math.inf
+                and self.valid_j_tot > 0):
+            raise ConfigError("need duration_s > 0, pre_roll_s >= 0 (both finite, in s) and "
+                              "valid_j_tot > 0; got "
                               f"{self.duration_s!r}, {self.pre_roll_s!r}, {self.valid_j_tot!r}")
         step, cycle = self.physics_step_s, self.bus.cycle_s
         n = round(cycle / step) if isinstance(step, float | int) and step > 0 else 0

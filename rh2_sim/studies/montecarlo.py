@@ -12,7 +12,6 @@ order of completion and interruptions do not change them.
 from __future__ import annotations
 
 import json
-import sys
 import time
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Executor, wait
@@ -20,28 +19,12 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 
+from rh2_sim.progress import progress_bar
 from rh2_sim.studies.mc_report import plot_fig6, summarize
 from rh2_sim.studies.mc_study import McStudy, run_batch
 from rh2_sim.studies.rundir import RunDir
 
 __all__ = ["run_montecarlo"]
-
-
-def _progress(total: int, done: int, enabled: bool):
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
-
-    bar = Progress(TextColumn("Monte Carlo"), BarColumn(), MofNCompleteColumn(),
-                   TextColumn("samples"), TimeElapsedColumn(), TextColumn("ETA"),
-                   TimeRemainingColumn(), disable=not enabled)
-    task = bar.add_task("mc", total=total, completed=done)
-    return bar, task
 
 
 def run_montecarlo(study: McStudy, out: str | Path, executor: Executor, *,
@@ -59,8 +42,8 @@ def run_montecarlo(study: McStudy, out: str | Path, executor: Executor, *,
     done = rd.done()
     todo = [k for k in range(study.n_batches) if k not in done]
     n_done = sum(len(study.batch_indices(k)) for k in done)
-    enabled = sys.stderr.isatty() if progress is None else progress
-    bar, task = _progress(study.samples, n_done, enabled)
+    bar, task = progress_bar("Monte Carlo", study.samples, completed=n_done, unit="samples",
+                             enabled=progress)
     t0 = time.perf_counter()
     limit = max_in_flight or len(todo) or 1
     queue, running = list(todo), {}

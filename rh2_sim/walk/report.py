@@ -56,7 +56,7 @@ def print_comparison(summaries: Mapping[str, Mapping]) -> None:
 
     tab = Table(title="Controllers on the same step (maneuver)")
     for col in ("controller", "mode", "ankles max |e| [deg]", "knees max |e| [deg]",
-                "all joints max |e| [deg]", "foot x [mm]", "foot z [mm]", "fell", "RTF"):
+                "all joints max |e| [deg]", "foot x [mm]", "foot z [mm]", "fell", "RTF [-]"):
         tab.add_column(col, justify="left" if col in ("controller", "mode") else "right")
     for name, s in summaries.items():
         j = s["joints"]

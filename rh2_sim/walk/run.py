@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,7 +20,7 @@ from rh2_sim.walk.gains import LegGains, load_leg_gains
 from rh2_sim.walk.legs import DEFAULT_SINK_M, LegPlant, build_leg_plant
 from rh2_sim.walk.reference import PlanReference
 
-__all__ = ["WalkResult", "run_walk"]
+__all__ = ["WalkResult", "run_walk", "walk_recording_bytes"]
 
 
 @dataclass(frozen=True)
@@ -52,8 +53,25 @@ class WalkResult:
         return self.sim_time_s / self.wall_time_s
 
 
-def run_walk(config: WalkConfig, plan: GaitPlan | None = None) -> WalkResult:
-    """Simulate ``config``; ``plan`` (the scenario's) is computed when not given."""
+def walk_recording_bytes(config: WalkConfig) -> float:
+    """A lower bound of the memory a walk of ``config`` fills [bytes]: the plan (a
+    configuration, its rates and the joint references per control sample), the joint
+    recording and the body recording (at least one body per joint, plus the trunk), all
+    float64. Checked before planning, so an absurd duration is refused at once."""
+    n_joint = len(JOINT_NAMES)
+    dt = config.scenario.timing.control_dt_s
+    n_plan = config.scenario.timing.duration_s / dt + 1
+    n_tick = config.duration_s / dt
+    plan_floats = (n_joint + 7) + 2 * (n_joint + 6) + 3 * n_joint  # q, v, a; q, qd, qdd
+    body_floats = 7 * (n_joint + 1) + 6 + 3 + 1 + 2 + 1  # pose per body, soles, CoM, ...
+    return (8 * n_plan * plan_floats + 8 * n_tick * body_floats
+            + Recording.bytes_for(n_tick, n_joint))
+
+
+def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
+             on_tick: Callable[[int, float], None] | None = None) -> WalkResult:
+    """Simulate ``config``; ``plan`` (the scenario's) is computed when not given.
+    ``on_tick(k, t)`` is called at every control tick (progress)."""
     sc = config.scenario
     plan = plan_gait(sc) if plan is None else plan
     cl = sc.closed_loop
@@ -74,7 +92,9 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None) -> WalkResult:
     recorder = BodyRecorder(legs.model, legs.plant.data, n_tick)
     start = time.perf_counter()
     joints, diverged = run_closed_loop(legs.plant, controller, reference, timing, noise,
-                                       config.duration_s, on_tick=recorder,
+                                       config.duration_s,
+                                       on_tick=recorder if on_tick is None
+                                       else lambda k, t: (recorder(k, t), on_tick(k, t)),
                                        initial_qpos=qpos, raise_on_divergence=False,
                                        fault_rng=fault_generator(config.seed))
     wall = time.perf_counter() - start

@@ -32,6 +32,8 @@ FILES: dict[str, str] = {
     "joint_fault_key": "[faults]\nsensor_jiter_s = 0.001\n",
     "joint_fault_rate": "[faults]\nsensor_frame_loss = -0.1\n",
     "not_a_domain": "{\"controllers\": 3}\n",
+    # -- CLI bad inputs (issue 15) --
+    "walk_post_roll_huge": "[timing]\npost_roll_s = 1e7\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -191,6 +193,27 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      "actuator data file", 2),
     ("model: unknown robot", ["model", "--check", "--robot", "asimo"],
      "invalid choice: 'asimo' (choose from 'rh2', 'talos')", 2),
+    # -- CLI bad inputs (issue 15) --
+    ("joint: recording larger than the memory", ["joint", "--duration", "1e9"],
+     "joint --duration 1e9 s with 6 controllers would record 191 TB; this machine has", 2),
+    ("joint: infinite duration", ["joint", "--duration", "inf"],
+     "--duration = inf is invalid; allowed: a number > 0 [s], finite", 2),
+    ("walk: scenario recording larger than the memory", ["walk", "{walk_post_roll_huge}"],
+     "walk scenario 'walk_post_roll_huge' (1e7 s simulated) would record at least", 2),
+    ("montecarlo: infinite duration", ["montecarlo", "--duration", "inf"],
+     "need duration_s > 0, pre_roll_s >= 0 (both finite, in s)", 2),
+    ("montecarlo: infinite pre-roll", ["montecarlo", "--pre-roll", "inf"],
+     "need duration_s > 0, pre_roll_s >= 0 (both finite, in s)", 2),
+    ("domain: infinite duration", ["domain", "--duration", "inf"],
+     "duration_s = inf is invalid; allowed: a number > 0 [s], finite", 2),
+    ("walk: Rerun file in a missing directory", ["walk", "--rerun", "{tmp}/no/such/x.rrd"],
+     "does not exist; create it or choose another FILE.rrd", 2),
+    ("walk: Rerun file not .rrd", ["walk", "--rerun", "{tmp}/walk.json"],
+     "is invalid; allowed: a FILE.rrd", 2),
+    ("walk: scenario given twice", ["walk", "{walk_unknown_key}", "--scenario",
+                                    "{walk_nan}"], "scenario given twice", 2),
+    ("view: not a Rerun recording", ["view", "{tmp}/summary.json"],
+     "is not a Rerun recording: `rh2-sim view` needs the .rrd file", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 

@@ -11,6 +11,7 @@ import pytest
 
 from rh2_sim.bus import BusTiming, EncoderNoise
 from rh2_sim.cli import main
+from rh2_sim.commands.walk import EXIT_FELL
 from rh2_sim.errors import DivergenceError
 from rh2_sim.params import BusParams
 from rh2_sim.plant import build_fixture
@@ -66,11 +67,11 @@ default = { kp = 30.0, ki = 0.0, kd = 0.0 }
 
 
 def test_a_fall_in_the_walk_names_time_body_and_quantity(tmp_path, capsys):
-    """The command writes the run (nothing lost), then stops with one line, status 1."""
+    """The command writes the run (nothing lost), then stops with one line, status 3."""
     gains, out = tmp_path / "absurd.toml", tmp_path / "run"
     gains.write_text(ABSURD_GAINS)
     assert main(["walk", "--controller", "hlpid", "--gains", str(gains), "--out",
-                 str(out)]) == 1
+                 str(out)]) == EXIT_FELL
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
     assert re.fullmatch(r"rh2-sim walk: hlpid: fell at t = \d+\.\d{4} s: (left|right)_sole "
@@ -79,3 +80,18 @@ def test_a_fall_in_the_walk_names_time_body_and_quantity(tmp_path, capsys):
     assert summary["fell"] and summary["fall"]["body"].endswith("_sole")
     assert summary["fall"]["quantity"] == "stance slip [m]"
     assert summary["fall"]["time_s"] == pytest.approx(float(err[0].split("t = ")[1][:6]))
+
+
+def test_every_controller_falling_is_not_a_success(tmp_path, capsys):
+    """``--controllers A,B`` when both fall: status 3 (not 0), one line per fallen run,
+    every run written and marked in its summary and in comparison.json."""
+    gains, out = tmp_path / "absurd.toml", tmp_path / "run"
+    gains.write_text(ABSURD_GAINS + ABSURD_GAINS.split("\n", 1)[1].replace("hlpid", "pidff"))
+    assert main(["walk", "--controllers", "hlpid,pidff", "--gains", str(gains), "--out",
+                 str(out), "--no-progress"]) == EXIT_FELL
+    err = capsys.readouterr().err.strip().splitlines()
+    assert [line.split(":")[1].strip() for line in err] == ["hlpid", "pidff"], err
+    comparison = json.loads((out / "comparison.json").read_text())
+    for name in ("hlpid", "pidff"):
+        assert comparison[name]["fell"]
+        assert json.loads((out / f"{name}_summary.json").read_text())["fell"]

@@ -56,3 +56,21 @@ def test_real_probe_nominal_stable_and_a_very_soft_joint_unstable():
     search = DomainSearch(base=base, pre_roll_s=0.5, duration_s=1.0)
     # c = 200/64 N·m/rad puts the joint's resonance at 0.5 Hz, far below the 5 Hz reference
     assert domain.probe(search, "pidff", [("c", 1.0), ("c", 1.0 / 64)]) == [True, False]
+
+
+def test_progress_counts_every_probe_and_ends_at_the_total(monkeypatch):
+    """``on_probes(done, total)``: ``done`` grows to the number of probes actually run and
+    ``total`` (an upper bound, lowered round by round) ends equal to it."""
+    calls, ran = [], []
+    search = DomainSearch(controllers=("pidff", "ipid"), symbols=("J_l", "C_t"))
+
+    def counting_probe(s, c, points):
+        ran.append(len(points))
+        return _fake_probe(s, c, points)
+
+    monkeypatch.setattr(domain, "probe", counting_probe)
+    with ThreadPoolExecutor(2) as ex:
+        search_domains(search, ex, on_probes=lambda done, total: calls.append((done, total)))
+    dones = [d for d, _ in calls]
+    assert dones == sorted(dones) and all(d <= t for d, t in calls)
+    assert calls[-1] == (sum(ran), sum(ran))

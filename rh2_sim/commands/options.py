@@ -1,0 +1,67 @@
+"""The options every command spells the same way: ``--scenario``, ``--controllers``,
+``--no-progress``; and the help layout (defaults shown as ``(default: X)``).
+
+``--controller`` stays an alias of ``--controllers`` (older scripts and docs use it). The
+step commands (``walk``, ``plan``) also take the scenario as a positional shorthand.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from rh2_sim.errors import ConfigError
+
+__all__ = ["add_scenario", "add_controllers", "add_no_progress", "controller_names",
+           "scenario_arg", "DEFAULT_HELP_SUFFIX"]
+
+DEFAULT_HELP_SUFFIX = "(default: "
+"""How every option's help shows its default: ``... (default: X)`` at the end."""
+
+
+def add_scenario(parser: argparse.ArgumentParser, default: str | Path, choices: str, *,
+                 positional: bool = False) -> None:
+    """``--scenario`` (``choices``: what it accepts); with ``positional`` the scenario may
+    also be given as the first argument (read it back with :func:`scenario_arg`)."""
+    help_text = f"{choices} (default: {default})"
+    if positional:
+        parser.add_argument("scenario_pos", nargs="?", default=None, metavar="SCENARIO",
+                            help="shorthand for --scenario SCENARIO")
+        parser.set_defaults(scenario_default=default)
+        default = None
+    parser.add_argument("--scenario", default=default, metavar="SCENARIO", help=help_text)
+
+
+def scenario_arg(args: argparse.Namespace) -> str | Path:
+    """The scenario of a command with a positional shorthand: ``--scenario`` or the
+    positional one (not both, unless equal), else the default."""
+    pos, opt = getattr(args, "scenario_pos", None), args.scenario
+    if pos is not None and opt is not None and str(pos) != str(opt):
+        raise ConfigError(f"scenario given twice ({str(pos)!r} and --scenario {str(opt)!r}); "
+                          f"give one")
+    return pos if pos is not None else opt if opt is not None else args.scenario_default
+
+
+def add_controllers(parser: argparse.ArgumentParser, default: str, choices: str) -> None:
+    """``--controllers all | NAME[,NAME]`` (alias ``--controller``)."""
+    parser.add_argument("--controllers", "--controller", dest="controllers", default=default,
+                        metavar="NAMES",
+                        help=f"all, or comma-separated names of: {choices} "
+                             f"(default: {default})")
+
+
+def controller_names(text: str) -> tuple[str, ...]:
+    """``all`` or a comma-separated list, checked (one line naming a bad name)."""
+    from rh2_sim.control import CONTROLLER_NAMES
+    from rh2_sim.studies.benchmark import check_names
+
+    if text.strip() == "all":
+        return tuple(CONTROLLER_NAMES)
+    return check_names([n.strip() for n in text.split(",") if n.strip()])
+
+
+def add_no_progress(parser: argparse.ArgumentParser) -> None:
+    """``--no-progress``: no progress bar (it is drawn on stderr, only on a terminal)."""
+    parser.add_argument("--no-progress", action="store_true",
+                        help="no progress bar (one is drawn on stderr only when it is a "
+                             "terminal)")
