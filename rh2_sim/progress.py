@@ -35,7 +35,7 @@ def progress_bar(label: str, total: float, *, completed: float = 0.0, unit: str 
     )
 
     enabled = progress_enabled() if enabled is None else enabled
-    count = ([TextColumn("{task.completed:.1f}/{task.total:g} s")] if unit == "s"
+    count = ([TextColumn("{task.completed:.1f}/{task.total:.1f} s")] if unit == "s"
              else [MofNCompleteColumn(), TextColumn(unit)])
     bar = Progress(TextColumn("{task.description}"), BarColumn(), *count,
                    TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),

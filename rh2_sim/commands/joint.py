@@ -40,6 +40,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _table(result):
+    from rich.markup import escape
     from rich.table import Table
 
     t = Table(title=f"Table 1 — scenario '{result.scenario.name}', window "
@@ -48,7 +49,7 @@ def _table(result):
     for col in ("controller", "mean|e| [rad]", "median|e| [rad]", "max|e| [rad]",
                 "RMS e [rad]", "FFT mean u_m [-]", "centroid [Hz]", "saturated [%]",
                 "pre-roll mean|e| [rad]"):
-        t.add_column(col, justify="right")
+        t.add_column(escape(col), justify="right")  # else rich reads "[rad]" as a style tag
     for n in result.names:
         m, p = result.metrics[n], result.pre_roll_metrics.get(n)
         t.add_row(n + (" (diverged)" if result.diverged[n] else ""),

@@ -16,6 +16,7 @@ def _console():
 
 def print_walk(summary: Mapping) -> None:
     """The per-joint table over the maneuver, then foot, fall, other phases and timing."""
+    from rich.markup import escape  # "[deg]" would be read as a style tag
     from rich.table import Table
 
     c = _console()
@@ -25,7 +26,7 @@ def print_walk(summary: Mapping) -> None:
                       f"maneuver t = {w[0]:.2f}–{w[1]:.2f} s")
     for col in ("joint", "max |e| [deg]", "RMS e [deg]", "peak load [N·m]", "peak i [A]",
                 "V sat [%]", "I sat [%]"):
-        tab.add_column(col, justify="left" if col == "joint" else "right")
+        tab.add_column(escape(col), justify="left" if col == "joint" else "right")
     for name, m in summary["joints"].items():
         tab.add_row(name, f"{m['max_abs_error_deg']:.3f}", f"{m['rms_error_deg']:.3f}",
                     f"{m['max_abs_load_nm']:.1f}", f"{m['peak_current_a']:.2f}",
@@ -52,12 +53,13 @@ def print_walk(summary: Mapping) -> None:
 
 def print_comparison(summaries: Mapping[str, Mapping]) -> None:
     """One row per controller: worst ankle, knee, any joint, foot x/z, fall, RTF."""
+    from rich.markup import escape  # "[deg]" would be read as a style tag
     from rich.table import Table
 
     tab = Table(title="Controllers on the same step (maneuver)")
     for col in ("controller", "mode", "ankles max |e| [deg]", "knees max |e| [deg]",
                 "all joints max |e| [deg]", "foot x [mm]", "foot z [mm]", "fell", "RTF [-]"):
-        tab.add_column(col, justify="left" if col in ("controller", "mode") else "right")
+        tab.add_column(escape(col), justify="left" if col in ("controller", "mode") else "right")
     for name, s in summaries.items():
         j = s["joints"]
         ank = max(v["max_abs_error_deg"] for k, v in j.items() if "ankle" in k)

@@ -89,8 +89,11 @@ def test_every_controller_falling_is_not_a_success(tmp_path, capsys):
     gains.write_text(ABSURD_GAINS + ABSURD_GAINS.split("\n", 1)[1].replace("hlpid", "pidff"))
     assert main(["walk", "--controllers", "hlpid,pidff", "--gains", str(gains), "--out",
                  str(out), "--no-progress"]) == EXIT_FELL
-    err = capsys.readouterr().err.strip().splitlines()
+    printed = capsys.readouterr()
+    err = printed.err.strip().splitlines()
     assert [line.split(":")[1].strip() for line in err] == ["hlpid", "pidff"], err
+    for unit in ("max |e| [deg]", "[mm]", "[N·m]", "[A]", "RTF [-]"):  # shown, not markup
+        assert unit in printed.out, unit
     comparison = json.loads((out / "comparison.json").read_text())
     for name in ("hlpid", "pidff"):
         assert comparison[name]["fell"]

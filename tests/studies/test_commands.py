@@ -137,3 +137,12 @@ def test_progress_bar_on_stderr_only_on_a_terminal_unless_refused(monkeypatch):
     assert bar.console.stderr and not bar.disable
     bar, _ = progress_bar("x", 3, unit="samples", enabled=False)
     assert bar.disable
+
+
+def test_table_1_headers_show_their_units(tmp_path, capsys):
+    assert main(["joint", "--controllers", "pid", "--duration", "0.05", "--pre-roll", "0.05",
+                 "--out", str(tmp_path / "run"), "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    for header in ("mean|e| [rad]", "median|e| [rad]", "max|e| [rad]", "RMS e [rad]",
+                   "[-]", "centroid [Hz]", "saturated [%]", "[rad]"):
+        assert header in out, header
