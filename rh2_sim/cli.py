@@ -47,6 +47,9 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="rh2-sim",
         description="Joint motion control of the RH-2 humanoid under real actuator effects.",
+        epilog="exit status: 0 done, 2 bad input (nothing written), 1 operating-system error, "
+               "3 a walk in which a requested controller fell or diverged (runs written), "
+               "130 interrupted",
     )
     parser.add_argument("--version", action="version", version=f"rh2-sim {__version__}")
     parser.add_argument("--debug", action="store_true", help=_DEBUG_HELP)

@@ -87,12 +87,16 @@ def test_controllers_all_and_alias_mean_the_same():
 
 def test_positional_scenario_is_a_shorthand_for_the_option():
     from rh2_sim.commands.options import scenario_arg
+    from rh2_sim.errors import ConfigError
 
     p = _parser("walk")
     assert str(scenario_arg(p.parse_args([]))) == "gaits/acyclic_step.toml"
     assert scenario_arg(p.parse_args(["x.toml"])) == "x.toml"
     assert scenario_arg(p.parse_args(["--scenario", "x.toml"])) == "x.toml"
     assert scenario_arg(p.parse_args(["x.toml", "--scenario", "x.toml"])) == "x.toml"
+    assert scenario_arg(_parser("plan").parse_args(["--scenario", "y.toml"])) == "y.toml"
+    with pytest.raises(ConfigError, match="scenario given twice"):
+        scenario_arg(_parser("plan").parse_args(["x.toml", "--scenario", "y.toml"]))
 
 
 def test_debug_after_the_subcommand_shows_the_traceback():
