@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
 from pathlib import Path
 
@@ -40,9 +41,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from rh2_sim.commands.options import controller_names
+    from rh2_sim.memory import check_fits, format_seconds
     from rh2_sim.progress import progress_bar, progress_enabled
     from rh2_sim.rundir import atomic_run_dir, check_destination
-    from rh2_sim.studies.domain import DomainSearch, search_domains
+    from rh2_sim.studies.domain import DomainSearch, probe_recording_bytes, search_domains
     from rh2_sim.studies.domain_report import domain_summary, domain_table
     from rh2_sim.studies.executor import open_executor
     from rh2_sim.studies.mc_setup import controller_setup, scenario_case
@@ -59,6 +61,10 @@ def run(args: argparse.Namespace) -> int:
                           j_tot_max=args.j_tot_max, max_factor=args.cap, rounds=args.rounds,
                           points=args.points, gains=gains, pidff_model=model,
                           noise_seed=scenario.seed)
+    if args.scheduler is None:  # local processes: one probe per worker at a time
+        check_fits(f"domain --duration {format_seconds(search.duration_s)} s",
+                   probe_recording_bytes(search) * min(len(names), args.workers or
+                                                       (os.cpu_count() or 1)))
     out = check_destination(
         args.out or Path("runs") / f"domain-{time.strftime('%Y%m%d-%H%M%S')}")
     print("; ".join(notes))

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import time
 from pathlib import Path
 
@@ -59,7 +60,9 @@ def _distribution(path: Path | None):
 def run(args: argparse.Namespace) -> int:
     from rh2_sim.commands.options import controller_names
     from rh2_sim.errors import ConfigError
+    from rh2_sim.memory import check_fits, format_seconds
     from rh2_sim.progress import progress_enabled
+    from rh2_sim.simulation.recording import Recording
     from rh2_sim.studies.executor import open_executor
     from rh2_sim.studies.mc_setup import controller_setup
     from rh2_sim.studies.mc_study import McStudy
@@ -80,6 +83,11 @@ def run(args: argparse.Namespace) -> int:
         valid_j_tot=args.valid_j_tot,
         **({} if args.physics_step is None else {"physics_step_s": args.physics_step}),
         **({} if args.integrator is None else {"integrator": args.integrator}))
+    if args.scheduler is None:  # local processes: a batch per worker at a time
+        per_batch = Recording.bytes_for((study.pre_roll_s + study.duration_s) / study.bus.cycle_s,
+                                        len(names) * min(study.batch_size, study.samples))
+        check_fits(f"montecarlo --duration {format_seconds(study.duration_s)} s",
+                   per_batch * min(study.n_batches, args.workers or (os.cpu_count() or 1)))
     out = args.out or Path("runs") / f"montecarlo-{time.strftime('%Y%m%d-%H%M%S')}"
     print("; ".join(notes))
     start = time.perf_counter()

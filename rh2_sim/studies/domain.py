@@ -134,6 +134,24 @@ def _run(executor, search, jobs: dict, count: _Count) -> dict:
     return {c: f.result() for f, c in futures.items()}
 
 
+def _bracket_jobs(search: DomainSearch) -> dict[str, list[tuple[str, float]]]:
+    """The first probes: per controller, the nominal and every octave out to the cap."""
+    sides = [(s, side) for s in search.symbols for side in (-1, 1)]
+    return {c: [(s, 1.0) for s in search.symbols[:1]] +
+            [(s, f) for s, side in sides for f in _bracket_factors(search, s, side)]
+            for c in search.controllers}
+
+
+def probe_recording_bytes(search: DomainSearch) -> float:
+    """Memory one probe of the bracketing phase fills [bytes]: the closed-loop recording of
+    its cases (one MuJoCo model, one row each) over ``pre_roll_s + duration_s``."""
+    from rh2_sim.simulation.recording import Recording
+
+    n_case = max(len(v) for v in _bracket_jobs(search).values())
+    n_tick = (search.pre_roll_s + search.duration_s) / search.base.bus.cycle_s
+    return Recording.bytes_for(n_tick, n_case)
+
+
 def search_domains(search: DomainSearch, executor,
                    on_probes: Callable[[int, int], None] | None = None) -> dict:
     """Per controller and symbol: ``{"nominal_stable", "lower", "upper", "lower_capped",
@@ -143,9 +161,7 @@ def search_domains(search: DomainSearch, executor,
     ``on_probes(done, total)`` is called as probes finish (``total``: an upper bound of all
     the probes, lowered as refinement rounds turn out smaller)."""
     sides = [(s, side) for s in search.symbols for side in (-1, 1)]
-    jobs = {c: [(s, 1.0) for s in search.symbols[:1]] +
-            [(s, f) for s, side in sides for f in _bracket_factors(search, s, side)]
-            for c in search.controllers}
+    jobs = _bracket_jobs(search)
     per_round = len(search.controllers) * len(sides) * search.points
     count = _Count(sum(map(len, jobs.values())) + search.rounds * per_round, on_probes)
     flags = _run(executor, search, jobs, count)

@@ -214,6 +214,10 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
                                     "{walk_nan}"], "scenario given twice", 2),
     ("view: not a Rerun recording", ["view", "{tmp}/summary.json"],
      "is not a Rerun recording: `rh2-sim view` needs the .rrd file", 2),
+    ("montecarlo: batches larger than the memory", ["montecarlo", "--duration", "1e6"],
+     "montecarlo --duration 1e6 s would record", 2),
+    ("domain: probes larger than the memory", ["domain", "--duration", "1e6"],
+     "domain --duration 1e6 s would record", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
