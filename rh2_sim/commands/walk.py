@@ -92,7 +92,8 @@ def run(args: argparse.Namespace) -> int:
                for name in names}
     first = next(iter(configs.values()))
     check_fits(f"walk scenario {scenario.name!r} ({format_seconds(first.duration_s)} s "
-               f"simulated)", walk_recording_bytes(first), at_least=True)
+               f"simulated, {len(names)} run{'s' * (len(names) > 1)})",
+               walk_recording_bytes(first, len(names)), at_least=True)
     stamp = time.strftime("%Y%m%d-%H%M%S")
     out = check_destination(args.out or Path("runs") / f"walk-{scenario.name}-{stamp}")
     _check_rerun_path(args.rerun)

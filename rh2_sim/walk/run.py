@@ -53,19 +53,20 @@ class WalkResult:
         return self.sim_time_s / self.wall_time_s
 
 
-def walk_recording_bytes(config: WalkConfig) -> float:
-    """A lower bound of the memory a walk of ``config`` fills [bytes]: the plan (a
-    configuration, its rates and the joint references per control sample), the joint
-    recording and the body recording (at least one body per joint, plus the trunk), all
-    float64. Checked before planning, so an absurd duration is refused at once."""
+def walk_recording_bytes(config: WalkConfig, n_runs: int = 1) -> float:
+    """A lower bound of the memory ``n_runs`` walks of ``config`` (one shared plan) fill
+    [bytes]: the plan (a configuration, its rates and the joint references per control
+    sample), per run the joint recording and the body recording (at least one body per
+    joint, plus the trunk), all float64. Checked before planning, so an absurd duration is
+    refused at once."""
     n_joint = len(JOINT_NAMES)
     dt = config.scenario.timing.control_dt_s
     n_plan = config.scenario.timing.duration_s / dt + 1
     n_tick = config.duration_s / dt
     plan_floats = (n_joint + 7) + 2 * (n_joint + 6) + 3 * n_joint  # q, v, a; q, qd, qdd
     body_floats = 7 * (n_joint + 1) + 6 + 3 + 1 + 2 + 1  # pose per body, soles, CoM, ...
-    return (8 * n_plan * plan_floats + 8 * n_tick * body_floats
-            + Recording.bytes_for(n_tick, n_joint))
+    return 8 * n_plan * plan_floats + n_runs * (8 * n_tick * body_floats
+                                                + Recording.bytes_for(n_tick, n_joint))
 
 
 def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,

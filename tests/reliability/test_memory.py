@@ -62,3 +62,6 @@ def test_walk_estimate_is_a_lower_bound_of_what_a_walk_fills():
     plan = result.plan.configuration.nbytes + 3 * result.plan.q_rad.nbytes
     estimate = walk_recording_bytes(config)
     assert 0.5 * (joints + bodies + plan) <= estimate <= joints + bodies + plan
+    # a second controller adds its recordings, not a second plan
+    assert 0.5 * (joints + bodies) <= walk_recording_bytes(config, 2) - estimate <= (
+        joints + bodies)
