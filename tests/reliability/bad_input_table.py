@@ -66,6 +66,8 @@ FILES: dict[str, str | bytes] = {
     "walk_package_missing": "[robot]\nurdf_path = \"package:models/rh2/rh3.urdf\"\n",
     # -- run directories (issue 15) --
     "userdir.partial": "a file of the user's, in the way of a study's partial directory\n",
+    # -- CLI bad inputs (issue 15) --
+    "walk_post_roll_huge": "[timing]\npost_roll_s = 1e7\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -296,6 +298,32 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("montecarlo: a partial directory that is no study",
      ["montecarlo", "--samples", "2", "--out", "{tmp}/userdir"],
      "has no manifest.json, so it is no study that can resume; move or delete", 2),
+    # -- CLI bad inputs (issue 15) --
+    ("joint: recording larger than the memory", ["joint", "--duration", "1e9"],
+     "joint --duration 1e9 s with 6 controllers would record 191 TB; this machine has", 2),
+    ("joint: infinite duration", ["joint", "--duration", "inf"],
+     "--duration = inf is invalid; allowed: a number > 0 [s], finite", 2),
+    ("walk: scenario recording larger than the memory", ["walk", "{walk_post_roll_huge}"],
+     "walk scenario 'walk_post_roll_huge' (1e7 s simulated, 1 run) would record at least",
+     2),
+    ("montecarlo: infinite duration", ["montecarlo", "--duration", "inf"],
+     "need duration_s > 0, pre_roll_s >= 0 (both finite, in s)", 2),
+    ("montecarlo: infinite pre-roll", ["montecarlo", "--pre-roll", "inf"],
+     "need duration_s > 0, pre_roll_s >= 0 (both finite, in s)", 2),
+    ("domain: infinite duration", ["domain", "--duration", "inf"],
+     "duration_s = inf is invalid; allowed: a number > 0 [s], finite", 2),
+    ("walk: Rerun file in a missing directory", ["walk", "--rerun", "{tmp}/no/such/x.rrd"],
+     "does not exist; create it or choose another FILE.rrd", 2),
+    ("walk: Rerun file not .rrd", ["walk", "--rerun", "{tmp}/walk.json"],
+     "is invalid; allowed: a FILE.rrd", 2),
+    ("walk: scenario given twice", ["walk", "{walk_unknown_key}", "--scenario",
+                                    "{walk_nan}"], "scenario given twice", 2),
+    ("view: not a Rerun recording", ["view", "{tmp}/summary.json"],
+     "is not a Rerun recording: `rh2-sim view` needs the .rrd file", 2),
+    ("montecarlo: batches larger than the memory", ["montecarlo", "--duration", "1e6"],
+     "montecarlo --duration 1e6 s would record", 2),
+    ("domain: probes larger than the memory", ["domain", "--duration", "1e6"],
+     "domain --duration 1e6 s would record", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
