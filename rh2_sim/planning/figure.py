@@ -4,34 +4,48 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from rh2_sim.planning.gait_plan import GaitPlan
+from rh2_sim.plotting import label_bands, legend_beside, pyplot
 
-from rh2_sim.planning.gait_plan import GaitPlan  # noqa: E402
-
-__all__ = ["plot_plan"]
+__all__ = ["plot_plan", "plan_figure"]
 
 _PHASE_COLOURS = {
+    "pre_roll": "#eeeeee",
     "double_support": "#dde8f5",
     "single_support": "#f5e3d0",
-    "final_double_support": "#dde8f5",
+    "final_double_support": "#c9dbef",
+    "post_roll": "#eeeeee",
 }
 
 
 def _shade_phases(ax, plan: GaitPlan) -> None:
+    """Shade each phase of ``plan`` on ``ax`` and name it along the top."""
+    bands = {}
     for i, name in enumerate(plan.phase_names):
         sel = plan.time_s[plan.phase == i]
         if name in _PHASE_COLOURS and sel.size:
             ax.axvspan(sel[0], sel[-1], color=_PHASE_COLOURS[name], lw=0)
+            bands[name] = (sel[0], sel[-1])
+    label_bands(ax, bands)
 
 
 def plot_plan(plan: GaitPlan, path: str | Path) -> Path:
-    """Write a PNG of ``plan`` to ``path`` and return it."""
+    """Write :func:`plan_figure` of ``plan`` as PNG to ``path`` and return it."""
+    fig = plan_figure(plan)
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    pyplot().close(fig)
+    return path
+
+
+def plan_figure(plan: GaitPlan):
+    """Feet, CoM and ZMP [m] against time and the support polygons, and the joint
+    references [deg], phases shaded and named (a matplotlib Figure; the caller closes it)."""
+    plt = pyplot()
     t = plan.time_s
-    fig, axes = plt.subplots(2, 2, figsize=(13, 9), constrained_layout=True)
+    fig, axes = plt.subplots(2, 2, figsize=(15, 9), constrained_layout=True)
     ax = axes[0, 0]
     _shade_phases(ax, plan)
     for name, colour in (("left", "tab:blue"), ("right", "tab:red")):
@@ -41,7 +55,7 @@ def plot_plan(plan: GaitPlan, path: str | Path) -> Path:
     ax.plot(t, plan.com_m[:, 0], color="k", label="CoM x")
     ax.plot(t, plan.zmp_m[:, 0], color="tab:green", label="ZMP x")
     ax.set(xlabel="time [s]", ylabel="position [m]", title="Feet, CoM and ZMP (x, z) vs time")
-    ax.legend(fontsize=8, ncol=2, loc="upper left")
+    legend_beside(ax)
     ax.grid(alpha=0.3)
 
     ax = axes[0, 1]
@@ -71,23 +85,19 @@ def plot_plan(plan: GaitPlan, path: str | Path) -> Path:
     )
     ax.set(xlabel="x [m]", ylabel="y [m]", title="CoM and ZMP against the support polygons")
     ax.set_aspect("equal", adjustable="datalim")
-    ax.legend(fontsize=8, loc="upper right")
+    legend_beside(ax)
     ax.grid(alpha=0.3)
 
     for ax, leg in ((axes[1, 0], "left"), (axes[1, 1], "right")):
         _shade_phases(ax, plan)
         for j, name in enumerate(plan.joint_names):
             if name.startswith(leg):
-                ax.plot(t, plan.q_rad[:, j], label=name.removeprefix(f"{leg}_"))
-        ax.set(xlabel="time [s]", ylabel="θ_d [rad]", title=f"{leg} leg joint references")
-        ax.legend(fontsize=8, ncol=3, loc="best")
+                ax.plot(t, np.degrees(plan.q_rad[:, j]), label=name.removeprefix(f"{leg}_"))
+        ax.set(xlabel="time [s]", ylabel="θ_d [deg]", title=f"{leg} leg joint references")
+        legend_beside(ax)
         ax.grid(alpha=0.3)
     fig.suptitle(
         f"{plan.metadata.get('scenario', '')}: {plan.metadata.get('swing_leg')} leg swings "
-        f"{plan.metadata.get('stride_m')} m, apex {plan.metadata.get('lift_height_m')} m "
-        "(shaded: blue double support, orange single support)"
+        f"{plan.metadata.get('stride_m')} m, apex {plan.metadata.get('lift_height_m')} m"
     )
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return fig

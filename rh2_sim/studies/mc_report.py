@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
-__all__ = ["summarize", "plot_fig6", "FIG6_J_MAX"]
+__all__ = ["summarize", "plot_fig6", "fig6_figure", "FIG6_J_MAX"]
 
 FIG6_J_MAX = 1.0
 """Upper end of Fig. 6's J_tot axis [-]; larger values and divergences share one grey bar."""
@@ -56,32 +56,48 @@ def summarize(table: pa.Table, controllers, valid_j_tot: float) -> dict:
     return out
 
 
-def plot_fig6(table: pa.Table, controllers, valid_j_tot: float, path: Path,
-              j_max: float = FIG6_J_MAX, bins: int = 50) -> None:
-    """One histogram of J_tot per controller, all on the same axes (PNG at ``path``)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def fig6_figure(table: pa.Table, controllers, valid_j_tot: float,
+                j_max: float = FIG6_J_MAX, bins: int = 50):
+    """One histogram of J_tot per controller, all on the same axes, as a matplotlib
+    Figure (the caller closes it). Sample counts on integer ticks."""
+    from matplotlib.ticker import MaxNLocator
 
+    from rh2_sim.plotting import legend_beside, pyplot
+
+    plt = pyplot()
     ctrl = table.column("controller").to_numpy(zero_copy_only=False)
     j_all = table.column("j_tot").to_numpy()
     edges = np.linspace(0.0, j_max, bins + 1)
     fig, axes = plt.subplots(len(controllers), 1, sharex=True, sharey=True,
-                             figsize=(7.0, 2.4 * len(controllers) + 0.6), squeeze=False)
+                             figsize=(9.0, 2.4 * len(controllers) + 0.6), squeeze=False,
+                             constrained_layout=True)
     width = edges[1] - edges[0]
     for k, (ax, name) in enumerate(zip(axes[:, 0], controllers, strict=True)):
         j = j_all[ctrl == name]
         inside = j[j < j_max]
         n_over = int(j.size - inside.size)
-        ax.hist(inside, bins=edges, color=f"C{k}", edgecolor="white", linewidth=0.3)
-        ax.bar(j_max + width, n_over, width=2 * width, color="0.6", align="edge")
-        ax.axvline(valid_j_tot, color="k", linestyle="--", linewidth=1.0)
+        ax.hist(inside, bins=edges, color=f"C{k}", edgecolor="white", linewidth=0.3,
+                label=f"{name}, J_tot < {j_max:g}")
+        ax.bar(j_max + width, n_over, width=2 * width, color="0.6", align="edge",
+               label=f"J_tot ≥ {j_max:g} or diverged")
+        ax.axvline(valid_j_tot, color="k", linestyle="--", linewidth=1.0,
+                   label=f"valid: J_tot ≤ {valid_j_tot:g}")
         n_div = int(np.sum(~np.isfinite(j)))
         ax.set_title(f"({chr(97 + k)}) {name}: {np.mean(j <= valid_j_tot):.1%} valid "
                      f"(J_tot ≤ {valid_j_tot:g}); grey: {n_over} with J_tot ≥ {j_max:g} "
                      f"({n_div} diverged); {j.size} samples", fontsize=9)
-        ax.set_ylabel("samples")
-    axes[-1, 0].set_xlabel("J_tot = mean|e| / mean|θ_d|")
-    fig.tight_layout()
+        ax.set_ylabel("samples [count]")
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True, steps=[1, 2, 2.5, 5, 10]))
+        legend_beside(ax)
+    axes[-1, 0].set_xlabel("J_tot = mean|e| / mean|θ_d| [-]")
+    return fig
+
+
+def plot_fig6(table: pa.Table, controllers, valid_j_tot: float, path: Path,
+              j_max: float = FIG6_J_MAX, bins: int = 50) -> None:
+    """Write :func:`fig6_figure` as PNG at ``path``."""
+    from rh2_sim.plotting import pyplot
+
+    fig = fig6_figure(table, controllers, valid_j_tot, j_max, bins)
     fig.savefig(path, dpi=120)
-    plt.close(fig)
+    pyplot().close(fig)

@@ -6,10 +6,11 @@ from pathlib import Path
 
 import numpy as np
 
+from rh2_sim.plotting import label_bands, pyplot
 from rh2_sim.walk.metrics import foot_error_m, foot_reference_m
 from rh2_sim.walk.run import WalkResult
 
-__all__ = ["plot_fig8", "plot_fig9", "FIG8_JOINTS"]
+__all__ = ["plot_fig8", "plot_fig9", "fig8_figure", "fig9_figure", "FIG8_JOINTS"]
 
 FIG8_JOINTS = ("knee", "ankle_roll", "ankle_pitch")
 """The paper's Fig. 8 joints (of the swing leg)."""
@@ -17,35 +18,55 @@ _PHASE_COLORS = {"settle": "#eeeeee", "pre_roll": "#f4f4f4", "maneuver": "#e3f0f
                  "final_double_support": "#fbf1e0", "post_roll": "#f4f4f4"}
 
 
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _shade(ax, result: WalkResult) -> None:
-    for name, (a, b) in result.config.phase_windows_s.items():
+def _shade(ax, result: WalkResult, named: bool = False) -> None:
+    """Shade the phases of the walk on ``ax``; ``named``: also name them along its top."""
+    windows = result.config.phase_windows_s
+    for name, (a, b) in windows.items():
         ax.axvspan(a, b, color=_PHASE_COLORS[name], zorder=0, lw=0)
     ss0 = result.config.settle_s + result.config.scenario.timing.lift_off_s
-    ax.axvline(ss0, color="0.5", lw=0.6, ls=":")
+    ax.axvline(ss0, color="0.5", lw=0.6, ls=":", label="swing foot lift-off", zorder=0.5)
+    if named:
+        label_bands(ax, windows)
+
+
+def _figure_legend(fig, axes) -> None:
+    """One legend below every axes, each label once (the lift-off marker last)."""
+    seen: dict = {}
+    for ax in axes:
+        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
+            seen.setdefault(lab, h)
+    labels = sorted(seen, key=lambda lab: lab == "swing foot lift-off")
+    fig.legend([seen[lab] for lab in labels], labels, loc="outside lower center",
+               ncol=min(4, len(labels)), fontsize=8)
+
+
+def _save(fig, path: str | Path) -> Path:
+    fig.savefig(path, dpi=110)
+    pyplot().close(fig)
+    return Path(path)
 
 
 def plot_fig8(result: WalkResult, path: str | Path) -> Path:
+    """Write :func:`fig8_figure` as PNG at ``path``."""
+    return _save(fig8_figure(result), path)
+
+
+def fig8_figure(result: WalkResult):
     """Swing leg's knee, ankle roll, ankle pitch: θ_d and θ_l [deg], error [deg] and load
-    (spring torque) [N·m], phases shaded (blue: maneuver, orange: final double support)."""
-    plt = _pyplot()
+    (spring torque) [N·m], phases shaded and named in the legend below (a matplotlib
+    Figure; the caller closes it)."""
+    plt = pyplot()
     side = result.config.scenario.step.swing_leg
     t = result.time_s
     rec = result.joints
-    fig, axes = plt.subplots(len(FIG8_JOINTS), 2, figsize=(12, 8.5), sharex=True)
+    fig, axes = plt.subplots(len(FIG8_JOINTS), 2, figsize=(12, 9.5), sharex=True,
+                             layout="constrained")
+    twins = []
     for row, jt in enumerate(FIG8_JOINTS):
         j = result.legs.joint_names.index(f"{side}_{jt}")
         a, b = axes[row]
         for ax in (a, b):
-            _shade(ax, result)
+            _shade(ax, result, named=row == 0)
         a.plot(t, np.degrees(rec.reference_rad[:, 0, j]), "k--", lw=1.2, label="reference θ_d")
         a.plot(t, np.degrees(rec.link_rad[:, 0, j]), "C0", lw=1.0, label="actual θ_l")
         a.set_ylabel(f"{side} {jt.replace('_', ' ')} [deg]")
@@ -55,19 +76,13 @@ def plot_fig8(result: WalkResult, path: str | Path) -> Path:
         load = b.twinx()
         load.plot(t, rec.spring_torque_nm[:, 0, j], "C2", lw=0.9, label="load (joint torque)")
         load.set_ylabel("load [N·m]", color="C2")
-        if row == 0:
-            a.legend(loc="best", fontsize=8)
-            h1, l1 = b.get_legend_handles_labels()
-            h2, l2 = load.get_legend_handles_labels()
-            b.legend(h1 + h2, l1 + l2, loc="upper left", fontsize=8)
+        twins.append(load)
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
+    _figure_legend(fig, [*axes[0], twins[0]])
     fig.suptitle(f"Fig. 8 — {result.config.scenario.name}, {result.config.controller}: "
-                 "swing-leg knee and ankle tracking and loads (blue: maneuver)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
+                 "swing-leg knee and ankle tracking and loads")
+    return fig
 
 
 _CHAIN = ("hip_yaw", "hip_pitch", "knee", "ankle_pitch")
@@ -81,7 +96,8 @@ def _side_view(ax, result: WalkResult) -> None:
     trunk = names.index("trunk")
     w = result.config.phase_windows_s
     times = np.arange(w["pre_roll"][0], w["final_double_support"][1] + 1e-9, 0.1)
-    cmap = _pyplot().get_cmap("viridis")
+    plt = pyplot()
+    cmap = plt.get_cmap("viridis")
     for n, ts in enumerate(times):
         k = int(np.argmin(np.abs(result.time_s - ts)))
         color = cmap(n / max(len(times) - 1, 1))
@@ -97,44 +113,52 @@ def _side_view(ax, result: WalkResult) -> None:
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("z [m]")
-    ax.set_title("(d) side view every 0.1 s (solid: left leg, dashed: right; dots: CoM)")
-    ax.legend(loc="lower right", fontsize=8)
+    ax.set_title("(d) side view every 0.1 s (solid: left leg, dashed: right; dots: CoM)",
+                 fontsize=10)
+    sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(times[0], times[-1]))
+    ax.figure.colorbar(sm, ax=ax, label="time [s] (colour of each pose)", shrink=0.8)
 
 
 def plot_fig9(result: WalkResult, path: str | Path) -> Path:
+    """Write :func:`fig9_figure` as PNG at ``path``."""
+    return _save(fig9_figure(result), path)
+
+
+def fig9_figure(result: WalkResult):
     """Swing sole x and z against the plan [m], its error (x, y, z) [mm] and a side-view
-    schematic of the robot's evolution."""
-    plt = _pyplot()
+    schematic of the robot's evolution, colour = time (a matplotlib Figure; the caller
+    closes it)."""
+    plt = pyplot()
     side = result.config.scenario.step.swing_leg
     t = result.time_s
     act = result.bodies.sole_m(side)
     ref = foot_reference_m(result, side)
     err = foot_error_m(result, side)
-    fig = plt.figure(figsize=(13, 8.5))
+    fig = plt.figure(figsize=(13, 9.5), layout="constrained")
     grid = fig.add_gridspec(3, 2, width_ratios=(1.0, 1.1))
+    series = []
     labels = (("(a)", 0, "x"), ("(b)", 2, "z"))
     for row, (tag, i, axis) in enumerate(labels):
         ax = fig.add_subplot(grid[row, 0])
-        _shade(ax, result)
+        _shade(ax, result, named=True)
         ax.plot(t, ref[:, i], "k--", lw=1.2, label="reference")
         ax.plot(t, act[:, i], "C0", lw=1.0, label="actual")
         ax.set_ylabel(f"{side} sole {axis} [m]")
         ax.set_title(f"{tag} swing sole {axis} (world)", fontsize=10)
-        ax.legend(loc="best", fontsize=8)
+        series.append(ax)
     ax = fig.add_subplot(grid[2, 0])
-    _shade(ax, result)
+    series.append(ax)
+    _shade(ax, result, named=True)
     for i, axis in enumerate("xyz"):
-        ax.plot(t, 1e3 * err[:, i], f"C{i}", lw=1.0, label=axis)
+        ax.plot(t, 1e3 * err[:, i], f"C{i + 1}", lw=1.0, label=f"error {axis}")
     ax.axhline(0, color="0.6", lw=0.5)
     ax.set_ylabel("error [mm]")
     ax.set_xlabel("time [s]")
     ax.set_title("(c) swing sole error, actual − reference (soft contact sinks ≈ 0.75 mm)",
                  fontsize=10)
-    ax.legend(loc="best", fontsize=8, ncol=3)
-    _side_view(fig.add_subplot(grid[:, 1]), result)
+    side_view = fig.add_subplot(grid[:, 1])
+    _side_view(side_view, result)
+    _figure_legend(fig, [*series, side_view])
     fig.suptitle(f"Fig. 9 — {result.config.scenario.name}, {result.config.controller}: "
                  f"{side} foot trajectory and robot evolution")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
+    return fig
