@@ -113,5 +113,7 @@ def run(args: argparse.Namespace) -> int:
         (tmp / "run.json").write_text(json.dumps(run_info, indent=2), "utf-8")
         result.recording.save(tmp / "arrays.npz")
         plot_fig5(result, tmp / "fig5.png")
-    print(f"wrote {out}  ({result.wall_time_s:.1f} s of simulation)")
+    simulated_s = result.scenario.pre_roll_s + result.scenario.duration_s
+    print(f"wrote {out}  (wall time {result.wall_time_s:.1f} s to simulate "
+          f"{simulated_s:g} s of {len(result.names)} controllers)")
     return 0

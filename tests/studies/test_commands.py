@@ -28,6 +28,9 @@ def test_short_run_writes_run_directory(tmp_path, capsys):
     out = tmp_path / "run"
     assert main(["joint", "--controller", "pid,pidff", "--duration", "0.12", "--pre-roll",
                  "0.05", "--out", str(out)]) == 0
+    last = capsys.readouterr().out.strip().splitlines()[-1]
+    # the console names the wall time as wall time, next to the simulated span
+    assert "wall time" in last and "simulate 0.17 s of 2 controllers" in last, last
     assert {p.name for p in out.iterdir()} == {"scenario.toml", "summary.json", "run.json",
                                               "arrays.npz", "fig5.png"}
     summary = json.loads((out / "summary.json").read_text())
