@@ -41,6 +41,9 @@ class NamedRobot:
     standing_pose: Callable[[], Pose]
     single_support_pose: Callable[..., Pose]
     """Signature of :func:`rh2_sim.robot.stances.single_support_pose`."""
+    walk_gait: str
+    """The shipped gait (``gaits/<walk_gait>.toml``) the robot's walk runs by default: its
+    initial stance is the one the sizing and the ``stand`` keyframe use."""
 
 
 def _rh2() -> NamedRobot:
@@ -50,7 +53,7 @@ def _rh2() -> NamedRobot:
     return NamedRobot("rh2", "RH-2", URDF_PATH, MJCF_PATH, ACTUATORS_PATH,
                       MODELS_DIR / "gains.toml", rh2_description,
                       lambda: Rh2Geometry().hip_height_straight_m, pinocchio_model,
-                      standing_pose, single_support_pose)
+                      standing_pose, single_support_pose, "acyclic_step")
 
 
 def _talos() -> NamedRobot:
@@ -65,7 +68,8 @@ def _talos() -> NamedRobot:
     return NamedRobot("talos", "Talos", files.TALOS_URDF_PATH, files.TALOS_MJCF_PATH,
                       files.TALOS_ACTUATORS_PATH, files.TALOS_GAINS_PATH, talos_description,
                       lambda: talos_leg_geometry().hip_height_straight_m,
-                      talos_pinocchio_model, talos_standing_pose, talos_single_support_pose)
+                      talos_pinocchio_model, talos_standing_pose, talos_single_support_pose,
+                      "talos_step")
 
 
 def named_robot(name: str) -> NamedRobot:

@@ -11,11 +11,7 @@ from rh2_sim.robot import JOINT_NAMES, load_actuators, size_actuators
 from rh2_sim.robot.talos import talos_joint_name
 from rh2_sim.robot.talos_generate import TALOS_ACTUATORS_PATH, TALOS_URDF_PATH
 from rh2_sim.robot.talos_source import talos_source
-from rh2_sim.robot.talos_stances import (
-    talos_pinocchio_model,
-    talos_single_support_pose,
-    talos_standing_pose,
-)
+from rh2_sim.robot.talos_stances import talos_pinocchio_model
 
 SPEED_MARGIN = 1.1
 """No-load speed over Talos's URDF velocity limit (actuators.toml's sizing rule)."""
@@ -62,14 +58,18 @@ def test_generated_urdf_limits(actuators, talos_limits):
         assert float(limit.get("velocity")) == velocity
 
 
-def test_gravity_torques_within_continuous_torque(actuators):
-    sizing = size_actuators(actuators, model=talos_pinocchio_model(),
-                            standing=talos_standing_pose(),
-                            single_support=talos_single_support_pose)
+def test_walk_torques_within_continuous_torque(actuators):
+    from rh2_sim.planning.robot_gaits import planned_gait_torques, shipped_gaits, walk_stance
+
+    gaits = tuple(planned_gait_torques(p) for p in shipped_gaits("talos"))
+    sizing = size_actuators(actuators, walk_stance("talos"), model=talos_pinocchio_model(),
+                            gaits=gaits)
     for s in sizing:
         assert s.continuous_margin > 0.0, s
         assert s.peak_margin > 0.0, s
+        for k in range(len(gaits)):
+            assert s.rms_margin(k) > 0.0, s
     loads = {s.joint: s for s in sizing}
     # the joints this model loads most (numbers in models/talos/actuators.toml)
-    assert loads["right_knee"].single_support_nm > loads["right_knee"].standing_nm > 40.0
-    assert loads["right_hip_roll"].single_support_nm > 80.0
+    assert loads["right_knee"].gait_peak_nm[0] > loads["right_knee"].stance_nm > 40.0
+    assert loads["right_hip_roll"].gait_peak_nm[0] > 80.0

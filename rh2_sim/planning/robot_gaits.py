@@ -1,0 +1,75 @@
+"""A named robot's shipped gaits, its walk's initial stance and its gaits' joint torques.
+
+Ties the planner to the robot layer for the actuator sizing (``rh2-sim model --check``) and
+the generated model's ``stand`` keyframe: the stance is the walk's own (the first sample of
+the plan of the robot's default gait, :func:`~rh2_sim.planning.initial_stance.
+initial_configuration`), the torques are the inverse dynamics of each shipped gait's plan.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from rh2_sim.planning.initial_stance import initial_configuration
+from rh2_sim.planning.planner import plan_gait
+from rh2_sim.planning.robot import HumanoidModel
+from rh2_sim.planning.scenario import Scenario
+from rh2_sim.planning.scenario_loader import GAITS_DIR, load_scenario
+
+__all__ = ["shipped_gaits", "walk_scenario", "walk_stance", "planned_gait_torques"]
+
+
+def shipped_gaits(robot: str) -> tuple[Path, ...]:
+    """The shipped ``gaits/*.toml`` files whose URDF is ``robot``'s generated one, by name."""
+    from rh2_sim.robot.robots import named_robot, robot_for_urdf
+
+    named_robot(robot)  # validates the name
+    return tuple(p for p in sorted(GAITS_DIR.glob("*.toml"))
+                 if robot_for_urdf(load_scenario(p).robot.urdf_path) == robot)
+
+
+def walk_scenario(robot: str, urdf_path: Path | None = None) -> Scenario:
+    """``robot``'s default walk gait (``gaits/<walk_gait>.toml``); ``urdf_path`` replaces its
+    URDF (the generator plans on the URDF it is about to write)."""
+    from rh2_sim.robot.robots import named_robot
+
+    scenario = load_scenario(GAITS_DIR / f"{named_robot(robot).walk_gait}.toml")
+    if urdf_path is not None:
+        scenario = dataclasses.replace(
+            scenario, robot=dataclasses.replace(scenario.robot, urdf_path=Path(urdf_path)))
+    return scenario
+
+
+def walk_stance(robot: str, urdf_path: Path | None = None):
+    """The :class:`~rh2_sim.robot.stance.Pose` ``robot``'s walk starts, settles and
+    pre-rolls in: the first sample of its default gait's plan (trunk position [m],
+    orientation, joints in ``JOINT_NAMES`` order [rad]); ``urdf_path`` as in
+    :func:`walk_scenario`."""
+    from rh2_sim.robot.rh2 import JOINT_NAMES
+    from rh2_sim.robot.stance import Pose
+
+    scenario = walk_scenario(robot, urdf_path)
+    humanoid = HumanoidModel(scenario.robot)
+    q = initial_configuration(scenario, humanoid)
+    joints = q[humanoid.q_index]
+    by_name = dict(zip(scenario.robot.joint_names, joints, strict=True))
+    x, y, z, qx, qy, qz, qw = q[:7]
+    return Pose(np.array([x, y, z]), np.array([qw, qx, qy, qz]),
+                np.array([by_name[n] for n in JOINT_NAMES]))
+
+
+def planned_gait_torques(path: Path):
+    """:class:`~rh2_sim.robot.sizing.GaitTorques` of the gait file ``path``: its plan
+    (:func:`~rh2_sim.planning.plan_gait`) by inverse dynamics on its URDF."""
+    from rh2_sim.robot.sizing import gait_torques
+
+    scenario = load_scenario(path)
+    plan = plan_gait(scenario)
+    model = pin.buildModelFromUrdf(str(scenario.robot.urdf_path), pin.JointModelFreeFlyer())
+    stance = scenario.robot.sole_frame(scenario.step.stance_leg)
+    return gait_torques(scenario.name, plan, model, stance,
+                        (scenario.robot.left_sole_frame, scenario.robot.right_sole_frame))
