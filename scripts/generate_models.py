@@ -1,4 +1,4 @@
-"""Generate ``models/rh2/rh2.{urdf,xml}`` and ``models/talos/talos.{urdf,xml}``.
+"""Generate ``models/rh2/`` and ``models/talos/``: URDF, scene.xml, robot MJCF, README.md.
 
 Usage: ``python scripts/generate_models.py [--check] [--robot rh2|talos]`` (default: both).
 The MJCF carries the joint drives (``rh2_sim.plant.add_joint_drive``) built from

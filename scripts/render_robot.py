@@ -20,17 +20,17 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import mujoco  # noqa: E402  (MUJOCO_GL must be set before the import)
 import numpy as np  # noqa: E402
 
-from rh2_sim.robot import MJCF_PATH, standing_pose  # noqa: E402
+from rh2_sim.robot import SCENE_PATH  # noqa: E402
 
 WIDTH, HEIGHT = 960, 1080
 
 
 def render(out: Path) -> Path:
     """Write the standing robot seen from the front-left to ``out``; returns ``out``."""
-    model = mujoco.MjModel.from_xml_path(str(MJCF_PATH))
+    model = mujoco.MjModel.from_xml_path(str(SCENE_PATH))
     model.vis.global_.offwidth, model.vis.global_.offheight = WIDTH, HEIGHT
     data = mujoco.MjData(model)
-    data.qpos[:] = standing_pose().mujoco_qpos(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("stand").id)  # the walk's stance
     mujoco.mj_forward(model, data)
     camera = mujoco.MjvCamera()
     camera.lookat[:] = [0.0, 0.0, 0.55]

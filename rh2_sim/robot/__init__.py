@@ -12,7 +12,7 @@ from rh2_sim.robot.actuators import JointActuator, load_actuators
 from rh2_sim.robot.contact import ContactParams
 from rh2_sim.robot.description import Frame, Joint, Link, RobotDescription, Sole
 from rh2_sim.robot.mjcf import FLOOR_NAME, ROOT_JOINT_NAME, build_spec, to_mjcf
-from rh2_sim.robot.paths import ACTUATORS_PATH, MJCF_PATH, MODELS_DIR, URDF_PATH
+from rh2_sim.robot.paths import ACTUATORS_PATH, MJCF_PATH, MODELS_DIR, SCENE_PATH, URDF_PATH
 from rh2_sim.robot.rh2 import JOINT_NAMES, LEG_JOINTS, SIDES, Rh2Geometry, rh2_description
 from rh2_sim.robot.robots import ROBOT_NAMES, NamedRobot, named_robot, robot_for_urdf
 from rh2_sim.robot.sizing import JointSizing, size_actuators
@@ -46,6 +46,7 @@ __all__ = [
     "LEG_JOINTS",
     "Link",
     "MJCF_PATH",
+    "SCENE_PATH",
     "MODELS_DIR",
     "MassProperties",
     "NamedRobot",

@@ -1,4 +1,5 @@
-"""Talos's generated model files (``models/talos``): URDF and MJCF with the joint drives.
+"""Talos's generated model files (``models/talos``): URDF, and MJCF with the joint drives
+(``scene.xml`` including ``talos.xml``, and ``README.md``).
 
 As for RH-2 (:mod:`rh2_sim.robot.generate`): the MJCF carries every leg joint's drive from
 ``models/talos/actuators.toml`` with the default bus; qpos0 is the zero configuration
@@ -12,19 +13,23 @@ from __future__ import annotations
 from pathlib import Path
 
 from rh2_sim.robot.actuators import load_actuators
-from rh2_sim.robot.mjcf import DriveBuilder, build_spec, to_mjcf
+from rh2_sim.robot.mjcf import DriveBuilder
+from rh2_sim.robot.model_files import mujoco_files
 from rh2_sim.robot.paths import MODELS_DIR
 from rh2_sim.robot.talos import talos_description, talos_leg_geometry, talos_velocity_limits_rad_s
 from rh2_sim.robot.urdf import to_urdf
 
-__all__ = ["TALOS_MODELS_DIR", "TALOS_URDF_PATH", "TALOS_MJCF_PATH", "TALOS_ACTUATORS_PATH",
+__all__ = ["TALOS_MODELS_DIR", "TALOS_URDF_PATH", "TALOS_MJCF_PATH", "TALOS_SCENE_PATH",
+           "TALOS_ACTUATORS_PATH",
            "TALOS_GAINS_PATH", "talos_generated_files"]
 
 TALOS_MODELS_DIR = MODELS_DIR.parent / "talos"
 TALOS_URDF_PATH = TALOS_MODELS_DIR / "talos.urdf"
 """Generated URDF (Pinocchio, placo)."""
 TALOS_MJCF_PATH = TALOS_MODELS_DIR / "talos.xml"
-"""Generated MJCF with the joint drives (MuJoCo)."""
+"""Generated MJCF: the robot alone with its joint drives, sensors and keyframe (MuJoCo)."""
+TALOS_SCENE_PATH = TALOS_MODELS_DIR / "scene.xml"
+"""Generated MJCF scene: floor and light, including ``talos.xml`` (load this one)."""
 TALOS_ACTUATORS_PATH = TALOS_MODELS_DIR / "actuators.toml"
 """Per-joint actuator data (hand-written, the source for the drives)."""
 TALOS_GAINS_PATH = TALOS_MODELS_DIR / "gains.toml"
@@ -37,9 +42,9 @@ def talos_generated_files(add_drive: DriveBuilder) -> dict[Path, str]:
     description = talos_description()
     actuators = load_actuators(TALOS_ACTUATORS_PATH)
     velocity = talos_velocity_limits_rad_s()
-    drives = {name: a.params for name, a in actuators.items()}
     limits = {name: (a.peak_torque_nm, min(a.no_load_speed_rad_s, velocity[name]))
               for name, a in actuators.items()}
-    spec = build_spec(description, drives=drives, add_drive=add_drive,
-                      root_height_m=talos_leg_geometry().hip_height_straight_m)
-    return {TALOS_URDF_PATH: to_urdf(description, limits), TALOS_MJCF_PATH: to_mjcf(spec)}
+    urdf = to_urdf(description, limits)
+    return {TALOS_URDF_PATH: urdf,
+            **mujoco_files("talos", description, actuators, add_drive,
+                           talos_leg_geometry().hip_height_straight_m, TALOS_MJCF_PATH, urdf)}

@@ -8,7 +8,7 @@ import mujoco
 import pinocchio as pin
 import pytest
 
-from rh2_sim.robot import MJCF_PATH, URDF_PATH
+from rh2_sim.robot import SCENE_PATH, URDF_PATH
 
 
 @pytest.fixture(scope="session")
@@ -22,7 +22,8 @@ def generated_files() -> dict[Path, str]:
 
 @pytest.fixture(scope="session")
 def mj_model() -> mujoco.MjModel:
-    return mujoco.MjModel.from_xml_path(str(MJCF_PATH))
+    """The generated scene: floor and light including ``rh2.xml``."""
+    return mujoco.MjModel.from_xml_path(str(SCENE_PATH))
 
 
 @pytest.fixture(scope="session")

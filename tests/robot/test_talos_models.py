@@ -18,6 +18,7 @@ from rh2_sim.robot.talos import talos_description, talos_joint_name
 from rh2_sim.robot.talos_generate import (
     TALOS_ACTUATORS_PATH,
     TALOS_MJCF_PATH,
+    TALOS_SCENE_PATH,
     TALOS_URDF_PATH,
 )
 from rh2_sim.robot.talos_source import talos_source
@@ -40,7 +41,7 @@ SOLE_LINK = {"left_sole": "left_sole_link", "right_sole": "right_sole_link"}
 
 @pytest.fixture(scope="module")
 def mj_model() -> mujoco.MjModel:
-    return mujoco.MjModel.from_xml_path(str(TALOS_MJCF_PATH))
+    return mujoco.MjModel.from_xml_path(str(TALOS_SCENE_PATH))
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +63,8 @@ def test_source_is_the_installed_package():
 
 def test_committed_files_are_generated():
     files = generated_files(add_joint_drive, "talos")
-    assert set(files) == {TALOS_URDF_PATH, TALOS_MJCF_PATH}
+    assert set(files) == {TALOS_URDF_PATH, TALOS_MJCF_PATH, TALOS_SCENE_PATH,
+                          TALOS_MJCF_PATH.parent / "README.md"}
     for path, text in files.items():
         assert path.read_text() == text, f"{path} is stale: run scripts/generate_models.py"
     assert stale_files(add_joint_drive, "talos") == []
