@@ -94,9 +94,11 @@ IK, CoM at the gait's `com.height_m`), the base lowered by the contact's resting
 
 Every leg joint `j` is driven through a series spring by its own motor (`rh2_sim.plant.
 add_joint_drive`): rotor hinge `j_rotor` (motor side), tendon `j_spring`, actuator
-`j_motor` (`<dcmotor>` with the driver's position/velocity loop; controls: position [rad],
-velocity [rad/s], feed-forward [V]), sensors `j_link_pos` (encoder, bus-delayed) and
-`j_motor_pos`. The root is the free joint `{ROOT_JOINT_NAME}`.
+`j_motor` (`<dcmotor>` on the rotor, with the driver's loop as on-board controller: its
+controls are the driver's position, velocity and feed-forward inputs on the motor side,
+`ctrlspec` pos|vel|ff), sensors `j_link_pos` (link encoder, bus-delayed) and
+`j_motor_pos`. The root is the free joint `{ROOT_JOINT_NAME}`. Limits, gear ratio and
+torque ratings are the joint's (link side).
 
 | joint | axis | lower [rad] | upper [rad] | actuator | gear N [-] | continuous [N·m] | peak [N·m] |
 |---|---|---|---|---|---|---|---|
