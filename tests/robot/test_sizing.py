@@ -136,3 +136,10 @@ def test_a_peak_above_its_rating_fails_and_rms_above_continuous_warns():
                         "120.0 N·m"]
     ok = (JointSizing("right_knee", 30.0, 44.9, 120.0, (40.0,), (110.0,)),)
     assert _findings((gait,), ok) == ([], [])
+
+
+def test_the_sized_gait_is_the_walks_default():
+    from rh2_sim.commands.walk import DEFAULT_SCENARIO
+
+    assert named_robot("rh2").walk_gait == DEFAULT_SCENARIO.stem
+    assert [p.stem for p in shipped_gaits("talos")] == [named_robot("talos").walk_gait]
