@@ -3,12 +3,25 @@
 
   <option timestep="0.0002" integrator="implicitfast" cone="elliptic"/>
 
+  <default>
+    <default class="talos">
+      <default class="visual">
+        <geom contype="0" conaffinity="0" group="1" mass="0"/>
+      </default>
+      <default class="sole">
+        <geom type="box" conaffinity="0" group="3" priority="1" friction="1 0 0" solimp="0.99 0.99" rgba="0.1 0.1 0.1 0" mass="0"/>
+      </default>
+      <default class="frame">
+        <site size="0.005 0 0" group="4"/>
+      </default>
+    </default>
+  </default>
+
   <worldbody>
-    <geom name="floor" size="0 0 0.05" type="plane" contype="0" rgba="0.82 0.84 0.86 1"/>
-    <light name="sun" pos="0 -1 3" dir="0 0.3 -1" type="directional"/>
     <body name="trunk" pos="0 0 1.08305">
       <inertial pos="-0.028395009000642422 0.0020677165754946158 0.10260081672961772" mass="55.12283199999999" fullinertia="4.842166733633729 2.4465090172648005 2.9350424605918017 0.0019844603238086925 0.13458740656953172 0.01504927717952366"/>
       <freejoint name="root"/>
+      <site name="imu" class="frame"/>
       <body name="leg_left_1_link" pos="-0.02 0.085 -0.27105">
         <inertial pos="0.0232 -9e-05 0.04949" mass="1.88569" fullinertia="0.003848 0.005994 0.003222 3.2e-05 -0.000826 7.8e-05"/>
         <joint name="left_hip_yaw" range="-0.349065850399 1.57079632679" limited="true"/>
@@ -27,9 +40,10 @@
                 <body name="leg_left_6_link">
                   <inertial pos="-0.020739934001009618 -0.0001888158821366472 -0.060879236368622115" mass="1.60457" fullinertia="0.003959405005151498 0.006697733070627333 0.005148328782976187 1.5960594125398083e-05 -0.0010313745966301314 -1.6912370549100383e-05"/>
                   <joint name="left_ankle_roll" range="-0.5236 0.5236" axis="1 0 0" limited="true"/>
-                  <geom name="left_sole" size="0.1025 0.061 0.005" pos="0 0 -0.102" type="box" conaffinity="0" group="3" priority="1" friction="1 0 0" solref="-405.9643038164013 -40.29711174843186" solimp="0.99 0.99" rgba="0.1 0.1 0.1 0" mass="0"/>
-                  <site name="left_foot" size="0.005 0 0" pos="0 0 -0.107" group="4"/>
-                  <site name="left_sole" size="0.005 0 0" pos="0 0 -0.107" group="4"/>
+                  <geom name="left_sole" class="sole" size="0.1025 0.061 0.005" pos="0 0 -0.102" solref="-405.9643038164013 -40.29711174843186"/>
+                  <site name="left_foot" class="frame" pos="0 0 -0.107"/>
+                  <site name="left_sole" class="frame" pos="0 0 -0.107"/>
+                  <site name="left_ankle" class="frame"/>
                 </body>
                 <body name="left_ankle_roll_rotor">
                   <inertial pos="0 0 0" mass="1e-09" diaginertia="1e-12 1e-12 1e-12"/>
@@ -74,9 +88,10 @@
                 <body name="leg_right_6_link">
                   <inertial pos="-0.020739934001009618 -0.0001888158821366472 -0.060879236368622115" mass="1.60457" fullinertia="0.003959405005151498 0.006697733070627333 0.005148328782976187 1.5960594125398083e-05 -0.0010313745966301314 -1.6912370549100383e-05"/>
                   <joint name="right_ankle_roll" range="-0.5236 0.5236" axis="1 0 0" limited="true"/>
-                  <geom name="right_sole" size="0.1025 0.061 0.005" pos="0 0 -0.102" type="box" conaffinity="0" group="3" priority="1" friction="1 0 0" solref="-406.0010767820431 -40.29893679897985" solimp="0.99 0.99" rgba="0.1 0.1 0.1 0" mass="0"/>
-                  <site name="right_foot" size="0.005 0 0" pos="0 0 -0.107" group="4"/>
-                  <site name="right_sole" size="0.005 0 0" pos="0 0 -0.107" group="4"/>
+                  <geom name="right_sole" class="sole" size="0.1025 0.061 0.005" pos="0 0 -0.102" solref="-406.0010767820431 -40.29893679897985"/>
+                  <site name="right_foot" class="frame" pos="0 0 -0.107"/>
+                  <site name="right_sole" class="frame" pos="0 0 -0.107"/>
+                  <site name="right_ankle" class="frame"/>
                 </body>
                 <body name="right_ankle_roll_rotor">
                   <inertial pos="0 0 0" mass="1e-09" diaginertia="1e-12 1e-12 1e-12"/>
@@ -205,5 +220,16 @@
     <jointpos joint="right_ankle_pitch_rotor" name="right_ankle_pitch_motor_pos"/>
     <jointpos joint="right_ankle_roll" name="right_ankle_roll_link_pos" nsample="9" delay="0.0018000000000000002"/>
     <jointpos joint="right_ankle_roll_rotor" name="right_ankle_roll_motor_pos"/>
+    <framequat objtype="site" objname="imu" name="imu_orientation"/>
+    <gyro site="imu" name="imu_gyro"/>
+    <accelerometer site="imu" name="imu_accelerometer"/>
+    <force site="left_ankle" name="left_ankle_force"/>
+    <torque site="left_ankle" name="left_ankle_torque"/>
+    <force site="right_ankle" name="right_ankle_force"/>
+    <torque site="right_ankle" name="right_ankle_torque"/>
   </sensor>
+
+  <keyframe>
+    <key name="stand" qpos="0.0026849007468896686 -0.001468758682264543 1.022203537758048 1 -3.6678313846204096e-24 1.9197633043679217e-23 -1.9013608401606202e-25 7.479056085203008e-20 0.00227748191291241 -0.4087679227211198 0.8328315408365033 -0.4240636181153836 -0.00227748191291241 0 0 0 0 0 -2.2567038812865315e-19 0.0022774819129124206 -0.40876792272112006 0.832831540836504 -0.42406361811538396 -0.0022774819129124206 0 0 0 0 0 0 0"/>
+  </keyframe>
 </mujoco>
