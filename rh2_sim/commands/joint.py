@@ -79,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
     from rh2_sim.control import CONTROLLER_NAMES
     from rh2_sim.studies.benchmark import check_names, run_benchmark
     from rh2_sim.studies.figures import plot_fig5
-    from rh2_sim.studies.gains import load_gains
+    from rh2_sim.studies.gains import gains_path, load_gains
     from rh2_sim.studies.scenario import load_scenario, scenario_to_toml
 
     for flag, v in (("--duration", args.duration), ("--pre-roll", args.pre_roll)):
@@ -95,6 +95,13 @@ def run(args: argparse.Namespace) -> int:
     out = check_destination(
         args.out or Path("runs") / f"joint-{scenario.name}-{time.strftime('%Y%m%d-%H%M%S')}")
     err = Console(stderr=True)
+    source = scenario.gains if args.gains is None else args.gains
+    if source:  # say so when a gains file leaves a controller on its package defaults
+        missing = [n for n in names if n not in (gains if gains is not None
+                                                 else load_gains(source))]
+        if missing:
+            err.print(f"note: {gains_path(source)} has no table for {', '.join(missing)}: "
+                      "package defaults")
     total = (args.pre_roll if args.pre_roll is not None else scenario.pre_roll_s) + (
         args.duration if args.duration is not None else scenario.duration_s)
     with Progress(console=err, disable=not sys.stderr.isatty(), transient=True) as bar:

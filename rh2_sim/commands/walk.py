@@ -47,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
     from rh2_sim.planning import load_scenario, plan_gait
     from rh2_sim.planning.scenario_loader import resolve_scenario_path
     from rh2_sim.rundir import check_destination
-    from rh2_sim.walk import WalkConfig, run_walk
+    from rh2_sim.walk import WalkConfig, load_leg_gains, run_walk
     from rh2_sim.walk.metrics import summarize
     from rh2_sim.walk.report import print_comparison, print_walk
     from rh2_sim.walk.rundir import write_run_dir
@@ -60,6 +60,8 @@ def run(args: argparse.Namespace) -> int:
     configs = {name: WalkConfig(scenario=scenario, controller=name, noise_seed=args.seed,
                                 physics_step_s=args.physics_step, gains_path=args.gains)
                for name in names}
+    for config in configs.values():  # the whole gains file, strictly (rh2_sim.gains_file)
+        load_leg_gains(config.controller, config.gains_path)
     stamp = time.strftime("%Y%m%d-%H%M%S")
     out = check_destination(args.out or Path("runs") / f"walk-{scenario.name}-{stamp}")
     _check_rerun_path(args.rerun)

@@ -1,26 +1,24 @@
 """Tuned gains and the identified model as versioned TOML data files.
 
 ``rh2_sim/data/gains/<name>.toml`` holds one table per controller (fields of its gains
-dataclass); ``rh2_sim/data/identified/nominal_second_order.toml`` the PID+FF model. Both are
-written by ``rh2-sim tune`` and read by the benchmark by default.
+dataclass); ``rh2_sim/data/identified/nominal_second_order.toml`` the PID+FF model. The
+benchmark reads both by default; ``rh2-sim tune`` writes its results into a run directory
+and changes these files only with ``--install`` (then merging the tuned controllers' tables
+into the existing file: :func:`merge_gains_text`).
 """
 
 from __future__ import annotations
 
+import json
 import tomllib
-from dataclasses import asdict, fields
+from dataclasses import asdict
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from rh2_sim.control import (
-    CONTROLLER_NAMES,
-    GAINS_CLASSES,
-    JointController,
-    SecondOrderModel,
-    make_controller,
-)
-from rh2_sim.errors import ConfigError, did_you_mean
+from rh2_sim.control import JointController, SecondOrderModel, make_controller
+from rh2_sim.errors import ConfigError
+from rh2_sim.gains_file import check_gains_table, controller_tables, read_toml_file
 
 __all__ = [
     "DATA_DIR",
@@ -29,6 +27,7 @@ __all__ = [
     "gains_path",
     "load_gains",
     "load_identified_model",
+    "merge_gains_text",
     "toml_text",
 ]
 
@@ -39,45 +38,38 @@ MODEL_FILE = DATA_DIR / "identified" / "nominal_second_order.toml"
 
 
 def gains_path(name_or_path: str | Path) -> Path:
-    """``rh2_sim/data/gains/<name>.toml`` for a bare name, else the path itself."""
+    """``rh2_sim/data/gains/<name>.toml`` for a bare name, else (a name ending in ``.toml``
+    or holding a ``/``) the path itself."""
     text = str(name_or_path)
-    return Path(text) if text.endswith(".toml") else DATA_DIR / "gains" / f"{text}.toml"
+    if text.endswith(".toml") or "/" in text or isinstance(name_or_path, Path):
+        return Path(text)
+    return DATA_DIR / "gains" / f"{text}.toml"
 
 
-def _read(path: Path) -> dict:
+def _read(path: Path, what: str = "data file") -> dict:
     try:
-        return tomllib.loads(path.read_text("utf-8"))
-    except FileNotFoundError as exc:
-        raise ConfigError(f"data file {str(path)!r} not found (run `rh2-sim tune`)") from exc
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{str(path)!r}: invalid TOML: {exc}") from exc
+        return read_toml_file(path, what)
+    except ConfigError as exc:
+        if path.exists():
+            raise
+        raise ConfigError(f"{exc} (run `rh2-sim tune`)") from exc
 
 
 def load_gains(name_or_path: str | Path) -> dict[str, dict[str, Any]]:
     """Controller name → gains dict from a gains file ("" → {} : controller defaults).
 
     The ``[meta]`` table (how the file was made) is skipped; every other table must be a
-    controller name and its keys fields of that controller's gains dataclass.
+    controller name and its keys fields of that controller's gains dataclass. A binary or
+    empty file, a misspelt table or a non-table value is refused
+    (:mod:`rh2_sim.gains_file`).
     """
     if str(name_or_path) == "":
         return {}
-    raw = _read(gains_path(name_or_path))
-    out = {}
-    for name, table in raw.items():
-        if name == "meta":
-            continue
-        if name not in GAINS_CLASSES:
-            raise ConfigError(f"gains file: unknown controller {name!r}"
-                              f"{did_you_mean(name, CONTROLLER_NAMES)}; "
-                              f"choose one of: {', '.join(CONTROLLER_NAMES)}")
-        valid = [f.name for f in fields(GAINS_CLASSES[name])]
-        for key in table:
-            if key not in valid:
-                raise ConfigError(f"gains file: unknown key {name}.{key!r}"
-                                  f"{did_you_mean(key, valid)}; valid keys: {', '.join(valid)}")
-        GAINS_CLASSES[name](**table)  # validate now, with the field's name in the message
-        out[name] = dict(table)
-    return out
+    path = gains_path(name_or_path)
+    where = f"gains file {str(path)!r}"
+    tables = controller_tables(_read(path, "gains file"), where, other_tables=("meta",))
+    return {name: check_gains_table(name, table, f"{where}: [{name}]")
+            for name, table in tables.items()}
 
 
 def load_identified_model(path: str | Path = MODEL_FILE) -> SecondOrderModel:
@@ -103,7 +95,7 @@ def _value(v: Any) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, str):
-        return f'"{v}"'
+        return json.dumps(v, ensure_ascii=False)
     if isinstance(v, float) and v == float("inf"):
         return "inf"
     return repr(v)
@@ -117,3 +109,44 @@ def toml_text(tables: dict[str, dict[str, Any]], header: str = "") -> str:
         lines.append(f"\n[{name}]")
         lines += [f"{k} = {_value(v)}" for k, v in table.items()]
     return "\n".join(lines).lstrip("\n") + "\n"
+
+
+def _header(text: str) -> str:
+    """The leading comment lines of a TOML text, without their ``# ``."""
+    out = []
+    for line in text.splitlines():
+        if not line.startswith("#"):
+            break
+        out.append(line[1:].removeprefix(" "))
+    return "\n".join(out)
+
+
+def merge_gains_text(base_text: str | None, tuned: dict[str, dict[str, Any]],
+                     header: str) -> str:
+    """A gains file: ``base_text`` (an existing gains file, or None) with the controller
+    tables of ``tuned`` (a gains file's tables: ``[meta]`` then one per controller)
+    replaced or added, every other controller's table kept as it was.
+
+    ``[meta]``: the base's keys of the tuned controllers (``<name>_…``) are replaced by the
+    new ones; a shared setting of ``tuned`` (scenario, seed, budget, …) that differs from
+    the base's is recorded per tuned controller (``<name>_<key>``), so the meta of the
+    untouched controllers stays true. ``header`` is added under the base's comment lines.
+    """
+    if base_text is None:
+        return toml_text(tuned, header)
+    base = tomllib.loads(base_text)
+    names = [n for n in tuned if n != "meta"]
+    mine = tuple(f"{n}_" for n in names)
+    new_meta = tuned.get("meta", {})
+    meta = {k: v for k, v in base.get("meta", {}).items() if not k.startswith(mine)}
+    for key, value in new_meta.items():
+        if key.startswith(mine):
+            meta[key] = value
+        elif meta.get(key, value) != value:
+            meta.update({f"{n}_{key}": value for n in names})
+        else:
+            meta.setdefault(key, value)
+    tables: dict[str, dict[str, Any]] = {"meta": meta}
+    tables.update({k: tuned.get(k, v) for k, v in base.items() if k != "meta"})
+    tables.update({n: tuned[n] for n in names})
+    return toml_text(tables, "\n".join(h for h in (_header(base_text), header) if h))

@@ -10,7 +10,6 @@ Joints with equal gains share one controller object (:class:`GroupedController`)
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,14 +18,19 @@ from types import MappingProxyType
 from rh2_sim.control import CONTROLLER_NAMES, make_controller
 from rh2_sim.control.base import JointController
 from rh2_sim.errors import ConfigError, did_you_mean
+from rh2_sim.gains_file import check_gains_table, controller_tables, read_toml_file
 from rh2_sim.robot import LEG_JOINTS, MODELS_DIR
 from rh2_sim.walk.around_reference import AroundReference
 from rh2_sim.walk.grouped import GroupedController
 
-__all__ = ["GAINS_PATH", "MODES", "LegGains", "load_leg_gains"]
+__all__ = ["GAINS_PATH", "MODES", "SCHEMA", "LegGains", "load_leg_gains"]
 
 GAINS_PATH = MODELS_DIR / "gains.toml"
 MODES = ("around_reference", "literal")
+SCHEMA = 1
+"""Version of the leg-gains format (top-level ``schema``; absent means this one)."""
+TABLE_KEYS = ("mode", "default", "joint", "note")
+"""Keys of one controller's table."""
 
 
 @dataclass(frozen=True)
@@ -75,18 +79,42 @@ class LegGains:
         return GroupedController(self.controller, ctrls, list(groups.values()))
 
 
+def _check_schema(value: object) -> None:
+    if type(value) is not int or value != SCHEMA:
+        raise ConfigError(f"schema = {value!r} is invalid; allowed: {SCHEMA}")
+
+
 def load_leg_gains(controller: str, path: str | Path = GAINS_PATH) -> LegGains:
     """Read ``controller``'s table of ``path``; a controller absent from the file runs
-    literally with the package defaults."""
+    literally with the package defaults.
+
+    The whole file is checked (:mod:`rh2_sim.gains_file`): tables named after controllers
+    only (a misspelt ``[ipdi]`` is refused, not ignored), ``schema`` = 1 if present, in each
+    table only ``mode``, ``default``, ``joint`` and ``note``, and ``default`` / ``joint``
+    gains that the controller's gains dataclass accepts. A binary or empty file is refused.
+    """
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, tomllib.TOMLDecodeError) as exc:
-        raise ConfigError(f"cannot read leg gains {str(path)!r}: {exc}") from exc
-    table = dict(data.get(controller, {}))
-    unknown = set(table) - {"mode", "default", "joint", "note"}
+    where = f"leg gains {str(path)!r}"
+    tables = controller_tables(read_toml_file(path, "leg gains"), where,
+                               scalars={"schema": _check_schema})
+    legs = {name: _leg_gains(name, table, where) for name, table in tables.items()}
+    return legs.get(controller) or LegGains(controller=controller)
+
+
+def _leg_gains(controller: str, table: dict, where: str) -> LegGains:
+    """One controller's table of a leg-gains file, every gain checked."""
+    unknown = sorted(set(table) - set(TABLE_KEYS))
     if unknown:
-        raise ConfigError(f"{path}: [{controller}] has unknown keys {sorted(unknown)}; valid: "
-                          "mode, default, joint, note")
-    table.pop("note", None)
-    return LegGains(controller=controller, **table)
+        raise ConfigError(f"{where}: [{controller}] has unknown key {unknown[0]!r}"
+                          f"{did_you_mean(unknown[0], TABLE_KEYS)}; valid: "
+                          f"{', '.join(TABLE_KEYS)}")
+    default = check_gains_table(controller, table.get("default", {}),
+                                f"{where}: {controller}.default")
+    joint = table.get("joint", {})
+    if not isinstance(joint, dict):
+        raise ConfigError(f"{where}: {controller}.joint = {joint!r} is invalid; allowed: a "
+                          "table of joint types")
+    overrides = {jt: check_gains_table(controller, g, f"{where}: {controller}.joint.{jt}")
+                 for jt, g in joint.items()}
+    return LegGains(controller=controller, mode=table.get("mode", "literal"),
+                    default=default, joint=overrides)
