@@ -82,13 +82,36 @@ def _fsync(path: Path, directory: bool = False) -> None:
         os.close(fd)
 
 
+def _file_mode(path: Path) -> int:
+    """Permission bits for ``path``: an existing file's, else the umask's default."""
+    try:
+        return path.stat().st_mode & 0o7777
+    except OSError:
+        return 0o666 & ~_umask()
+
+
+def _umask() -> int:
+    """The process's umask, read without changing it (``os.umask`` would, for every
+    thread); 0o022 where ``/proc`` does not say."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    return 0o022
+
+
 def write_atomic(path: str | Path, data: str | bytes) -> Path:
     """Write ``data`` (text as UTF-8) to ``path`` through a temporary file, ``fsync`` and
-    rename: a reader sees the old content or the new one, never a part."""
+    rename: a reader sees the old content or the new one, never a part. The file keeps its
+    permission bits (a new one gets the umask's, as ``open`` would give it)."""
     path = Path(path)
     blob = data.encode("utf-8") if isinstance(data, str) else data
+    mode = _file_mode(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        os.fchmod(fd, mode)
         with os.fdopen(fd, "wb") as f:
             f.write(blob)
             f.flush()

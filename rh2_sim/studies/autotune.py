@@ -11,8 +11,9 @@ driver's unclamped demand (:class:`~rh2_sim.studies.voltage_demand.VoltageDemand
 at most a fraction S of the ticks can exceed the supply exactly when that quantile is ≤ 1,
 and unlike a soft count it keeps a gradient however deep the saturation. The true fraction
 is checked afterwards on the scenario's full window (``gains_file_tables``). The best
-gains of each controller are written, with how they were obtained, to
-``rh2_sim/data/gains/<scenario>.toml``. Nothing here looks at the paper's numbers.
+gains of each controller are written, with how they were obtained, as the tables of a gains
+file (``rh2-sim tune`` merges them into the scenario's gains file, in a run directory or,
+with ``--install``, in ``rh2_sim/data/gains``). Nothing here looks at the paper's numbers.
 """
 
 from __future__ import annotations
@@ -62,6 +63,9 @@ class TuneSettings:
     """Largest allowed fraction of clamped ticks S [-]; 1 disables the constraint."""
 
     def __post_init__(self) -> None:
+        if not (math.isfinite(self.budget_s) and self.budget_s > 0):
+            raise ConfigError(f"budget_s = {self.budget_s!r} is invalid; allowed: a finite "
+                              "number > 0 [s]")
         if not 0.0 <= self.max_saturation <= 1.0:
             raise ConfigError(f"max_saturation = {self.max_saturation!r} is invalid; "
                               "allowed: a fraction in [0, 1] (1 = no constraint)")

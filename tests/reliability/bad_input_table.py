@@ -32,6 +32,15 @@ FILES: dict[str, str] = {
     "joint_fault_key": "[faults]\nsensor_jiter_s = 0.001\n",
     "joint_fault_rate": "[faults]\nsensor_frame_loss = -0.1\n",
     "not_a_domain": "{\"controllers\": 3}\n",
+    # -- tuning and gains files (issue 15) --
+    "gains_binary": "\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR",
+    "gains_empty": "",
+    "gains_misspelt": "[ipdi]\nkp = 0.1\n",
+    "gains_default_scalar": "default = 5\n",
+    "leg_gains_misspelt": "schema = 1\n[ipdi]\nmode = \"around_reference\"\n",
+    "leg_gains_default_scalar": "schema = 1\n[ipid]\nmode = \"around_reference\"\n"
+                                "default = 5\n",
+    "tune_no_gains": "name = \"bare\"\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -86,8 +95,6 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("tune: saturation fraction > 1", ["tune", "--max-saturation", "2"],
      "max_saturation = 2.0 is invalid; allowed: a fraction in [0, 1]", 2),
     ("tune: unknown scenario", ["tune", "--scenario", "nope"], "is neither a file", 2),
-    ("tune: unwritable gains file", ["tune", "--out", "/proc/rh2/gains.toml"],
-     "cannot create gains file '/proc/rh2/gains.toml'", 2),
     # -- domain ---------------------------------------------------------------------------
     ("domain: unknown controller", ["domain", "--controllers", "pidff,ipd"],
      "unknown controller 'ipd' (did you mean 'ipid'?)", 2),
@@ -191,6 +198,41 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      "actuator data file", 2),
     ("model: unknown robot", ["model", "--check", "--robot", "asimo"],
      "invalid choice: 'asimo' (choose from 'rh2', 'talos')", 2),
+    # -- tuning and gains files (issue 15) --
+    ("tune: infinite budget", ["tune", "--budget", "inf"],
+     "--budget = inf is invalid; allowed: a finite number > 0 [s]", 2),
+    ("tune: NaN budget", ["tune", "--budget", "nan"], "--budget = nan is invalid", 2),
+    ("tune: negative budget", ["tune", "--budget", "-5"], "--budget = -5.0 is invalid", 2),
+    ("tune: pid has no gains", ["tune", "--controller", "pid"],
+     "--controller 'pid' has no gains to tune; allowed: all or NAME[,NAME] of hlpid", 2),
+    ("tune: pid among the tuned", ["tune", "--controller", "ipid,pid"],
+     "--controller 'pid' has no gains to tune", 2),
+    ("tune: a .toml file as output", ["tune", "--out", "{tmp}/gains.toml"],
+     "is invalid; allowed: a run directory (the gains are written to DIR/gains.toml)", 2),
+    ("tune: unwritable output directory", ["tune", "--out", "/proc/rh2/run"],
+     "cannot create output directory '/proc/rh2/run'", 2),
+    ("tune: finished run as output", ["tune", "--out", "{tmp}/finished"],
+     "already holds a finished run", 2),
+    ("tune: --install without a gains file", ["tune", "--scenario", "{tune_no_gains}",
+                                              "--install"],
+     "--install: scenario 'bare' names no gains file", 2),
+    ("joint: binary gains file", ["joint", "--gains", "{gains_binary}"],
+     "is a binary file, not TOML text", 2),
+    ("joint: empty gains file", ["joint", "--gains", "{gains_empty}"],
+     "no controller table; allowed: [pid], [hlpid]", 2),
+    ("joint: misspelt controller table", ["joint", "--gains", "{gains_misspelt}"],
+     "unknown controller table [ipdi] (did you mean 'ipid'?)", 2),
+    ("joint: scalar instead of a table", ["joint", "--gains", "{gains_default_scalar}"],
+     "unknown controller table [default]", 2),
+    ("walk: binary gains file", ["walk", "--gains", "{gains_binary}"],
+     "is a binary file, not TOML text", 2),
+    ("walk: empty gains file", ["walk", "--gains", "{gains_empty}"],
+     "no controller table; allowed: [pid], [hlpid]", 2),
+    ("walk: misspelt controller table", ["walk", "--gains", "{leg_gains_misspelt}"],
+     "unknown controller table [ipdi] (did you mean 'ipid'?)", 2),
+    ("walk: default gains not a table", ["walk", "--controller", "ipid", "--gains",
+                                         "{leg_gains_default_scalar}"],
+     "ipid.default = 5 is invalid; allowed: a table of ipid's gains", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 

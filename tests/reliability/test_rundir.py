@@ -73,3 +73,20 @@ def test_write_atomic_replaces_whole_files(tmp_path):
     write_atomic(path, "new")
     assert path.read_text() == "new"
     assert [p.name for p in tmp_path.iterdir()] == ["gains.toml"]
+
+
+def test_write_atomic_keeps_the_file_mode(tmp_path):
+    import os
+    import stat
+
+    old = tmp_path / "old.toml"
+    old.write_text("old")
+    old.chmod(0o640)
+    write_atomic(old, "new")
+    assert stat.S_IMODE(old.stat().st_mode) == 0o640  # not mkstemp's 0o600
+    umask = os.umask(0o022)
+    try:
+        new = write_atomic(tmp_path / "new.toml", "new")
+    finally:
+        os.umask(umask)
+    assert stat.S_IMODE(new.stat().st_mode) == 0o644  # as open() would create it
