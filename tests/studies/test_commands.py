@@ -34,3 +34,14 @@ def test_short_run_writes_run_directory(tmp_path, capsys):
     assert set(summary["controllers"]) == {"pid", "pidff"}
     assert not list(tmp_path.glob(".*partial"))
     assert main(["joint", "--out", str(out)]) == 2  # never overwrite a finished run
+
+
+def test_joint_says_which_controllers_a_gains_file_leaves_on_defaults(tmp_path, capsys):
+    gains = tmp_path / "only_hlpid.toml"
+    gains.write_text("[hlpid]\nkp = 0.2\n")
+    assert main(["joint", "--controller", "pid,hlpid", "--gains", str(gains), "--duration",
+                 "0.05", "--pre-roll", "0", "--out", str(tmp_path / "run")]) == 0
+    err = " ".join(capsys.readouterr().err.split())  # rich may wrap the long path
+    assert "has no table for pid: package defaults" in err
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["gains"]["hlpid"]["kp"] == 0.2
