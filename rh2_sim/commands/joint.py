@@ -86,7 +86,7 @@ def run(args: argparse.Namespace) -> int:
     from rh2_sim.simulation.recording import Recording
     from rh2_sim.studies.benchmark import run_benchmark
     from rh2_sim.studies.figures import plot_fig5
-    from rh2_sim.studies.gains import load_gains
+    from rh2_sim.studies.gains import gains_path, load_gains
     from rh2_sim.studies.scenario import load_scenario, scenario_to_toml
 
     for flag, v in (("--duration", args.duration), ("--pre-roll", args.pre_roll)):
@@ -101,6 +101,14 @@ def run(args: argparse.Namespace) -> int:
     gains = None if args.gains is None else load_gains(args.gains)
     out = check_destination(args.out or default_run_dir("joint", scenario.name))
     prov = provenance(getattr(args, "argv", None))
+    err = Console(stderr=True)
+    source = scenario.gains if args.gains is None else args.gains
+    if source:  # say so when a gains file leaves a controller on its package defaults
+        missing = [n for n in names if n not in (gains if gains is not None
+                                                 else load_gains(source))]
+        if missing:
+            err.print(f"note: {gains_path(source)} has no table for {', '.join(missing)}: "
+                      "package defaults")
     duration = args.duration if args.duration is not None else scenario.duration_s
     total = (args.pre_roll if args.pre_roll is not None else scenario.pre_roll_s) + duration
     check_fits(f"joint --duration {format_seconds(duration)} s with {len(names)} controllers",

@@ -76,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     from rh2_sim.progress import progress_bar, progress_enabled
     from rh2_sim.provenance import provenance
     from rh2_sim.rundir import check_destination, default_run_dir
-    from rh2_sim.walk import WalkConfig, run_walk
+    from rh2_sim.walk import WalkConfig, load_leg_gains, run_walk
     from rh2_sim.walk.metrics import summarize
     from rh2_sim.walk.report import print_comparison, print_walk
     from rh2_sim.walk.run import walk_recording_bytes
@@ -90,6 +90,8 @@ def run(args: argparse.Namespace) -> int:
     configs = {name: WalkConfig(scenario=scenario, controller=name, noise_seed=args.seed,
                                 physics_step_s=args.physics_step, gains_path=args.gains)
                for name in names}
+    for config in configs.values():  # the whole gains file, strictly (rh2_sim.gains_file)
+        load_leg_gains(config.controller, config.gains_path)
     first = next(iter(configs.values()))
     check_fits(f"walk scenario {scenario.name!r} ({format_seconds(first.duration_s)} s "
                f"simulated, {len(names)} run{'s' * (len(names) > 1)})",

@@ -224,21 +224,25 @@ def test_git_commit_is_null_without_git(monkeypatch):
     assert provenance(["x"])["git_commit"] is None
 
 
-def test_tune_files_carry_provenance_as_a_comment(tmp_path, monkeypatch, capsys):
-    import rh2_sim.studies.gains as gains
+def test_tune_files_carry_provenance(tmp_path, monkeypatch, capsys):
     import rh2_sim.studies.identification as identification
 
-    model = tmp_path / "model.toml"
-    monkeypatch.setattr(gains, "MODEL_FILE", model)  # never rewrite the versioned file
     short = partial(identification.IdentificationExperiment, duration_s=2.0)
     monkeypatch.setattr(identification, "IdentificationExperiment", short)  # files, not fit
     started = datetime.now(UTC)
-    argv = ["tune", "--identify-only", "--out", str(tmp_path / "gains.toml")]
+    out = tmp_path / "tune"
+    argv = ["tune", "--identify-only", "--out", str(out)]
     assert main(argv) == 0
+    model = out / "identified_model.toml"
     lines = [ln for ln in model.read_text().splitlines() if ln.startswith("# provenance: ")]
     assert len(lines) == 1
     _check_provenance(json.loads(lines[0].removeprefix("# provenance: ")), argv, started)
-    assert gains.load_identified_model(model).a1 > 0  # its reader is unchanged
+    run = json.loads((out / "run.json").read_text())
+    assert set(run) == {"provenance", "timing"} and run["timing"]["wall_time_s"] > 0
+    _check_provenance(run["provenance"], argv, started)
+    from rh2_sim.studies.gains import load_identified_model
+
+    assert load_identified_model(model).a1 > 0  # its reader is unchanged
 
 
 def test_an_npz_header_refuses_arrays_it_cannot_describe(tmp_path):

@@ -254,3 +254,18 @@ def test_a_killed_runs_temporary_directory_is_named_not_deleted(tmp_path, capsys
     assert len(err) == 1 and repr(str(left)) in err[0] and "delete it" in err[0], err
     assert (left / "plan.npz").read_bytes() == b"half"
     assert _names(tmp_path) == [left.name, "run"]
+def test_write_atomic_keeps_the_file_mode(tmp_path):
+    import os
+    import stat
+
+    old = tmp_path / "old.toml"
+    old.write_text("old")
+    old.chmod(0o640)
+    write_atomic(old, "new")
+    assert stat.S_IMODE(old.stat().st_mode) == 0o640  # not mkstemp's 0o600
+    umask = os.umask(0o022)
+    try:
+        new = write_atomic(tmp_path / "new.toml", "new")
+    finally:
+        os.umask(umask)
+    assert stat.S_IMODE(new.stat().st_mode) == 0o644  # as open() would create it

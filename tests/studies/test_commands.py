@@ -153,3 +153,12 @@ def test_table_1_headers_show_their_units(tmp_path, capsys):
     for header in ("mean|e| [rad]", "median|e| [rad]", "max|e| [rad]", "RMS e [rad]",
                    "[-]", "centroid [Hz]", "saturated [%]", "[rad]"):
         assert header in out, header
+def test_joint_says_which_controllers_a_gains_file_leaves_on_defaults(tmp_path, capsys):
+    gains = tmp_path / "only_hlpid.toml"
+    gains.write_text("[hlpid]\nkp = 0.2\n")
+    assert main(["joint", "--controller", "pid,hlpid", "--gains", str(gains), "--duration",
+                 "0.05", "--pre-roll", "0", "--out", str(tmp_path / "run")]) == 0
+    err = " ".join(capsys.readouterr().err.split())  # rich may wrap the long path
+    assert "has no table for pid: package defaults" in err
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["gains"]["hlpid"]["kp"] == 0.2
