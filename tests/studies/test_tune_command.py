@@ -84,7 +84,8 @@ def test_tuning_one_controller_writes_a_run_directory_and_leaves_the_package(pkg
     assert _snapshot(data) == before  # neither the gains nor the model, nor their modes
     (run,) = Path("runs").iterdir()
     assert run.name.startswith("tune-feasible-")
-    assert {p.name for p in run.iterdir()} == {"gains.toml", "identified_model.toml"}
+    assert {p.name for p in run.iterdir()} == {"gains.toml", "identified_model.toml",
+                                              "run.json"}
     tuned = load_gains(run / "gains.toml")
     # every other controller keeps the shipped table, so `joint --gains` runs them as before
     assert set(tuned) == set(shipped)
