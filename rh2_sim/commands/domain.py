@@ -15,7 +15,7 @@ __all__ = ["add_arguments", "run"]
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_scenario(parser, "feasible", "paper | feasible | PATH to a benchmark scenario TOML")
-    add_controllers(parser, "pidff,ipid", "pid, hlpid, pidff, ipid, ipid2, adrc")
+    add_controllers(parser, "pidff,ipid")
     parser.add_argument("--params", default=None, metavar="SYM[,SYM]",
                         help="comma-separated Table 2 symbols (default: the twelve physical "
                              "ones)")

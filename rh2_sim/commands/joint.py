@@ -25,7 +25,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "T_sc 2 ms, T_ca 4 ms, encoder noise σ 5e-5 rad (scenario file). Prints Table 1 and "
         "writes a run directory: scenario.toml, summary.json, arrays.npz, fig5.png.")
     add_scenario(parser, "feasible", "paper | feasible | PATH to a scenario TOML")
-    add_controllers(parser, "all", "pid, hlpid, pidff, ipid, ipid2, adrc")
+    add_controllers(parser, "all")
     parser.add_argument("--duration", type=float, default=None, metavar="S",
                         help="measured window after the pre-roll [s] (default: the scenario's, 10)")
     parser.add_argument("--pre-roll", type=float, default=None, metavar="S",

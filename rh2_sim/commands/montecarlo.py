@@ -16,7 +16,7 @@ __all__ = ["add_arguments", "run"]
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_scenario(parser, "feasible", "benchmark scenario for bus, gains and run length: "
                                      "paper | feasible | PATH to a scenario TOML")
-    add_controllers(parser, "pidff,ipid", "pid, hlpid, pidff, ipid, ipid2, adrc")
+    add_controllers(parser, "pidff,ipid")
     parser.add_argument("--samples", type=int, default=1000,
                         help="number of samples (default: 1000)")
     parser.add_argument("--seed", type=int, default=0, help="master seed (default: 0)")

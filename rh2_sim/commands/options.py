@@ -42,21 +42,41 @@ def scenario_arg(args: argparse.Namespace) -> str | Path:
     return pos if pos is not None else opt if opt is not None else args.scenario_default
 
 
-def add_controllers(parser: argparse.ArgumentParser, default: str, choices: str) -> None:
-    """``--controllers all | NAME[,NAME]`` (alias ``--controller``)."""
+def add_controllers(parser: argparse.ArgumentParser, default: str | None, *,
+                    tunable_only: bool = False, note: str = "",
+                    default_text: str | None = None) -> None:
+    """``--controllers all | NAME[,NAME]`` (alias ``--controller``).
+
+    The names and the one-line descriptions in the help are the registered controllers
+    (:mod:`rh2_sim.control.registry`); ``tunable_only``: those with gains to tune (the
+    others are named as having none). ``default_text`` shows a ``None`` default."""
+    from rh2_sim.control.registry import specs
+
+    chosen = [s for s in specs() if s.tunable or not tunable_only]
+    choices = ", ".join(s.name for s in chosen)
+    if tunable_only:
+        fixed = [s.name for s in specs() if not s.tunable]
+        if fixed:
+            choices += f"; {', '.join(fixed)} {'has' if len(fixed) == 1 else 'have'} no gains"
+    if note:
+        choices += f"; {note}"
     parser.add_argument("--controllers", "--controller", dest="controllers", default=default,
                         metavar="NAMES",
                         help=f"all, or comma-separated names of: {choices} "
-                             f"(default: {default})")
+                             f"(default: {default_text or default})")
+    listing = "; ".join(f"{s.name}: {s.description}" for s in chosen)
+    parser.epilog = f"{parser.epilog} " if parser.epilog else ""
+    parser.epilog += f"controllers: {listing}"
 
 
 def controller_names(text: str) -> tuple[str, ...]:
-    """``all`` or a comma-separated list, checked (one line naming a bad name)."""
-    from rh2_sim.control import CONTROLLER_NAMES
+    """``all`` (every registered controller) or a comma-separated list, checked (one line
+    naming a bad name)."""
+    from rh2_sim.control.registry import names
     from rh2_sim.studies.benchmark import check_names
 
     if text.strip() == "all":
-        return tuple(CONTROLLER_NAMES)
+        return names()
     return check_names([n.strip() for n in text.split(",") if n.strip()])
 
 

@@ -30,7 +30,7 @@ MODEL_NAME = "identified_model.toml"
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_scenario(parser, "feasible", "paper | feasible | PATH to a scenario TOML")
-    add_controllers(parser, "all", "hlpid, pidff, ipid, ipid2, adrc; pid has no gains")
+    add_controllers(parser, "all", tunable_only=True)
     parser.add_argument("--budget", type=float, default=60.0,
                         help="wall-clock budget per controller [s] (default: 60)")
     parser.add_argument("--max-saturation", type=float, default=0.05, metavar="S",
@@ -83,6 +83,7 @@ class Destinations:
 def check_destinations(args: argparse.Namespace, scenario, names) -> Destinations:
     """Check the run directory, the scenario's gains file (it must load) and, with
     ``--install``, the package files to be written (ConfigError)."""
+    from rh2_sim.control.registry import uses_model
     from rh2_sim.studies.gains import MODEL_FILE, gains_path, load_gains
 
     out = args.out or Path("runs") / f"tune-{scenario.name}-{time.strftime('%Y%m%d-%H%M%S')}"
@@ -102,7 +103,7 @@ def check_destinations(args: argparse.Namespace, scenario, names) -> Destination
     install_gains = None if args.identify_only else base
     if install_gains is not None:
         check_parent_writable(install_gains, "gains file")
-    model = MODEL_FILE if (args.identify_only or "pidff" in names) else None
+    model = MODEL_FILE if (args.identify_only or uses_model(names)) else None
     if model is not None:
         check_parent_writable(model, "model file")
     return Destinations(out, merge_from, install_gains, model)

@@ -24,8 +24,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                      "(its run is written and marked), 2 bad input (nothing written)")
     add_scenario(parser, DEFAULT_SCENARIO, "scenario TOML file or shipped scenario name",
                  positional=True)
-    add_controllers(parser, "ipid", "pid, hlpid, pidff, ipid, ipid2, adrc; "
-                                    "ipid as the paper")
+    add_controllers(parser, None, note="ipid as the paper",
+                    default_text="the scenario's closed_loop.controller")
     parser.add_argument("--seed", type=int, default=None,
                         help="encoder-noise seed (default: the scenario's)")
     parser.add_argument("--gains", type=Path, default=None, metavar="FILE.toml",
@@ -83,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
     from rh2_sim.walk.rundir import write_run_dir
 
     scenario = load_scenario(resolve_scenario_path(Path(scenario_arg(args))))
-    names = controller_names(args.controllers)
+    names = controller_names(args.controllers or scenario.closed_loop.controller)
     # every input is checked before the (slow) planning and simulation
     if args.gains is not None and not args.gains.is_file():
         raise ConfigError(f"--gains: no gains file {str(args.gains)!r}")

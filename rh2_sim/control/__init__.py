@@ -8,7 +8,14 @@ from rh2_sim.control.ipid import IpidController, IpidGains
 from rh2_sim.control.ipid2 import Ipid2Controller, Ipid2Gains
 from rh2_sim.control.pid import PidController, PidGains
 from rh2_sim.control.pidff import PidffController, PidffGains
-from rh2_sim.control.registry import CONTROLLER_NAMES, CONTROLLERS, GAINS_CLASSES, make_controller
+from rh2_sim.control.registry import (
+    CONTROLLER_NAMES,
+    CONTROLLERS,
+    GAINS_CLASSES,
+    check_name,
+    make_controller,
+)
+from rh2_sim.control.spec import ControllerSpec
 from rh2_sim.control.stack import StackedController
 
 __all__ = [
@@ -16,6 +23,7 @@ __all__ = [
     "AdrcGains",
     "CONTROLLERS",
     "CONTROLLER_NAMES",
+    "ControllerSpec",
     "DriveCommand",
     "GAINS_CLASSES",
     "HlpidController",
@@ -33,6 +41,7 @@ __all__ = [
     "Reference",
     "SecondOrderModel",
     "StackedController",
+    "check_name",
     "identify_second_order",
     "make_controller",
 ]

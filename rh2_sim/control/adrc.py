@@ -24,23 +24,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from rh2_sim.control.base import DriveCommand, Observation
-from rh2_sim.control.limits import (
-    MeasurementHold,
-    check_gain,
-    check_limit,
-    check_setpoint_rate,
-    drive_command,
-    make_rate,
-    saturate,
-)
-from rh2_sim.errors import ParameterError
+from rh2_sim.control.feedback import FeedbackController, SetpointGains
+from rh2_sim.control.limits import check_delay_ticks, check_gain, saturate
+from rh2_sim.control.spec import ControllerSpec
 from rh2_sim.estimation import CausalFir
 
-__all__ = ["AdrcGains", "AdrcController", "eso_gain"]
+__all__ = ["AdrcGains", "AdrcController", "eso_gain", "SPEC"]
 
 
 @dataclass(frozen=True)
-class AdrcGains:
+class AdrcGains(SetpointGains):
     """Bandwidth-parameterised linear ADRC.
 
     Defaults: b0 of the order of c/J_l ≈ 667 s⁻² (Table 2); ω_c = 15 rad/s, below the link
@@ -55,25 +48,12 @@ class AdrcGains:
     """ω_o [rad/s]."""
     input_delay_ticks: int = 0
     """Extra ticks d between a command and the ESO step it enters [-]."""
-    setpoint_rate: str = "setpoint"
-    """Driver feedforward: ``"reference"`` (θ̇_d, θ̈_d at t + T_ca) or ``"setpoint"``
-    (estimated dv/dt, d²v/dt²; :mod:`rh2_sim.control.setpoint_rate`)."""
-    correction_limit_rad: float = math.inf
-    """|v − θ_d(t + T_ca)| ≤ this [rad]; inf: none."""
-    position_limit_rad: float = math.inf
-    """|v| ≤ this [rad]; inf: none."""
 
-    def __post_init__(self) -> None:
+    def check(self) -> None:
         check_gain("b0", self.b0, positive=True)
         check_gain("controller_bandwidth_rad_s", self.controller_bandwidth_rad_s, positive=True)
         check_gain("observer_bandwidth_rad_s", self.observer_bandwidth_rad_s, positive=True)
-        if isinstance(self.input_delay_ticks, bool) or not isinstance(self.input_delay_ticks,
-                                                                      int) \
-                or self.input_delay_ticks < 0:
-            raise ParameterError("input_delay_ticks", self.input_delay_ticks, "an integer >= 0")
-        check_setpoint_rate(self.setpoint_rate)
-        check_limit("correction_limit_rad", self.correction_limit_rad)
-        check_limit("position_limit_rad", self.position_limit_rad)
+        check_delay_ticks(self.input_delay_ticks)
 
 
 def eso_gain(omega_o_rad_s: float, dt_s: float) -> tuple[np.ndarray, np.ndarray]:
@@ -88,16 +68,14 @@ def eso_gain(omega_o_rad_s: float, dt_s: float) -> tuple[np.ndarray, np.ndarray]
     return phi, gain
 
 
-class AdrcController:
+class AdrcController(FeedbackController):
     """Linear ADRC on the absolute encoder; vectorised over (n_sim, n_joint)."""
 
     name = "adrc"
+    gains_cls = AdrcGains
 
     def __init__(self, gains: AdrcGains | None = None):
-        self.gains = AdrcGains() if gains is None else gains
-        self._hold = MeasurementHold()
-        self._rate = make_rate(self.gains.setpoint_rate)
-        self._shape: tuple[int, int] = (1, 1)
+        super().__init__(gains)
         self._z: np.ndarray | None = None
         self._v_prev = np.zeros((1, 1))
         self._phi = np.eye(3)
@@ -110,21 +88,17 @@ class AdrcController:
         """ESO estimate (θ_l [rad], θ̇_l [rad/s], f [rad/s²]), shape (3, n_sim, n_joint)."""
         return np.zeros((3, *self._shape)) if self._z is None else self._z.copy()
 
-    def reset(self, shape: tuple[int, int], dt_s: float) -> None:
+    def reset_state(self, dt_s: float) -> None:
         """Rebuild the ESO for ``dt_s`` and clear its state."""
-        self._shape = tuple(shape)
         self._phi, self._gain = eso_gain(self.gains.observer_bandwidth_rad_s, dt_s)
         self._gamma = self.gains.b0 * np.array([0.5 * dt_s**2, dt_s, 0.0])
-        self._hold.reset()
-        if self._rate is not None:
-            self._rate.reset(dt_s)
         self._u.reset()
         self._z = None
 
     def step(self, obs: Observation) -> DriveCommand:
         """Correct the ESO with this tick's sample, then compute the set-point."""
         g = self.gains
-        y = np.broadcast_to(self._hold(obs), self._shape).astype(float)
+        y = self.measurement(obs)
         if self._z is None:  # at rest on the first sample: θ'' = 0 = f + b0 θ  (v = θ)
             self._z = np.stack([y, np.zeros_like(y), -g.b0 * y])
             self._u.update(y)
@@ -137,7 +111,15 @@ class AdrcController:
         ref = obs.ref_measured
         v = (wc * wc * (ref.position_rad - self._z[0]) + 2.0 * wc * (ref.velocity_rad_s
              - self._z[1]) + obs.ref_actuated.acceleration_rad_s2 - self._z[2]) / g.b0
-        ref_pos = np.broadcast_to(obs.ref_actuated.position_rad, self._shape)
-        v = saturate(v, ref_pos, g.correction_limit_rad, g.position_limit_rad)
+        v = saturate(v, self.reference_actuated(obs), g.correction_limit_rad,
+                     g.position_limit_rad)
         self._v_prev = v
-        return drive_command(v, obs.ref_actuated, self._rate)
+        return self.command(v, obs)
+
+
+SPEC = ControllerSpec(
+    name="adrc", controller_cls=AdrcController, gains_cls=AdrcGains, color="tab:blue",
+    description="linear active disturbance rejection control with an extended state "
+                "observer (beyond the paper)",
+    tuning_bounds={"b0": (100.0, 1e4), "controller_bandwidth_rad_s": (2.0, 150.0),
+                   "observer_bandwidth_rad_s": (20.0, 800.0)})

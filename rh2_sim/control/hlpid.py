@@ -2,27 +2,23 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from rh2_sim.control.base import DriveCommand, Observation
-from rh2_sim.control.limits import (
-    MeasurementHold,
-    PidCore,
-    check_gain,
-    check_limit,
-    check_setpoint_rate,
-    drive_command,
-    make_rate,
-)
+from rh2_sim.control.feedback import FeedbackController, SetpointGains
+from rh2_sim.control.limits import PidCore, check_gain
+from rh2_sim.control.spec import ControllerSpec
 
-__all__ = ["HlpidGains", "HlpidController"]
+__all__ = ["HlpidGains", "HlpidController", "SPEC", "PID_BOUNDS"]
+
+PID_BOUNDS = {"kp": (0.01, 5.0), "ki": (0.01, 50.0), "kd": (1e-4, 0.1)}
+"""Tuning box of K_P [-], K_I [1/s], K_D [s] (``hlpid`` and ``pidff``)."""
 
 
 @dataclass(frozen=True)
-class HlpidGains:
+class HlpidGains(SetpointGains):
     """Outer PID gains, for e and v in rad.
 
     Defaults: for the nominal joint (link on a c/J_l ≈ 667 s⁻² spring, ≈ 8 ms of loop
@@ -40,24 +36,16 @@ class HlpidGains:
     derivative_window_s: float = 0.0072
     """Window T of the algebraic slope of e [s] (delay T/2)."""
     setpoint_rate: str = "reference"
-    """Driver feedforward: ``"reference"`` (θ̇_d, θ̈_d at t + T_ca) or ``"setpoint"``
-    (estimated dv/dt, d²v/dt²; :mod:`rh2_sim.control.setpoint_rate`)."""
-    correction_limit_rad: float = math.inf
-    """|v − θ_d(t + T_ca)| ≤ this [rad]; inf: none."""
-    position_limit_rad: float = math.inf
-    """|v| ≤ this [rad]; inf: none."""
+    """Driver feedforward: ``"reference"`` (default) or ``"setpoint"``."""
 
-    def __post_init__(self) -> None:
+    def check(self) -> None:
         check_gain("kp", self.kp)
         check_gain("ki", self.ki)
         check_gain("kd", self.kd)
         check_gain("derivative_window_s", self.derivative_window_s, positive=True)
-        check_setpoint_rate(self.setpoint_rate)
-        check_limit("correction_limit_rad", self.correction_limit_rad)
-        check_limit("position_limit_rad", self.position_limit_rad)
 
 
-class HlpidController:
+class HlpidController(FeedbackController):
     """``v = θ_d(t + T_ca) + K_P e + K_I ∫e + K_D ė``, ``e = θ_d(t − T_sc) − θ_l,meas``.
 
     The error pairs the measurement with the reference at the measurement instant; the
@@ -67,33 +55,22 @@ class HlpidController:
     """
 
     name = "hlpid"
+    gains_cls = HlpidGains
 
     def __init__(self, gains: HlpidGains | None = None):
-        self.gains = self.default_gains() if gains is None else gains
+        super().__init__(gains)
         g = self.gains
         self._pid = PidCore(g.kp, g.ki, g.kd, g.derivative_window_s,
                             g.correction_limit_rad, g.position_limit_rad)
-        self._hold = MeasurementHold()
-        self._rate = make_rate(self.gains.setpoint_rate)
-        self._shape: tuple[int, int] = (1, 1)
-
-    @staticmethod
-    def default_gains() -> HlpidGains:
-        """The documented defaults."""
-        return HlpidGains()
 
     @property
     def integral(self) -> np.ndarray:
         """Integrator state ∫e [rad·s], shape (n_sim, n_joint)."""
         return self._pid.integral
 
-    def reset(self, shape: tuple[int, int], dt_s: float) -> None:
-        """Clear the integrator, the differentiator and the held sample."""
-        self._shape = tuple(shape)
+    def reset_state(self, dt_s: float) -> None:
+        """Clear the integrator and the differentiator."""
         self._pid.reset(self._shape, dt_s)
-        self._hold.reset()
-        if self._rate is not None:
-            self._rate.reset(dt_s)
 
     def feedforward(self, obs: Observation) -> np.ndarray:
         """The open-loop part of v [rad]: the reference at the actuation instant."""
@@ -101,8 +78,12 @@ class HlpidController:
 
     def step(self, obs: Observation) -> DriveCommand:
         """One tick of the outer loop."""
-        y = np.broadcast_to(self._hold(obs), self._shape)
-        e = obs.ref_measured.position_rad - y
-        ref = np.broadcast_to(obs.ref_actuated.position_rad, self._shape)
-        v = self._pid.step(e, self.feedforward(obs), ref)
-        return drive_command(v, obs.ref_actuated, self._rate)
+        e = obs.ref_measured.position_rad - self.measurement(obs)
+        v = self._pid.step(e, self.feedforward(obs), self.reference_actuated(obs))
+        return self.command(v, obs)
+
+
+SPEC = ControllerSpec(
+    name="hlpid", controller_cls=HlpidController, gains_cls=HlpidGains, color="tab:orange",
+    description="high-level PID on the absolute encoder around the reference (paper Sec. 4.2)",
+    tuning_bounds=PID_BOUNDS)

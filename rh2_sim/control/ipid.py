@@ -2,29 +2,22 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from rh2_sim.control.base import DriveCommand, Observation
-from rh2_sim.control.limits import (
-    MeasurementHold,
-    PidCore,
-    check_gain,
-    check_limit,
-    check_setpoint_rate,
-    drive_command,
-    make_rate,
-)
+from rh2_sim.control.feedback import FeedbackController, SetpointGains
+from rh2_sim.control.limits import PidCore, check_delay_ticks, check_gain
+from rh2_sim.control.spec import ControllerSpec
 from rh2_sim.errors import ParameterError
 from rh2_sim.estimation import F_ESTIMATOR_FORMS, UltraLocalEstimator
 
-__all__ = ["IpidGains", "IpidController"]
+__all__ = ["IpidGains", "IpidController", "SPEC"]
 
 
 @dataclass(frozen=True)
-class IpidGains:
+class IpidGains(SetpointGains):
     """i-PID gains (ν = 1), for v and e in rad.
 
     Defaults: −F̂/α re-injects the bump-averaged past command minus θ̂̇/α, a loop with gain
@@ -49,15 +42,8 @@ class IpidGains:
     (θ̂^(ν) − α v with v taken at the estimator's delay T/2)."""
     input_delay_ticks: int = 0
     """Extra ticks between a command and the interval it is paired with in F̂ [-]."""
-    setpoint_rate: str = "setpoint"
-    """Driver feedforward: ``"reference"`` (θ̇_d, θ̈_d at t + T_ca) or ``"setpoint"``
-    (estimated dv/dt, d²v/dt²; :mod:`rh2_sim.control.setpoint_rate`)."""
-    correction_limit_rad: float = math.inf
-    """|v − θ_d(t + T_ca)| ≤ this [rad]; inf: none."""
-    position_limit_rad: float = math.inf
-    """|v| ≤ this [rad]; inf: none."""
 
-    def __post_init__(self) -> None:
+    def check(self) -> None:
         check_gain("alpha", self.alpha, positive=True)
         check_gain("window_s", self.window_s, positive=True)
         check_gain("kp", self.kp)
@@ -66,16 +52,10 @@ class IpidGains:
         if self.estimator not in F_ESTIMATOR_FORMS:
             raise ParameterError("estimator", self.estimator,
                                  "one of " + ", ".join(F_ESTIMATOR_FORMS))
-        if isinstance(self.input_delay_ticks, bool) or not isinstance(self.input_delay_ticks,
-                                                                      int) \
-                or self.input_delay_ticks < 0:
-            raise ParameterError("input_delay_ticks", self.input_delay_ticks, "an integer >= 0")
-        check_setpoint_rate(self.setpoint_rate)
-        check_limit("correction_limit_rad", self.correction_limit_rad)
-        check_limit("position_limit_rad", self.position_limit_rad)
+        check_delay_ticks(self.input_delay_ticks)
 
 
-class IpidController:
+class IpidController(FeedbackController):
     """``v = (θ_d^(ν)(t + T_ca) − F̂)/α + K_P e + K_I ∫e + K_D ė``, e = θ_d(t − T_sc) − θ_l.
 
     F̂ is re-estimated every tick from the last window of held measurements and of the
@@ -85,40 +65,29 @@ class IpidController:
     """
 
     name = "ipid"
+    gains_cls = IpidGains
     nu = 1
 
     def __init__(self, gains: IpidGains | None = None):
-        self.gains = self.default_gains() if gains is None else gains
+        super().__init__(gains)
         g = self.gains
         self._pid = PidCore(g.kp, g.ki, g.kd, g.window_s, g.correction_limit_rad,
                             g.position_limit_rad)
         self._f = UltraLocalEstimator(self.nu, g.alpha, g.window_s, form=g.estimator,
                                       input_delay_ticks=g.input_delay_ticks)
-        self._hold = MeasurementHold()
-        self._rate = make_rate(self.gains.setpoint_rate)
-        self._shape: tuple[int, int] = (1, 1)
         self._v_prev: np.ndarray | None = None
         self.f_hat = np.zeros((1, 1))
         """Last F̂ [rad/s^ν], shape (n_sim, n_joint)."""
-
-    @staticmethod
-    def default_gains() -> IpidGains:
-        """The documented defaults."""
-        return IpidGains()
 
     @property
     def integral(self) -> np.ndarray:
         """Integrator state ∫e [rad·s]."""
         return self._pid.integral
 
-    def reset(self, shape: tuple[int, int], dt_s: float) -> None:
-        """Clear the estimator window, integrator, differentiator and held sample."""
-        self._shape = tuple(shape)
+    def reset_state(self, dt_s: float) -> None:
+        """Clear the estimator window, the integrator and the differentiator."""
         self._pid.reset(self._shape, dt_s)
         self._f.reset(dt_s)
-        self._hold.reset()
-        if self._rate is not None:
-            self._rate.reset(dt_s)
         self._v_prev = None
         self.f_hat = np.zeros(self._shape)
 
@@ -127,12 +96,18 @@ class IpidController:
 
     def step(self, obs: Observation) -> DriveCommand:
         """One tick: estimate F, invert the ultra-local model, add the PID."""
-        y = np.broadcast_to(self._hold(obs), self._shape).astype(float)
+        y = self.measurement(obs)
         v_prev = y if self._v_prev is None else self._v_prev  # at rest: v = θ_l
         self.f_hat = self._f.update(y, v_prev)
         base = (self._reference_derivative(obs) - self.f_hat) / self.gains.alpha
         e = obs.ref_measured.position_rad - y
-        ref = np.broadcast_to(obs.ref_actuated.position_rad, self._shape)
-        v = self._pid.step(e, base, ref)
+        v = self._pid.step(e, base, self.reference_actuated(obs))
         self._v_prev = v
-        return drive_command(v, obs.ref_actuated, self._rate)
+        return self.command(v, obs)
+
+
+SPEC = ControllerSpec(
+    name="ipid", controller_cls=IpidController, gains_cls=IpidGains, color="tab:red",
+    description="intelligent PID on the first-order ultra-local model (the paper's i-PID)",
+    tuning_bounds={"alpha": (20.0, 5000.0), "kp": (1e-3, 2.0), "ki": (1e-3, 20.0),
+                   "kd": (1e-4, 0.05)})

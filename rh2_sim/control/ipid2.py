@@ -8,8 +8,9 @@ import numpy as np
 
 from rh2_sim.control.base import Observation
 from rh2_sim.control.ipid import IpidController, IpidGains
+from rh2_sim.control.spec import ControllerSpec
 
-__all__ = ["Ipid2Gains", "Ipid2Controller"]
+__all__ = ["Ipid2Gains", "Ipid2Controller", "SPEC"]
 
 
 @dataclass(frozen=True)
@@ -38,15 +39,15 @@ class Ipid2Controller(IpidController):
     """``v = (θ̈_d(t + T_ca) − F̂)/α + K_P e + K_I ∫e + K_D ė`` with ν = 2 (F̂ in rad/s²)."""
 
     name = "ipid2"
+    gains_cls = Ipid2Gains
     nu = 2
-
-    def __init__(self, gains: Ipid2Gains | None = None):
-        super().__init__(gains)
-
-    @staticmethod
-    def default_gains() -> Ipid2Gains:
-        """The documented defaults."""
-        return Ipid2Gains()
 
     def _reference_derivative(self, obs: Observation) -> np.ndarray:
         return obs.ref_actuated.acceleration_rad_s2
+
+
+SPEC = ControllerSpec(
+    name="ipid2", controller_cls=Ipid2Controller, gains_cls=Ipid2Gains, color="tab:purple",
+    description="second-order i-PID on the ultra-local model θ'' = F + α v (beyond the paper)",
+    tuning_bounds={"alpha": (100.0, 2e4), "kp": (1e-3, 5.0), "ki": (1e-3, 20.0),
+                   "kd": (1e-4, 0.05)})

@@ -28,6 +28,7 @@ from rh2_sim.estimation import AlgebraicDifferentiator
 __all__ = [
     "check_gain",
     "check_limit",
+    "check_delay_ticks",
     "saturate",
     "drive_command",
     "MeasurementHold",
@@ -51,6 +52,13 @@ def check_limit(field: str, value: object) -> float:
             or math.isnan(value) or value <= 0:
         raise ParameterError(field, value, "a number > 0, or inf for no limit")
     return float(value)
+
+
+def check_delay_ticks(value: object, field: str = "input_delay_ticks") -> int:
+    """Return ``value``; raise unless it is an integer >= 0 (not a bool) [ticks]."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise ParameterError(field, value, "an integer >= 0")
+    return value
 
 
 def saturate(v: np.ndarray, reference: np.ndarray, correction_limit_rad: float,

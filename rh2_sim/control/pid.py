@@ -9,8 +9,9 @@ import numpy as np
 
 from rh2_sim.control.base import DriveCommand, Observation
 from rh2_sim.control.limits import check_limit, saturate
+from rh2_sim.control.spec import ControllerSpec
 
-__all__ = ["PidGains", "PidController"]
+__all__ = ["PidGains", "PidController", "SPEC"]
 
 
 @dataclass(frozen=True)
@@ -55,3 +56,9 @@ class PidController:
             velocity_rad_s=scale * np.broadcast_to(ref.velocity_rad_s, self._shape),
             acceleration_rad_s2=scale * np.broadcast_to(ref.acceleration_rad_s2, self._shape),
         )
+
+
+SPEC = ControllerSpec(
+    name="pid", controller_cls=PidController, gains_cls=PidGains, color="tab:gray",
+    description="no absolute sensor: the reference sent to the motor driver's own PID "
+                "(paper Sec. 4.1)")

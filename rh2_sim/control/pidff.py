@@ -7,10 +7,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from rh2_sim.control.base import Observation
-from rh2_sim.control.hlpid import HlpidController, HlpidGains
+from rh2_sim.control.hlpid import PID_BOUNDS, HlpidController, HlpidGains
 from rh2_sim.control.identification import SecondOrderModel
+from rh2_sim.control.spec import ControllerSpec
 
-__all__ = ["PidffGains", "PidffController"]
+__all__ = ["PidffGains", "PidffController", "SPEC"]
 
 
 @dataclass(frozen=True)
@@ -33,15 +34,11 @@ class PidffController(HlpidController):
     """
 
     name = "pidff"
+    gains_cls = PidffGains
 
     def __init__(self, gains: PidffGains | None = None, model: SecondOrderModel | None = None):
         super().__init__(gains)
         self.model = SecondOrderModel.nominal() if model is None else model
-
-    @staticmethod
-    def default_gains() -> PidffGains:
-        """The documented defaults."""
-        return PidffGains()
 
     def feedforward(self, obs: Observation) -> np.ndarray:
         """``a1 θ̈_d + a2 θ̇_d + a3 θ_d`` at t + T_ca + d [rad]."""
@@ -50,3 +47,10 @@ class PidffController(HlpidController):
         vel = ref.velocity_rad_s + d * ref.acceleration_rad_s2
         v_ff = self.model.feedforward(pos, vel, ref.acceleration_rad_s2)
         return np.broadcast_to(v_ff, self._shape).astype(float)
+
+
+SPEC = ControllerSpec(
+    name="pidff", controller_cls=PidffController, gains_cls=PidffGains, color="tab:green",
+    description="HL-PID plus the inverse of the identified second-order joint model "
+                "(paper Sec. 4.3)",
+    tuning_bounds=PID_BOUNDS, uses_model=True)

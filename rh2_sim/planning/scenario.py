@@ -12,6 +12,7 @@ import math
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from rh2_sim.control import registry as controllers
 from rh2_sim.errors import ParameterError, did_you_mean
 from rh2_sim.params.faults import BusFaults
 from rh2_sim.params.validation import (
@@ -32,14 +33,10 @@ __all__ = [
     "FaultsSpec",
     "Scenario",
     "LEGS",
-    "CONTROLLERS",
 ]
 
 LEGS: tuple[str, ...] = ("left", "right")
 """Valid values of ``step.swing_leg``."""
-
-CONTROLLERS: tuple[str, ...] = ("pid", "hlpid", "pidff", "ipid")
-"""Valid values of ``closed_loop.controller`` (paper Sec. 4)."""
 
 _TIME_TOL_S = 1e-9
 
@@ -205,6 +202,8 @@ class ClosedLoopSpec:
     """Settings of the closed-loop simulation of this step (validated, unused by planning)."""
 
     controller: str = "ipid"
+    """The walk's controller when ``rh2-sim walk`` is given no ``--controllers`` (a
+    registered name, :mod:`rh2_sim.control.registry`); ``--controllers`` overrides it."""
     sensor_delay_s: float = 0.002
     """Sensor → controller delay T_sc [s]."""
     actuator_delay_s: float = 0.004
@@ -213,7 +212,7 @@ class ClosedLoopSpec:
     """Seed of the encoder-noise generator."""
 
     def __post_init__(self) -> None:
-        check_choice("closed_loop.controller", self.controller, CONTROLLERS)
+        check_choice("closed_loop.controller", self.controller, controllers.names())
         check_range("closed_loop.sensor_delay_s", self.sensor_delay_s, 0.0, 1.0)
         check_range("closed_loop.actuator_delay_s", self.actuator_delay_s, 0.0, 1.0)
         if isinstance(self.noise_seed, bool) or not isinstance(self.noise_seed, int):

@@ -82,10 +82,10 @@ def tune_controller(scenario: JointScenario, name: str, settings: TuneSettings,
     space = GAIN_SPACES[name]
     sc = replace(scenario, pre_roll_s=settings.pre_roll_s, duration_s=settings.duration_s)
     defaults = asdict(GAINS_CLASSES[name]())
-    kw = {"model": model} if name == "pidff" else {}
 
     def batch(xs: np.ndarray) -> np.ndarray:
-        ctrls = [make_controller(name, {**defaults, **space.to_gains(x)}, **kw) for x in xs]
+        ctrls = [make_controller(name, {**defaults, **space.to_gains(x)}, model=model)
+                 for x in xs]
         rec, diverged, demand = simulate_rows_with_demand(sc, ctrls)
         m = window_metrics(rec, sc.pre_roll_s, sc.pre_roll_s + sc.duration_s)
         vals = np.array([r.mean_abs_error_rad for r in m])

@@ -17,8 +17,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from rh2_sim.bus import BusTiming, EncoderNoise
-from rh2_sim.control import CONTROLLER_NAMES, JointController, SecondOrderModel, StackedController
-from rh2_sim.errors import ConfigError, did_you_mean
+from rh2_sim.control import JointController, SecondOrderModel, StackedController, check_name
+from rh2_sim.control.registry import names as controller_names
+from rh2_sim.control.registry import uses_model
+from rh2_sim.errors import ConfigError
 from rh2_sim.params import JointFixtureParams
 from rh2_sim.plant import build_fixture
 from rh2_sim.simulation import (
@@ -40,9 +42,7 @@ __all__ = ["BenchmarkResult", "check_names", "run_benchmark", "simulate_rows",
 def check_names(names: Sequence[str]) -> tuple[str, ...]:
     """Validate controller names (ConfigError naming the bad one and the choices)."""
     for n in names:
-        if n not in CONTROLLER_NAMES:
-            raise ConfigError(f"unknown controller {n!r}{did_you_mean(n, CONTROLLER_NAMES)}; "
-                              f"choose one of: {', '.join(CONTROLLER_NAMES)}")
+        check_name(n)
     if len(set(names)) != len(names) or not names:
         raise ConfigError(f"controllers {list(names)!r}: give each name once, at least one")
     return tuple(names)
@@ -127,24 +127,24 @@ class BenchmarkResult:
         }
 
 
-def run_benchmark(scenario: JointScenario, names: Sequence[str] = CONTROLLER_NAMES, *,
+def run_benchmark(scenario: JointScenario, names: Sequence[str] | None = None, *,
                   gains: Mapping[str, Mapping] | None = None,
                   model: SecondOrderModel | None = None,
                   duration_s: float | None = None, pre_roll_s: float | None = None,
                   seed: int | None = None, params: JointFixtureParams = JointFixtureParams(),
                   on_tick: Callable[[int, float], None] | None = None) -> BenchmarkResult:
-    """Run the benchmark of ``scenario`` for controllers ``names``.
+    """Run the benchmark of ``scenario`` for controllers ``names`` (default: all registered).
 
     ``gains``: per-controller gains (default: the scenario's tuned-gains file);
     ``model``: PID+FF's model (default: the identified one in ``rh2_sim/data``);
     ``duration_s``, ``pre_roll_s``, ``seed`` override the scenario's.
     """
-    names = check_names(list(names))
+    names = check_names(list(controller_names() if names is None else names))
     over = {k: v for k, v in (("duration_s", duration_s), ("pre_roll_s", pre_roll_s),
                               ("seed", seed)) if v is not None}
     scenario = replace(scenario, **over)
     gains = load_gains(scenario.gains) if gains is None else dict(gains)
-    if model is None and "pidff" in names:
+    if model is None and uses_model(names):
         model = load_identified_model()
     controllers = build_controllers(names, gains, model)
     t0 = time.perf_counter()

@@ -12,15 +12,20 @@ from pathlib import Path
 
 import numpy as np
 
+from rh2_sim.control import registry
 from rh2_sim.plotting import label_bands, legend_beside, new_figure
 from rh2_sim.studies.benchmark import BenchmarkResult
 
 __all__ = ["plot_fig5", "fig5_figure"]
 
-_COLORS = {"pid": "tab:gray", "hlpid": "tab:orange", "pidff": "tab:green", "ipid": "tab:red",
-           "ipid2": "tab:purple", "adrc": "tab:blue"}
 _PRE_ROLL = "0.88"
 _DETAIL = "#fff3c4"
+
+
+def _color(name: str) -> str | None:
+    """The controller's colour (:attr:`~rh2_sim.control.spec.ControllerSpec.color`); None
+    for a name that is not registered (matplotlib then picks one)."""
+    return registry.get(name).color if name in registry.names() else None
 
 
 def _finite(x: np.ndarray) -> np.ndarray:
@@ -72,7 +77,7 @@ def fig5_figure(result: BenchmarkResult, span_s: float = 1.0):
         lab = (f"{name}  {m.mean_abs_error_rad:.4f} rad, {m.saturation_fraction:.0%}"
                + (" (diverged)" if result.diverged[name] else ""))
         whole.step(np.append(tp, stop_s), np.append(peak[:, k], peak[-1, k]), where="post",
-                   color=_COLORS.get(name), lw=1.3, label=lab)
+                   color=_color(name), lw=1.3, label=lab)
     if np.nanmin(peak, initial=np.inf) > 0:
         whole.set_yscale("log")
     whole.set_xlim(0.0, stop_s)
@@ -85,7 +90,7 @@ def fig5_figure(result: BenchmarkResult, span_s: float = 1.0):
     pos.plot(t, np.degrees(rec.reference_rad[keep, 0, 0]), "k--", lw=2.0,
              label="reference θ_d")
     for k, name in enumerate(result.names):
-        c = _COLORS.get(name)
+        c = _color(name)
         pos.plot(t, np.degrees(_finite(rec.link_rad[keep, k, 0])), color=c, lw=1.2, label=name)
         err.plot(t, err_deg[keep, k], color=c, lw=1.0, label=name)
         act.plot(t, rec.voltage_modulation[keep, k, 0], color=c, lw=0.8, label=name)

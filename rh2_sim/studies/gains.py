@@ -84,11 +84,10 @@ def load_identified_model(path: str | Path = MODEL_FILE) -> SecondOrderModel:
 
 def build_controllers(names, gains: dict[str, dict] | None = None,
                       model: SecondOrderModel | None = None) -> list[JointController]:
-    """Controllers ``names`` with ``gains[name]`` (defaults where absent); PID+FF gets
-    ``model``."""
+    """Controllers ``names`` with ``gains[name]`` (defaults where absent); those that take
+    the identified joint model (PID+FF) get ``model``."""
     gains = gains or {}
-    return [make_controller(n, gains.get(n), **({"model": model} if n == "pidff" else {}))
-            for n in names]
+    return [make_controller(n, gains.get(n), model=model) for n in names]
 
 
 def _value(v: Any) -> str:

@@ -10,6 +10,7 @@ and the returned note says so.
 from __future__ import annotations
 
 from rh2_sim.control import SecondOrderModel
+from rh2_sim.control.registry import uses_model
 from rh2_sim.errors import ConfigError
 from rh2_sim.studies.gains import MODEL_FILE, gains_path, load_gains, load_identified_model
 from rh2_sim.studies.mc_case import Case
@@ -32,7 +33,7 @@ def controller_setup(scenario: JointScenario, names
     if gains and missing:
         notes.append(f"defaults for {', '.join(missing)} (not in the gains file)")
     model = None
-    if "pidff" in names:
+    if uses_model(names):
         try:
             model = load_identified_model()
             notes.append(f"pidff model: {MODEL_FILE.name}")

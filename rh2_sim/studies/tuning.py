@@ -17,11 +17,13 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import minimize
+
+from rh2_sim.control import registry
 
 __all__ = ["GAIN_SPACES", "GainSpace", "SqpResult", "sqp_minimise"]
 
@@ -49,17 +51,28 @@ class GainSpace:
         return np.array(out)
 
 
-GAIN_SPACES: dict[str, GainSpace] = {
-    "hlpid": GainSpace({"kp": (0.01, 5.0), "ki": (0.01, 50.0), "kd": (1e-4, 0.1)}),
-    "pidff": GainSpace({"kp": (0.01, 5.0), "ki": (0.01, 50.0), "kd": (1e-4, 0.1)}),
-    "ipid": GainSpace({"alpha": (20.0, 5000.0), "kp": (1e-3, 2.0), "ki": (1e-3, 20.0),
-                       "kd": (1e-4, 0.05)}),
-    "ipid2": GainSpace({"alpha": (100.0, 2e4), "kp": (1e-3, 5.0), "ki": (1e-3, 20.0),
-                        "kd": (1e-4, 0.05)}),
-    "adrc": GainSpace({"b0": (100.0, 1e4), "controller_bandwidth_rad_s": (2.0, 150.0),
-                       "observer_bandwidth_rad_s": (20.0, 800.0)}),
-}
-"""Tuned fields and their bounds per controller (``pid`` has no gains)."""
+class _GainSpaces(Mapping):
+    """Controller name → its :class:`GainSpace`, for every registered controller with
+    tuning bounds (:attr:`~rh2_sim.control.spec.ControllerSpec.tuning_bounds`), live."""
+
+    def __getitem__(self, name: str) -> GainSpace:
+        if name not in self._names():
+            raise KeyError(name)
+        return GainSpace(dict(registry.get(name).tuning_bounds))
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names())
+
+    def __len__(self) -> int:
+        return len(self._names())
+
+    @staticmethod
+    def _names() -> tuple[str, ...]:
+        return tuple(s.name for s in registry.specs() if s.tunable)
+
+
+GAIN_SPACES: Mapping[str, GainSpace] = _GainSpaces()
+"""Tuned fields and their bounds per controller, from the registry (``pid`` has no gains)."""
 
 
 @dataclass(frozen=True)

@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from rh2_sim.control import CONTROLLER_NAMES
-from rh2_sim.errors import ConfigError, ParameterError, did_you_mean
+from rh2_sim.control import check_name
+from rh2_sim.errors import ParameterError
 from rh2_sim.planning import Scenario
 from rh2_sim.plant.drive import delay_steps
 from rh2_sim.robot import JOINT_NAMES
@@ -20,8 +20,9 @@ class WalkConfig:
     """One closed-loop walk. Delays and the noise seed default to the scenario's."""
 
     scenario: Scenario = field(default_factory=Scenario)
-    controller: str = "ipid"
-    """Joint controller on every joint (``rh2_sim.control`` name)."""
+    controller: str | None = None
+    """Joint controller on every joint (a registered ``rh2_sim.control`` name); ``None``:
+    the scenario's ``closed_loop.controller``."""
     noise_seed: int | None = None
     """Encoder-noise seed; ``None``: the scenario's ``closed_loop.noise_seed``."""
     encoder_noise_rad: float = 5e-5
@@ -39,10 +40,9 @@ class WalkConfig:
     URDF the scenario plans on, RH-2 for any other URDF."""
 
     def __post_init__(self) -> None:
-        if self.controller not in CONTROLLER_NAMES:
-            raise ConfigError(f"unknown controller {self.controller!r}"
-                              f"{did_you_mean(self.controller, CONTROLLER_NAMES)}; choose one "
-                              f"of: {', '.join(CONTROLLER_NAMES)}")
+        if self.controller is None:
+            object.__setattr__(self, "controller", self.scenario.closed_loop.controller)
+        check_name(self.controller)
         if self.noise_seed is not None and (not isinstance(self.noise_seed, int)
                                             or self.noise_seed < 0):
             raise ParameterError("noise_seed", self.noise_seed, "an integer >= 0 or None")

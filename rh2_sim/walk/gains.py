@@ -15,8 +15,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
 
-from rh2_sim.control import CONTROLLER_NAMES, make_controller
+from rh2_sim.control import check_name, make_controller
 from rh2_sim.control.base import JointController
+from rh2_sim.control.registry import get as controller_spec
 from rh2_sim.errors import ConfigError, did_you_mean
 from rh2_sim.gains_file import check_gains_table, controller_tables, read_toml_file
 from rh2_sim.robot import LEG_JOINTS, MODELS_DIR
@@ -45,10 +46,7 @@ class LegGains:
     """Overrides per joint type (``"knee"``, ``"ankle_pitch"``, …)."""
 
     def __post_init__(self) -> None:
-        if self.controller not in CONTROLLER_NAMES:
-            raise ConfigError(f"unknown controller {self.controller!r}"
-                              f"{did_you_mean(self.controller, CONTROLLER_NAMES)}; choose one "
-                              f"of: {', '.join(CONTROLLER_NAMES)}")
+        check_name(self.controller)
         if self.mode not in MODES:
             raise ConfigError(f"{self.controller}.mode = {self.mode!r}; choose one of: "
                               f"{', '.join(MODES)}")
@@ -85,8 +83,9 @@ def _check_schema(value: object) -> None:
 
 
 def load_leg_gains(controller: str, path: str | Path = GAINS_PATH) -> LegGains:
-    """Read ``controller``'s table of ``path``; a controller absent from the file runs
-    literally with the package defaults.
+    """Read ``controller``'s table of ``path``; a controller absent from the file runs with
+    its spec's default table (:attr:`~rh2_sim.control.spec.ControllerSpec.leg_gains`), or
+    literally with the package defaults if it has none.
 
     The whole file is checked (:mod:`rh2_sim.gains_file`): tables named after controllers
     only (a misspelt ``[ipdi]`` is refused, not ignored), ``schema`` = 1 if present, in each
@@ -98,7 +97,13 @@ def load_leg_gains(controller: str, path: str | Path = GAINS_PATH) -> LegGains:
     tables = controller_tables(read_toml_file(path, "leg gains"), where,
                                scalars={"schema": _check_schema})
     legs = {name: _leg_gains(name, table, where) for name, table in tables.items()}
-    return legs.get(controller) or LegGains(controller=controller)
+    if controller in legs:
+        return legs[controller]
+    default = controller_spec(controller).leg_gains
+    if default is None:
+        return LegGains(controller=controller)
+    return _leg_gains(controller, dict(default), f"controller {controller!r}'s default leg "
+                                                 "gains")
 
 
 def _leg_gains(controller: str, table: dict, where: str) -> LegGains:
