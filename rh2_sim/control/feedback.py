@@ -60,7 +60,7 @@ class FeedbackController:
     these gains and reset with the controller.
     """
 
-    name: ClassVar[str] = ""
+    name: str = ""
     gains_cls: ClassVar[type] = SetpointGains
 
     def __init__(self, gains: Any = None):

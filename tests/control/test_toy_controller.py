@@ -134,3 +134,21 @@ def test_the_example_of_docs_extending_registers_and_runs():
     finally:
         registry.unregister("p")
     assert "p" not in registry.names()
+
+
+def test_the_walk_runs_the_scenarios_controller_unless_told_otherwise(capsys):
+    from dataclasses import replace
+
+    from rh2_sim.planning import load_scenario
+    from rh2_sim.planning.scenario import ClosedLoopSpec
+    from rh2_sim.walk import WalkConfig
+
+    shipped = load_scenario("gaits/high_step_left.toml")
+    assert WalkConfig(scenario=shipped).controller == shipped.closed_loop.controller == "ipid"
+    adrc = replace(shipped, closed_loop=ClosedLoopSpec(controller="adrc"))  # once refused
+    assert WalkConfig(scenario=adrc).controller == "adrc"
+    assert WalkConfig(scenario=adrc, controller="hlpid").controller == "hlpid"
+    with pytest.raises(SystemExit):
+        main(["walk", "--help"])
+    help_text = " ".join(capsys.readouterr().out.split())
+    assert "(default: the scenario's closed_loop.controller)" in help_text

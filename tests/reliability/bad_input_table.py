@@ -77,6 +77,8 @@ FILES: dict[str, str | bytes] = {
     "leg_gains_default_scalar": "schema = 1\n[ipid]\nmode = \"around_reference\"\n"
                                 "default = 5\n",
     "tune_no_gains": "name = \"bare\"\n",
+    # -- controller registry (issue 16) --
+    "walk_unknown_controller": "[closed_loop]\ncontroller = \"ipdi\"\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -366,6 +368,10 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("walk: default gains not a table", ["walk", "--controller", "ipid", "--gains",
                                          "{leg_gains_default_scalar}"],
      "ipid.default = 5 is invalid; allowed: a table of ipid's gains", 2),
+    # -- controller registry (issue 16) --
+    ("walk: scenario names an unknown controller", ["walk", "{walk_unknown_controller}"],
+     "closed_loop.controller = 'ipdi' is invalid; allowed: one of pid, hlpid, pidff, ipid, "
+     "ipid2, adrc", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
