@@ -65,8 +65,8 @@ def add_controllers(parser: argparse.ArgumentParser, default: str | None, *,
                         help=f"all, or comma-separated names of: {choices} "
                              f"(default: {default_text or default})")
     listing = "; ".join(f"{s.name}: {s.description}" for s in chosen)
-    parser.epilog = f"{parser.epilog} " if parser.epilog else ""
-    parser.epilog += f"controllers: {listing}"
+    parser.epilog = f"{parser.epilog.rstrip('.')}. " if parser.epilog else ""
+    parser.epilog += f"Controllers: {listing}."
 
 
 def controller_names(text: str) -> tuple[str, ...]:
