@@ -22,6 +22,7 @@ import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -81,7 +82,9 @@ def save_npz(path: str | Path, arrays: Mapping[str, np.ndarray],
     if "header" in arrays:
         raise ValueError("'header' is reserved for the JSON header")
     text = json.dumps(header(arrays, specs, labels, extra))
-    np.savez_compressed(path, header=np.array(text), **arrays)
+    # numpy's stub types the keywords like its own allow_pickle: bool
+    payload: dict[str, Any] = {"header": np.array(text), **arrays}
+    np.savez_compressed(path, **payload)
     return path
 
 

@@ -40,5 +40,6 @@ def progress_bar(label: str, total: float, *, completed: float = 0.0, unit: str 
     bar = Progress(TextColumn("{task.description}"), BarColumn(), *count,
                    TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(),
                    console=Console(stderr=True), disable=not enabled, transient=transient)
-    task = bar.add_task(label, total=total, completed=completed)
+    task = bar.add_task(label, total=total)
+    bar.update(task, completed=completed)  # a float (add_task's type says int)
     return bar, task

@@ -24,12 +24,13 @@ def add_scenario(parser: argparse.ArgumentParser, default: str | Path, choices: 
     """``--scenario`` (``choices``: what it accepts); with ``positional`` the scenario may
     also be given as the first argument (read it back with :func:`scenario_arg`)."""
     help_text = f"{choices} (default: {default})"
+    option_default: str | Path | None = default
     if positional:
         parser.add_argument("scenario_pos", nargs="?", default=None, metavar="SCENARIO",
                             help="shorthand for --scenario SCENARIO")
         parser.set_defaults(scenario_default=default)
-        default = None
-    parser.add_argument("--scenario", default=default, metavar="SCENARIO", help=help_text)
+        option_default = None
+    parser.add_argument("--scenario", default=option_default, metavar="SCENARIO", help=help_text)
 
 
 def scenario_arg(args: argparse.Namespace) -> str | Path:

@@ -152,6 +152,7 @@ def run(args: argparse.Namespace) -> int:
             (tmp / GAINS_NAME).write_text(gains_text, "utf-8")
     print(f"wrote {dest.out}")
     if dest.install_gains is not None:
+        assert gains_text is not None  # no install_gains with --identify-only
         dest.install_gains.parent.mkdir(parents=True, exist_ok=True)
         write_atomic(dest.install_gains, gains_text)
         print(f"installed the tuned {', '.join(names)} tables into {dest.install_gains}")
@@ -199,7 +200,7 @@ def _tune(scenario, names, settings, model, base: Path | None, args, err, stamp:
 
     with Progress(console=err, disable=not sys.stderr.isatty()) as bar:
         tasks = {n: bar.add_task(f"{n:6s}", total=settings.budget_s) for n in names}
-        t0 = {}
+        t0: dict[str, float] = {}
 
         def on_eval(name: str, best: float) -> None:
             t0.setdefault(name, time.perf_counter())

@@ -91,6 +91,7 @@ def run(args: argparse.Namespace) -> int:
                                 physics_step_s=args.physics_step, gains_path=args.gains)
                for name in names}
     for config in configs.values():  # the whole gains file, strictly (rh2_sim.gains_file)
+        assert config.gains_path is not None  # WalkConfig.__post_init__ resolves it
         load_leg_gains(config.controller, config.gains_path)
     first = next(iter(configs.values()))
     check_fits(f"walk scenario {scenario.name!r} ({format_seconds(first.duration_s)} s "

@@ -112,7 +112,7 @@ class AdrcController:
 
     def reset(self, shape: tuple[int, int], dt_s: float) -> None:
         """Rebuild the ESO for ``dt_s`` and clear its state."""
-        self._shape = tuple(shape)
+        self._shape = (shape[0], shape[1])
         self._phi, self._gain = eso_gain(self.gains.observer_bandwidth_rad_s, dt_s)
         self._gamma = self.gains.b0 * np.array([0.5 * dt_s**2, dt_s, 0.0])
         self._hold.reset()

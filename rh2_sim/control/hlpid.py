@@ -89,7 +89,7 @@ class HlpidController:
 
     def reset(self, shape: tuple[int, int], dt_s: float) -> None:
         """Clear the integrator, the differentiator and the held sample."""
-        self._shape = tuple(shape)
+        self._shape = (shape[0], shape[1])
         self._pid.reset(self._shape, dt_s)
         self._hold.reset()
         if self._rate is not None:

@@ -79,7 +79,7 @@ def _kernels(n: int, dt_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 def _fit(v: np.ndarray, y: np.ndarray, kernels, delay: int):
     g0, g1, g2 = kernels
-    cols = [[], [], []]
+    cols: list[list[np.ndarray]] = [[], [], []]
     rhs = []
     for yc, vc in zip(y.T, v.T, strict=True):
         y_c, v_c = yc[delay:], vc[: vc.size - delay]
@@ -127,6 +127,7 @@ def identify_second_order(setpoint: np.ndarray, link_position: np.ndarray, dt_s:
         coef, resid, b, g_area = _fit(v, y, kernels, d)
         if best is None or resid @ resid < best[1] @ best[1]:
             best = (coef, resid, b, g_area, d)
+    assert best is not None  # d_lo <= d_hi
     coef, resid, b, g_area, d = best
     ss_tot = float(np.sum((b - b.mean()) ** 2))
     r2 = 1.0 - float(resid @ resid) / ss_tot if ss_tot > 0 else 0.0

@@ -113,7 +113,7 @@ class IpidController:
 
     def reset(self, shape: tuple[int, int], dt_s: float) -> None:
         """Clear the estimator window, integrator, differentiator and held sample."""
-        self._shape = tuple(shape)
+        self._shape = (shape[0], shape[1])
         self._pid.reset(self._shape, dt_s)
         self._f.reset(dt_s)
         self._hold.reset()

@@ -42,7 +42,7 @@ class PidController:
 
     def reset(self, shape: tuple[int, int], dt_s: float) -> None:
         """Nothing to clear; remembers the shape."""
-        self._shape = tuple(shape)
+        self._shape = (shape[0], shape[1])
 
     def step(self, obs: Observation) -> DriveCommand:
         """Return the reference at the actuation instant, clipped by the absolute limit."""

@@ -50,6 +50,6 @@ class SetpointRate:
 
     def update(self, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Push this tick's set-point [rad]; return (dv/dt [rad/s], d²v/dt² [rad/s²])."""
-        if self._vel is None:
+        if self._vel is None or self._acc is None:
             raise RuntimeError("SetpointRate.update before reset")
         return self._vel.update(v), self._acc.update(v)

@@ -58,7 +58,8 @@ class AlgebraicDifferentiator:
         """Build the weights for sampling period ``dt_s`` [s] and clear the buffer."""
         if self._n_fixed is not None:
             n = self._n_fixed
-        else:
+        else:  # __init__: exactly one of window_samples, window_s
+            assert self._window_s is not None
             n = window_samples(self._window_s, dt_s, minimum=self.degree + 2)
         if self._lag_s is None:
             lag = superconvergent_lag(n, self.order, self.degree)

@@ -6,6 +6,7 @@ import dataclasses
 import json
 import tomllib
 from pathlib import Path
+from typing import Any
 
 from rh2_sim.errors import ConfigError, did_you_mean
 from rh2_sim.planning.scenario import (
@@ -64,7 +65,7 @@ def scenario_from_dict(data: dict, base_dir: Path | None = None) -> Scenario:
     scenario file's directory; ``None``: the working directory)."""
     valid = list(_TOP_LEVEL_VALUES) + list(_SECTIONS)
     _check_keys("the scenario's top level", data, valid)
-    kwargs: dict[str, object] = {}
+    kwargs: dict[str, Any] = {}
     for key in _TOP_LEVEL_VALUES:
         if key in data:
             if not isinstance(data[key], str):

@@ -82,7 +82,7 @@ def build_fixture_spec(
     drives = []
     for k, (p, b) in enumerate(zip(plist, blist, strict=True)):
         name = f"joint{k}"
-        pos = [_SPACING_M * k, 0.0, 0.0]
+        pos = (_SPACING_M * k, 0.0, 0.0)
         link = spec.worldbody.add_body(name=f"{name}_link", pos=pos)
         link.explicitinertial = True
         link.mass = 1.0

@@ -218,7 +218,8 @@ def build_spec(
             classes["sole"], name=sole.name, pos=list(sole.box_center_m),
             size=0.5 * np.asarray(sole.box_size_m), solref=list(solref))
     if add_drive is not None:
-        missing = sorted(set(description.joint_names) - set(drives or {}))
+        drives = drives or {}
+        missing = sorted(set(description.joint_names) - set(drives))
         if missing:
             raise ConfigError(f"drives must cover every joint; missing: {', '.join(missing)}")
         for joint in description.joints:

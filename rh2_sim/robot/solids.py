@@ -96,7 +96,7 @@ def mass_properties(solids: Iterable[Solid]) -> MassProperties:
     if not solids:
         raise ParameterError("solids", solids, "at least one solid")
     mass = sum(s.mass_kg for s in solids)
-    com = sum(s.mass_kg * np.asarray(s.center_m, dtype=float) for s in solids) / mass
+    com = np.asarray(sum(s.mass_kg * np.asarray(s.center_m, dtype=float) for s in solids)) / mass
     inertia = np.zeros((3, 3))
     for s in solids:
         d = np.asarray(s.center_m, dtype=float) - com

@@ -27,7 +27,7 @@ from rh2_sim.errors import ConfigError
 from rh2_sim.robot.description import Frame, Joint, Link, RobotDescription, Sole
 from rh2_sim.robot.rh2 import LEG_JOINTS, SIDES
 from rh2_sim.robot.solids import MassProperties
-from rh2_sim.robot.talos_source import TalosSource, talos_source
+from rh2_sim.robot.talos_source import TalosSource, talos_source, xml_value
 
 __all__ = ["talos_description", "talos_joint_name", "TalosLegGeometry", "talos_leg_geometry",
            "talos_velocity_limits_rad_s", "SOLE_THICKNESS_M"]
@@ -79,7 +79,7 @@ def _trunk(model: pin.Model, source: TalosSource, leg_ids: set[int]) -> Link:
 
 def _urdf_joints(source: TalosSource) -> dict[str, ET.Element]:
     root = ET.parse(source.urdf_path).getroot()
-    return {j.get("name"): j for j in root.findall("joint")}
+    return {xml_value(j, "", "name", source.urdf_path): j for j in root.findall("joint")}
 
 
 @cache
@@ -101,15 +101,16 @@ def talos_description(source: TalosSource | None = None) -> RobotDescription:
             name = f"{side}_{kind}"
             jid, el = ids[name], xml_joints[talos_joint_name(name)]
             placement = model.jointPlacements[jid]
-            axis = tuple(float(v) for v in el.find("axis").get("xyz").split())
+            axis = tuple(float(v) for v in xml_value(el, "axis", "xyz", source.urdf_path).split())
             if np.max(np.abs(placement.rotation - np.eye(3))) > _ROT_TOL or axis != _AXES[kind]:
                 raise ConfigError(f"{talos_joint_name(name)}: expected an unrotated origin and "
                                   f"axis {_AXES[kind]} for {name}, got axis {axis}")
-            child = el.find("child").get("link")
-            limit = el.find("limit")
+            child = xml_value(el, "child", "link", source.urdf_path)
+            lower, upper = (float(xml_value(el, "limit", a, source.urdf_path))
+                            for a in ("lower", "upper"))
             links.append(Link(child, inertial=_mass_properties(model.inertias[jid])))
             joints.append(Joint(name, parent, child, tuple(placement.translation.tolist()),
-                                axis, float(limit.get("lower")), float(limit.get("upper"))))
+                                axis, lower, upper))
             parent = child
         sole = model.frames[model.getFrameId(f"{side}_sole_link")].placement
         if np.max(np.abs(sole.rotation - np.eye(3))) > _ROT_TOL:
@@ -167,5 +168,6 @@ def talos_velocity_limits_rad_s(source: TalosSource | None = None) -> dict[str, 
     """Talos's own URDF ``<limit velocity>`` of each of our leg joints [rad/s]."""
     source = source or talos_source()
     xml_joints = _urdf_joints(source)
-    return {n: float(xml_joints[talos_joint_name(n)].find("limit").get("velocity"))
+    return {n: float(xml_value(xml_joints[talos_joint_name(n)], "limit", "velocity",
+                               source.urdf_path))
             for n in (f"{s}_{j}" for s in SIDES for j in LEG_JOINTS)}

@@ -18,13 +18,24 @@ from types import MappingProxyType
 
 from rh2_sim.errors import ConfigError
 
-__all__ = ["TalosSource", "talos_source", "DISTRIBUTION", "URDF_NAME", "SRDF_NAME"]
+__all__ = ["TalosSource", "talos_source", "xml_value", "DISTRIBUTION", "URDF_NAME", "SRDF_NAME"]
 
 DISTRIBUTION = "example-robot-data"
 URDF_NAME = "talos_reduced.urdf"
 """The Talos URDF example-robot-data's own loaders use (32 joints, no mesh needed)."""
 SRDF_NAME = "talos.srdf"
 _DATA = "robots/talos_data/"
+
+
+def xml_value(element: ET.Element, path: str, attribute: str, where: str | Path) -> str:
+    """The ``attribute`` of ``element.find(path)`` (``path`` ``""``: of ``element``); a
+    missing element or attribute is a :class:`ConfigError` naming both and ``where``."""
+    found = element.find(path) if path else element
+    value = None if found is None else found.get(attribute)
+    if value is None:
+        raise ConfigError(f"{where}: <{element.tag} name={element.get('name')!r}> has no "
+                          f"{path + '/' if path else ''}@{attribute}")
+    return value
 
 
 @dataclass(frozen=True)
@@ -44,7 +55,9 @@ class TalosSource:
         for state in root.iter("group_state"):
             if state.get("name") == "half_sitting":
                 return MappingProxyType({
-                    j.get("name"): float(j.get("value")) for j in state.iter("joint")
+                    xml_value(j, "", "name", self.srdf_path):
+                    float(xml_value(j, "", "value", self.srdf_path))
+                    for j in state.iter("joint")
                     if j.get("name") != "root_joint"})
         raise ConfigError(f"{self.srdf_path}: no group_state 'half_sitting'")
 
@@ -56,7 +69,7 @@ class TalosSource:
             if state.get("name") == "half_sitting":
                 for j in state.iter("joint"):
                     if j.get("name") == "root_joint":
-                        return float(j.get("value").split()[2])
+                        return float(xml_value(j, "", "value", self.srdf_path).split()[2])
         raise ConfigError(f"{self.srdf_path}: half_sitting has no root_joint value")
 
     @property
@@ -66,7 +79,9 @@ class TalosSource:
         size = _parse(self.srdf_path).find("specificities/feet/left/size")
         if size is None:
             raise ConfigError(f"{self.srdf_path}: no specificities/feet/left/size")
-        return (float(size.get("width")), float(size.get("height")), float(size.get("depth")))
+        width, height, depth = (float(xml_value(size, "", a, self.srdf_path))
+                                for a in ("width", "height", "depth"))
+        return (width, height, depth)
 
 
 @cache
@@ -89,7 +104,7 @@ def talos_source() -> TalosSource:
     for f in dist.files or ():
         name = str(f)
         if _DATA in name and name.endswith(("/" + URDF_NAME, "/" + SRDF_NAME)):
-            found[name.rsplit("/", 1)[1]] = Path(dist.locate_file(f)).resolve()
+            found[name.rsplit("/", 1)[1]] = Path(str(dist.locate_file(f))).resolve()
     for name in (URDF_NAME, SRDF_NAME):
         if name not in found or not found[name].is_file():
             raise ConfigError(f"{DISTRIBUTION} {dist.version} has no {_DATA}…/{name}")

@@ -12,7 +12,7 @@ from collections.abc import Callable
 import mujoco
 import numpy as np
 
-from rh2_sim.bus import BusTiming, EncoderNoise, FaultInjector
+from rh2_sim.bus import BusTiming, FaultInjector
 from rh2_sim.control.base import JointController, Observation
 from rh2_sim.errors import ConfigError, DivergenceError
 from rh2_sim.plant.plant import Plant
@@ -68,10 +68,9 @@ class _CommandsInFlight:
             slot = tick % self.depth if tick >= 0 else -1
             known = self.sent_step[slot] == tick * cyc
             return self.buf[slot if known else -1]
-        tick = np.maximum((step - self.timing.actuator_delay_steps) // cyc, -1)
-        slot = np.where(tick >= 0, tick % self.depth, -1)
-        known = self.sent_step[slot] == tick * cyc
-        idx = np.where(known, slot, -1)
+        ticks = np.maximum((step - self.timing.actuator_delay_steps) // cyc, -1)
+        slots = np.where(ticks >= 0, ticks % self.depth, -1)
+        idx = np.where(self.sent_step[slots] == ticks * cyc, slots, -1)
         # before the first arrival: the reset command (slot content of the oldest entry)
         out = self.buf[idx, :, self._rows, self._cols]  # (n_sim, n_joint, 3)
         return np.moveaxis(out, -1, 0)
@@ -118,7 +117,7 @@ def run_closed_loop(
     controller: JointController,
     reference: ReferenceSignal,
     timing: BusTiming,
-    noise: EncoderNoise,
+    noise: Callable[[np.ndarray], np.ndarray],
     duration_s: float,
     *,
     load: LoadSignal | None = None,

@@ -109,7 +109,7 @@ def tune_scenario(scenario: JointScenario, names: Sequence[str], settings: TuneS
                   on_eval: Callable[[str, float], None] | None = None,
                   ) -> dict[str, tuple[dict, SqpResult | None]]:
     """Tune every controller of ``names`` (``pid`` has no gains: kept as is)."""
-    out = {}
+    out: dict[str, tuple[dict, SqpResult | None]] = {}
     for n in names:
         if n not in GAIN_SPACES:
             out[n] = (asdict(GAINS_CLASSES[n]()), None)

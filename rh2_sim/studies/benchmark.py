@@ -13,6 +13,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
+from typing import Any, cast
 
 import numpy as np
 
@@ -140,8 +141,9 @@ def run_benchmark(scenario: JointScenario, names: Sequence[str] = CONTROLLER_NAM
     ``duration_s``, ``pre_roll_s``, ``seed`` override the scenario's.
     """
     names = check_names(list(names))
-    over = {k: v for k, v in (("duration_s", duration_s), ("pre_roll_s", pre_roll_s),
-                              ("seed", seed)) if v is not None}
+    over: dict[str, Any] = {k: v for k, v in (("duration_s", duration_s),
+                                              ("pre_roll_s", pre_roll_s), ("seed", seed))
+                            if v is not None}
     scenario = replace(scenario, **over)
     gains = load_gains(scenario.gains) if gains is None else dict(gains)
     if model is None and "pidff" in names:
@@ -156,7 +158,7 @@ def run_benchmark(scenario: JointScenario, names: Sequence[str] = CONTROLLER_NAM
     from dataclasses import asdict
     return BenchmarkResult(
         scenario=scenario, names=names,
-        gains={n: asdict(c.gains) for n, c in zip(names, controllers, strict=True)},
+        gains={n: asdict(cast(Any, c).gains) for n, c in zip(names, controllers, strict=True)},
         recording=rec, metrics=dict(zip(names, main, strict=True)),
         pre_roll_metrics=dict(zip(names, pre, strict=False)),
         diverged={n: bool(d) for n, d in zip(names, diverged, strict=True)}, wall_time_s=wall)

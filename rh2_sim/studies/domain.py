@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from rh2_sim.control import SecondOrderModel
 from rh2_sim.errors import ConfigError
 from rh2_sim.params import friction_bias_on_purpose, table2_row
 from rh2_sim.studies.benchmark import check_names
@@ -61,7 +62,7 @@ class DomainSearch:
     rounds: int = 2
     points: int = 7
     gains: Mapping[str, Mapping] = field(default_factory=dict)
-    pidff_model: object = None
+    pidff_model: SecondOrderModel | None = None
     noise_seed: int = 0
 
     def __post_init__(self) -> None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 from rh2_sim.errors import ConfigError
 from rh2_sim.studies.sampling import PHYSICAL
@@ -28,7 +29,7 @@ def bounds_from_domain_summary(path: str | Path, controllers=None) -> dict:
     for s in PHYSICAL:
         los, his = [], []
         for c in names:
-            e = result.get(c, {})
+            e: Any = result.get(c, {})
             e = e.get(s) if isinstance(e, dict) else None
             try:
                 stable, lower, upper = e["nominal_stable"], float(e["lower"]), float(e["upper"])

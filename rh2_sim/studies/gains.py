@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import tomllib
+from collections.abc import Mapping
 from dataclasses import asdict
 from importlib import resources
 from pathlib import Path
@@ -82,7 +83,7 @@ def load_identified_model(path: str | Path = MODEL_FILE) -> SecondOrderModel:
                           f"SecondOrderModel ({exc})") from exc
 
 
-def build_controllers(names, gains: dict[str, dict] | None = None,
+def build_controllers(names, gains: Mapping[str, Mapping] | None = None,
                       model: SecondOrderModel | None = None) -> list[JointController]:
     """Controllers ``names`` with ``gains[name]`` (defaults where absent); PID+FF gets
     ``model``."""
@@ -101,8 +102,9 @@ def _value(v: Any) -> str:
     return repr(v)
 
 
-def toml_text(tables: dict[str, dict[str, Any]], header: str = "") -> str:
-    """Flat tables of scalars as TOML, ``header`` as leading comment lines."""
+def toml_text(tables: Mapping[str, Any], header: str = "") -> str:
+    """Flat tables of scalars (dicts or dataclasses) as TOML, ``header`` as leading comment
+    lines."""
     lines = [f"# {h}" if h else "#" for h in header.splitlines()]
     for name, table in tables.items():
         table = asdict(table) if hasattr(table, "__dataclass_fields__") else table

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 from rh2_sim.errors import ConfigError
 from rh2_sim.params import TABLE2, BusParams, JointFixtureParams, table2_row
@@ -56,7 +57,7 @@ def _get(case: Case, path: str) -> float:
     root, *rest = path.split(".")
     if root == "signal":
         return getattr(case, rest[0])
-    obj = case.fixture if root == "fixture" else case.bus
+    obj: Any = case.fixture if root == "fixture" else case.bus
     for name in rest:
         obj = getattr(obj, name)
     return obj

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
+from typing import Any
 
 import numpy as np
 import pyarrow as pa
@@ -115,7 +116,7 @@ def run_batch(study: McStudy, k: int) -> pa.Table:
                        duration_s=study.duration_s, physics_step_s=study.physics_step_s,
                        integrator=study.integrator)
     n_c, n_s = len(study.controllers), len(idx)
-    cols: dict[str, object] = {
+    cols: dict[str, Any] = {
         "sample": np.repeat(np.array(idx, dtype=np.int64), n_c),
         "controller": np.tile(np.array(study.controllers), n_s),
         "batch": np.full(n_s * n_c, k, dtype=np.int64),

@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 import time
 from collections.abc import Callable
-from concurrent.futures import FIRST_COMPLETED, Executor, wait
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from pathlib import Path
 
 import pyarrow.parquet as pq
@@ -60,14 +60,14 @@ def _run(study: McStudy, rd: RunDir, executor: Executor, progress: bool | None,
                              enabled=progress)
     t0 = time.perf_counter()
     limit = max_in_flight or len(todo) or 1
-    queue, running = list(todo), {}
+    queue, running = list(todo), dict[Future, int]()
     with bar:
         while queue or running:
             while queue and len(running) < limit:
                 k = queue.pop(0)
                 running[executor.submit(run_batch, study, k)] = k
             finished, _ = wait(running, return_when=FIRST_COMPLETED)
-            for fut in sorted(finished, key=running.get):
+            for fut in sorted(finished, key=running.__getitem__):
                 k = running.pop(fut)
                 rd.write_batch(k, fut.result())
                 bar.advance(task, len(study.batch_indices(k)))

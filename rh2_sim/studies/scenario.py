@@ -31,6 +31,7 @@ import tomllib
 from dataclasses import asdict, dataclass, field
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 from rh2_sim.errors import ConfigError, did_you_mean
 from rh2_sim.params import BusFaults, BusParams
@@ -105,7 +106,8 @@ def _from_dict(raw: dict, default_name: str) -> JointScenario:
     _check_keys("", raw, (*_TOP, *_SECTIONS))
     kw = {k: raw[k] for k in _TOP if k in raw}
     kw.setdefault("name", default_name)
-    bus, faults = {}, {}
+    bus: dict[str, Any] = {}
+    faults: dict[str, Any] = {}
     for section, keys in _SECTIONS.items():
         table = raw.get(section, {})
         if not isinstance(table, dict):

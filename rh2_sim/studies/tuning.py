@@ -19,6 +19,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from scipy.optimize import minimize
@@ -94,7 +95,8 @@ def sqp_minimise(batch_fun: Callable[[np.ndarray], np.ndarray], starts: list[np.
     would leave the box), computed in the same batch as the point.
     """
     t_end = time.perf_counter() + budget_s
-    best = {"x": np.asarray(starts[0], float), "key": (math.inf, math.inf), "g": None, "n": 0}
+    best: dict[str, Any] = {"x": np.asarray(starts[0], float), "key": (math.inf, math.inf),
+                            "g": None, "n": 0}
     cache: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 
     def rank(v: np.ndarray) -> tuple[float, float]:

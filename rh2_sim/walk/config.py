@@ -61,10 +61,10 @@ class WalkConfig:
             raise ParameterError("settle_s", self.settle_s,
                                  "a whole number >= 0 of control cycles "
                                  f"({self.scenario.timing.control_dt_s:g} s)")
-        if self.robot is None:
-            object.__setattr__(self, "robot",
-                               robot_for_urdf(self.scenario.robot.urdf_path) or "rh2")
-        robot = named_robot(self.robot)
+        name = self.robot if self.robot is not None else \
+            robot_for_urdf(self.scenario.robot.urdf_path) or "rh2"
+        object.__setattr__(self, "robot", name)
+        robot = named_robot(name)
         missing = [n for n in JOINT_NAMES if n not in self.scenario.robot.joint_names]
         if missing:  # the walk drives all 12 leg joints from the plan's columns
             raise ParameterError("robot.joint_names", list(self.scenario.robot.joint_names),

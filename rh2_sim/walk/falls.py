@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -86,7 +87,8 @@ def detect_fall(time_s: np.ndarray, bodies: BodyRecording, stance: dict[str, np.
             k = bad[0]
             events.append((k, f"{side}_sole", "stance slip [m]", slip[k],
                            criteria.max_stance_slip_m))
-    common = dict(max_trunk_tilt_deg=float(np.degrees(tilt.max())), max_stance_slip_m=slips)
+    common: dict[str, Any] = dict(max_trunk_tilt_deg=float(np.degrees(tilt.max())),
+                                  max_stance_slip_m=slips)
     if not events:
         return FallReport(False, **common)
     k, body, qty, value, limit = min(events, key=lambda e: e[0])

@@ -31,11 +31,11 @@ class PlanReference:
         t = np.asarray(time_s, dtype=float)
         if t.ndim != 1 or t.size < 2:
             raise ConfigError("PlanReference needs at least two samples")
-        h = np.diff(t)
-        if np.ptp(h) > 1e-9 * h.mean():
+        steps = np.diff(t)
+        if np.ptp(steps) > 1e-9 * steps.mean():
             raise ConfigError("PlanReference needs uniformly spaced samples")
         self.t0_s = float(t[0]) + time_offset_s
-        self.h_s = float(h.mean())
+        self.h_s = float(steps.mean())
         self.n_t = t.size
         self.q = np.asarray(q_rad, dtype=float)
         self.qd = np.asarray(qd_rad_per_s, dtype=float)
@@ -80,9 +80,9 @@ class PlanReference:
         first = float(t.flat[0]) if t.size else 0.0
         if t.size and (t.size == 1 or (t == first).all()):  # one instant for every joint
             x = (first - self.t0_s) / self.h_s
-            k = min(max(math.floor(x), 0), self.n_t - 2)
-            s = min(max(x - k, 0.0), 1.0)
-            out = self._table[k] @ (s ** self._exponents)  # (n_joint, 3)
+            k0 = min(max(math.floor(x), 0), self.n_t - 2)
+            s0 = min(max(x - k0, 0.0), 1.0)
+            out = self._table[k0] @ (s0 ** self._exponents)  # (n_joint, 3)
             if x < 0.0 or x > self.n_t - 1:
                 out[:, 1:] = 0.0
             rows = out.T.reshape(3, *shape) if shape[0] == 1 else \

@@ -69,6 +69,14 @@ def walk_recording_bytes(config: WalkConfig, n_runs: int = 1) -> float:
                                                 + Recording.bytes_for(n_tick, n_joint))
 
 
+def _both(first: Callable[[int, float], None],
+          second: Callable[[int, float], None]) -> Callable[[int, float], None]:
+    def both(k: int, t: float) -> None:
+        first(k, t)
+        second(k, t)
+    return both
+
+
 def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
              on_tick: Callable[[int, float], None] | None = None) -> WalkResult:
     """Simulate ``config``; ``plan`` (the scenario's) is computed when not given.
@@ -80,6 +88,8 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
                     actuator_delay_s=cl.actuator_delay_s,
                     encoder_noise_rad=config.encoder_noise_rad,
                     faults=sc.faults.bus_faults(tuple(JOINT_NAMES), config.settle_s))
+    # WalkConfig.__post_init__ resolves the robot and its gains file
+    assert config.robot is not None and config.gains_path is not None
     legs = build_leg_plant(bus, config.physics_step_s, config.robot)
     cols = [plan.joint_names.index(n) for n in legs.joint_names]
     reference = PlanReference(plan.time_s, plan.q_rad[:, cols], plan.qd_rad_per_s[:, cols],
@@ -95,7 +105,7 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     joints, diverged = run_closed_loop(legs.plant, controller, reference, timing, noise,
                                        config.duration_s,
                                        on_tick=recorder if on_tick is None
-                                       else lambda k, t: (recorder(k, t), on_tick(k, t)),
+                                       else _both(recorder, on_tick),
                                        initial_qpos=qpos, raise_on_divergence=False,
                                        fault_rng=fault_generator(config.seed))
     wall = time.perf_counter() - start
