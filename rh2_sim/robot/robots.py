@@ -57,7 +57,7 @@ def _rh2() -> NamedRobot:
 
 
 def _talos() -> NamedRobot:
-    from rh2_sim.robot import talos_generate as files
+    from rh2_sim.robot import paths as files
     from rh2_sim.robot.talos import talos_description, talos_leg_geometry
     from rh2_sim.robot.talos_stances import (
         talos_pinocchio_model,

@@ -12,29 +12,23 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from rh2_sim.resources import robot_models_dir
 from rh2_sim.robot.actuators import load_actuators
 from rh2_sim.robot.mjcf import DriveBuilder
 from rh2_sim.robot.model_files import mujoco_files
+from rh2_sim.robot.paths import (  # re-exported; defined beside RH-2's paths
+    TALOS_ACTUATORS_PATH,
+    TALOS_GAINS_PATH,
+    TALOS_MJCF_PATH,
+    TALOS_MODELS_DIR,
+    TALOS_SCENE_PATH,
+    TALOS_URDF_PATH,
+)
 from rh2_sim.robot.talos import talos_description, talos_leg_geometry, talos_velocity_limits_rad_s
 from rh2_sim.robot.urdf import to_urdf
 
 __all__ = ["TALOS_MODELS_DIR", "TALOS_URDF_PATH", "TALOS_MJCF_PATH", "TALOS_SCENE_PATH",
            "TALOS_ACTUATORS_PATH",
            "TALOS_GAINS_PATH", "talos_generated_files"]
-
-TALOS_MODELS_DIR = robot_models_dir("talos")
-"""Shipped ``models/talos`` (:mod:`rh2_sim.resources`)."""
-TALOS_URDF_PATH = TALOS_MODELS_DIR / "talos.urdf"
-"""Generated URDF (Pinocchio, placo)."""
-TALOS_MJCF_PATH = TALOS_MODELS_DIR / "talos.xml"
-"""Generated MJCF: the robot alone with its joint drives, sensors and keyframe (MuJoCo)."""
-TALOS_SCENE_PATH = TALOS_MODELS_DIR / "scene.xml"
-"""Generated MJCF scene: floor and light, including ``talos.xml`` (load this one)."""
-TALOS_ACTUATORS_PATH = TALOS_MODELS_DIR / "actuators.toml"
-"""Per-joint actuator data (hand-written, the source for the drives)."""
-TALOS_GAINS_PATH = TALOS_MODELS_DIR / "gains.toml"
-"""Per-joint controller gains of the walk."""
 
 
 def talos_generated_files(add_drive: DriveBuilder) -> dict[Path, str]:
