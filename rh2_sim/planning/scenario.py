@@ -9,10 +9,12 @@ forward with a 0.04 m apex).
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from rh2_sim.config import to_dict
 from rh2_sim.errors import ParameterError, did_you_mean
+from rh2_sim.params.bus import BusParams
 from rh2_sim.params.faults import BusFaults
 from rh2_sim.params.validation import (
     check_choice,
@@ -85,7 +87,9 @@ class TimingSpec:
     """Time step of the LIPM/ZMP planner [s] (10 ms, not 50 ms:
     docs/paper-readings.md §16)."""
     control_dt_s: float = 0.0024
-    """Control clock on which the references are sampled [s] (paper: 2.4 ms CPU cycle)."""
+    """Control clock on which the references are sampled [s] (paper: 2.4 ms CPU cycle).
+    In a :class:`Scenario` always its bus cycle ``bus.cycle_s`` (set by the scenario; not a
+    ``[timing]`` key of a scenario file)."""
 
     def __post_init__(self) -> None:
         check_range("timing.planning_dt_s", self.planning_dt_s, 1e-4, 0.1)
@@ -202,20 +206,15 @@ class RobotSpec:
 
 @dataclass(frozen=True)
 class ClosedLoopSpec:
-    """Settings of the closed-loop simulation of this step (validated, unused by planning)."""
+    """Settings of the closed-loop simulation of this step (validated, unused by planning);
+    the bus timing and noise are the scenario's ``[bus]`` (:class:`BusParams`)."""
 
     controller: str = "ipid"
-    sensor_delay_s: float = 0.002
-    """Sensor → controller delay T_sc [s]."""
-    actuator_delay_s: float = 0.004
-    """Controller → actuator delay T_ca [s]."""
     noise_seed: int = 0
     """Seed of the encoder-noise generator."""
 
     def __post_init__(self) -> None:
         check_choice("closed_loop.controller", self.controller, CONTROLLERS)
-        check_range("closed_loop.sensor_delay_s", self.sensor_delay_s, 0.0, 1.0)
-        check_range("closed_loop.actuator_delay_s", self.actuator_delay_s, 0.0, 1.0)
         if isinstance(self.noise_seed, bool) or not isinstance(self.noise_seed, int):
             raise ParameterError("closed_loop.noise_seed", self.noise_seed, "an integer")
         if self.noise_seed < 0:
@@ -285,17 +284,30 @@ class Scenario:
     com: ComSpec = field(default_factory=ComSpec)
     robot: RobotSpec = field(default_factory=RobotSpec)
     closed_loop: ClosedLoopSpec = field(default_factory=ClosedLoopSpec)
+    bus: BusParams = field(default_factory=BusParams)
+    """Control cycle, delays and encoder noise of the closed loop (the same
+    :class:`BusParams` as a joint scenario's ``[bus]``); its ``faults`` stay empty: a walk's
+    faults are :attr:`faults` (joints by name, plan time)."""
     faults: FaultsSpec = field(default_factory=FaultsSpec)
 
     def __post_init__(self) -> None:
         check_run_name("name", self.name)
+        check_range("bus.cycle_s", self.bus.cycle_s, 1e-4, 0.1)
+        check_range("bus.sensor_delay_s", self.bus.sensor_delay_s, 0.0, 1.0)
+        check_range("bus.actuator_delay_s", self.bus.actuator_delay_s, 0.0, 1.0)
+        if self.bus.faults != BusFaults():
+            raise ParameterError("bus.faults", self.bus.faults,
+                                 "none: a walk's faults are its [faults] table (FaultsSpec)")
+        if self.timing.control_dt_s != self.bus.cycle_s:  # the control clock is the bus's
+            object.__setattr__(self, "timing",
+                               replace(self.timing, control_dt_s=self.bus.cycle_s))
 
     def to_dict(self) -> dict:
-        """Plain nested dict, e.g. for a resolved TOML/JSON copy; the URDF as a
-        ``package:`` reference if shipped, else as an absolute path (valid from anywhere)."""
-        out = asdict(self)
+        """Plain nested dict of the scenario file's keys, e.g. for a resolved TOML/JSON
+        copy; the URDF as a ``package:`` reference if shipped, else as an absolute path
+        (valid from anywhere)."""
+        out = to_dict(self)
         out["robot"]["urdf_path"] = recorded_path(self.robot.urdf_path)
-        out["robot"]["joint_names"] = list(self.robot.joint_names)
-        out["faults"]["encoder_outages_s"] = [list(w) for w in self.faults.encoder_outages_s]
-        out["faults"]["encoder_outage_joints"] = list(self.faults.encoder_outage_joints)
+        del out["timing"]["control_dt_s"]  # = bus.cycle_s
+        del out["bus"]["faults"]  # always none; the walk's are [faults]
         return out

@@ -1,79 +1,57 @@
-"""Load a :class:`~rh2_sim.planning.scenario.Scenario` from TOML, and write one back."""
+"""Load a :class:`~rh2_sim.planning.scenario.Scenario` from TOML, and write one back.
+
+Reading and writing go through the configuration layer (:mod:`rh2_sim.config`): unknown
+keys and tables are refused with the valid keys and a did-you-mean, values of the wrong
+type name ``section.key``, an optional ``schema = 1`` is the format's version. The bus
+settings are the ``[bus]`` table (:class:`~rh2_sim.params.BusParams`, as in a joint
+scenario); the keys that used to hold them are refused saying where they moved
+(:data:`MOVED_KEYS`).
+"""
 
 from __future__ import annotations
 
-import dataclasses
-import json
-import tomllib
 from pathlib import Path
 
+from rh2_sim.config import check_keys, check_schema, dump_toml, from_dict, load_toml, table_of
 from rh2_sim.errors import ConfigError, did_you_mean
-from rh2_sim.planning.scenario import (
-    ClosedLoopSpec,
-    ComSpec,
-    FaultsSpec,
-    RobotSpec,
-    Scenario,
-    StepSpec,
-    TimingSpec,
-)
+from rh2_sim.params import BusFaults, BusParams
+from rh2_sim.planning.scenario import RobotSpec, Scenario, TimingSpec
 from rh2_sim.planning.urdf_check import validate_robot_urdf
 from rh2_sim.resources import GAITS_DIR, resolve_path
-from rh2_sim.user_inputs import check_path_text, read_utf8_text
+from rh2_sim.user_inputs import check_path_text
 
 __all__ = ["load_scenario", "scenario_from_dict", "scenario_to_toml", "resolve_scenario_path",
-           "GAITS_DIR"]
+           "GAITS_DIR", "MOVED_KEYS"]
 
-
-_SECTIONS: dict[str, type] = {
-    "step": StepSpec,
-    "timing": TimingSpec,
-    "com": ComSpec,
-    "robot": RobotSpec,
-    "closed_loop": ClosedLoopSpec,
-    "faults": FaultsSpec,
+MOVED_KEYS = {
+    "closed_loop.sensor_delay_s": "[bus] sensor_delay_s",
+    "closed_loop.actuator_delay_s": "[bus] actuator_delay_s",
+    "timing.control_dt_s": "[bus] cycle_s",
+    "bus.faults": "the top-level [faults] table (outage joints by name, plan time)",
 }
-_TOP_LEVEL_VALUES = ("name", "description")
+"""Keys of older walk scenarios → where they are now (refused, naming the new place)."""
 
-
-def _check_keys(where: str, given: dict, valid: list[str]) -> None:
-    for key in given:
-        if key not in valid:
-            raise ConfigError(
-                f"unknown key {key!r} in {where}; valid keys: {', '.join(valid)}"
-                + did_you_mean(key, valid)
-            )
-
-
-def _build(section: str, cls: type, values: object, base_dir: Path | None) -> object:
-    if not isinstance(values, dict):
-        raise ConfigError(f"[{section}] must be a table, got {values!r}")
-    valid = [f.name for f in dataclasses.fields(cls)]
-    _check_keys(f"[{section}]", values, valid)
-    values = dict(values)
-    if section == "robot" and "urdf_path" in values:
-        check_path_text("robot.urdf_path", values["urdf_path"])
-        values["urdf_path"] = resolve_path(str(values["urdf_path"]), base_dir,
-                                           "robot.urdf_path")
-    return cls(**values)
+_TABLES = ("step", "timing", "com", "robot", "closed_loop", "bus", "faults")
 
 
 def scenario_from_dict(data: dict, base_dir: Path | None = None) -> Scenario:
-    """Build a scenario from nested dicts. ``robot.urdf_path``: ``package:<path>`` is a
-    shipped file (:mod:`rh2_sim.resources`), a relative path is taken from ``base_dir`` (the
-    scenario file's directory; ``None``: the working directory)."""
-    valid = list(_TOP_LEVEL_VALUES) + list(_SECTIONS)
-    _check_keys("the scenario's top level", data, valid)
-    kwargs: dict[str, object] = {}
-    for key in _TOP_LEVEL_VALUES:
-        if key in data:
-            if not isinstance(data[key], str):
-                raise ConfigError(f"{key} must be a string, got {data[key]!r}")
-            kwargs[key] = data[key]
-    for section, cls in _SECTIONS.items():
-        if section in data:
-            kwargs[section] = _build(section, cls, data[section], base_dir)
-    return Scenario(**kwargs)
+    """Build a scenario from nested dicts (a parsed scenario file). ``robot.urdf_path``:
+    ``package:<path>`` is a shipped file (:mod:`rh2_sim.resources`), a relative path is
+    taken from ``base_dir`` (the scenario file's directory; ``None``: the working
+    directory)."""
+    data = check_schema(data, "scenario")
+    check_keys(data, ("name", "description", *_TABLES), "", MOVED_KEYS)
+    bus = from_dict(BusParams, table_of(data, "bus"), "bus", moved=MOVED_KEYS,
+                    faults=BusFaults())
+    timing = from_dict(TimingSpec, table_of(data, "timing"), "timing", moved=MOVED_KEYS,
+                       control_dt_s=TimingSpec.control_dt_s)  # Scenario sets bus.cycle_s
+    robot = dict(table_of(data, "robot"))
+    if "urdf_path" in robot:
+        check_path_text("robot.urdf_path", robot["urdf_path"])
+        robot["urdf_path"] = resolve_path(str(robot["urdf_path"]), base_dir, "robot.urdf_path")
+    rest = {k: v for k, v in data.items() if k not in ("bus", "timing", "robot")}
+    return from_dict(Scenario, rest, "", moved=MOVED_KEYS, bus=bus, timing=timing,
+                     robot=from_dict(RobotSpec, robot, "robot"))
 
 
 def resolve_scenario_path(path: str | Path) -> Path:
@@ -95,38 +73,19 @@ def load_scenario(path: str | Path) -> Scenario:
     """Read and validate a scenario TOML file.
 
     Raises :class:`~rh2_sim.errors.ConfigError` for a missing, non-UTF-8 or malformed file,
-    unknown keys (naming the valid ones) and a ``robot.urdf_path`` that is not a URDF with
-    the scenario's joints and frames (:mod:`rh2_sim.planning.urdf_check`),
-    :class:`~rh2_sim.errors.ParameterError` for bad values.
+    unknown or moved keys (naming the valid ones or the new place) and a
+    ``robot.urdf_path`` that is not a URDF with the scenario's joints and frames
+    (:mod:`rh2_sim.planning.urdf_check`), :class:`~rh2_sim.errors.ParameterError` for bad
+    values.
     """
     path = Path(path)
-    text = read_utf8_text(path, "scenario file")
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"scenario file {str(path)!r} is not valid TOML: {exc}") from exc
+    data = load_toml(path, "scenario file")
     data.setdefault("name", path.stem)
     scenario = scenario_from_dict(data, base_dir=path.parent.resolve())
     validate_robot_urdf(scenario.robot)  # before any planning
     return scenario
 
 
-def _toml_value(value: object) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int | float):
-        return repr(value)
-    if isinstance(value, list | tuple):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    # JSON string escapes are TOML basic-string escapes; TOML also forbids a raw DEL
-    return json.dumps(str(value), ensure_ascii=False).replace("\x7f", "\\u007f")
-
-
 def scenario_to_toml(scenario: Scenario) -> str:
     """The fully resolved scenario as TOML text (loads back to an equal scenario)."""
-    data = scenario.to_dict()
-    lines = [f"{key} = {_toml_value(data[key])}" for key in _TOP_LEVEL_VALUES]
-    for section in _SECTIONS:
-        lines += ["", f"[{section}]"]
-        lines += [f"{k} = {_toml_value(v)}" for k, v in data[section].items()]
-    return "\n".join(lines) + "\n"
+    return dump_toml(scenario.to_dict())

@@ -1,7 +1,9 @@
 """Single-joint benchmark scenarios (paper Sec. 4-5.1) as frozen configs and TOML files.
 
-A scenario file has units in its key names; unknown keys raise
-:class:`~rh2_sim.errors.ConfigError` naming the key and the valid ones::
+A scenario file has units in its key names; it is read strictly (:mod:`rh2_sim.config`):
+unknown keys raise :class:`~rh2_sim.errors.ConfigError` naming the key and the valid ones,
+a value of the wrong type names ``section.key``, an optional ``schema = 1`` is the format's
+version::
 
     name = "feasible"
     description = "…"
@@ -26,16 +28,24 @@ The plant is Table 2's nominal joint (:class:`~rh2_sim.params.JointFixtureParams
 
 from __future__ import annotations
 
-import json
-import tomllib
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
+from rh2_sim.config import (
+    check_keys,
+    check_value,
+    dump_toml,
+    from_dict,
+    load_toml,
+    loads_toml,
+    table_of,
+    to_dict,
+)
 from rh2_sim.errors import ConfigError, did_you_mean
 from rh2_sim.params import BusFaults, BusParams
 from rh2_sim.params.validation import check_nonnegative, check_positive
-from rh2_sim.user_inputs import check_run_name, read_utf8_text
+from rh2_sim.user_inputs import check_run_name
 
 __all__ = ["JointScenario", "SCENARIO_NAMES", "load_scenario", "scenario_to_toml"]
 
@@ -81,42 +91,27 @@ class JointScenario:
             raise ConfigError(f"run.seed = {self.seed!r} is invalid; allowed: an integer >= 0")
 
 
-_SECTIONS = {
-    "reference": {"amplitude_rad": "reference_amplitude_rad",
-                  "frequency_hz": "reference_frequency_hz"},
-    "load": {"amplitude_nm": "load_amplitude_nm", "frequency_hz": "load_frequency_hz"},
-    "run": {"duration_s": "duration_s", "pre_roll_s": "pre_roll_s", "seed": "seed"},
-    "bus": {k: k for k in ("cycle_s", "sensor_delay_s", "actuator_delay_s",
-                           "encoder_noise_rad")},
-    "faults": {k: k for k in ("sensor_frame_loss", "command_frame_loss", "sensor_jitter_s",
-                              "encoder_outages_s")},
+_SECTIONS = {  # table → (prefix of its JointScenario fields, its keys)
+    "reference": ("reference_", ("amplitude_rad", "frequency_hz")),
+    "load": ("load_", ("amplitude_nm", "frequency_hz")),
+    "run": ("", ("duration_s", "pre_roll_s", "seed")),
 }
 _TOP = ("name", "description", "gains")
 
 
-def _check_keys(where: str, got, valid) -> None:
-    for key in got:
-        if key not in valid:
-            raise ConfigError(f"unknown key {where}{key!r}{did_you_mean(key, valid)}; "
-                              f"valid keys: {', '.join(valid)}")
-
-
 def _from_dict(raw: dict, default_name: str) -> JointScenario:
-    _check_keys("", raw, (*_TOP, *_SECTIONS))
-    kw = {k: raw[k] for k in _TOP if k in raw}
+    """The scenario of a parsed file (strict: :mod:`rh2_sim.config`)."""
+    check_keys(raw, (*_TOP, *_SECTIONS, "bus", "faults"), "")
+    kw = {k: check_value(JointScenario, k, raw[k], k) for k in _TOP if k in raw}
     kw.setdefault("name", default_name)
-    bus, faults = {}, {}
-    for section, keys in _SECTIONS.items():
-        table = raw.get(section, {})
-        if not isinstance(table, dict):
-            raise ConfigError(f"[{section}] must be a table, not {table!r}")
-        _check_keys(f"{section}.", table, tuple(keys))
-        for key, value in table.items():
-            {"bus": bus, "faults": faults}.get(section, kw)[keys[key]] = value
-    try:
-        return JointScenario(bus=BusParams(**bus, faults=BusFaults(**faults)), **kw)
-    except TypeError as exc:  # wrong value type for a str field etc.
-        raise ConfigError(f"invalid scenario: {exc}") from exc
+    for section, (prefix, keys) in _SECTIONS.items():
+        table = table_of(raw, section)
+        check_keys(table, keys, section)
+        kw.update({prefix + k: check_value(JointScenario, prefix + k, v, f"{section}.{k}")
+                   for k, v in table.items()})
+    faults = from_dict(BusFaults, table_of(raw, "faults"), "faults", encoder_outage_joints=())
+    bus = from_dict(BusParams, table_of(raw, "bus"), "bus", faults=faults)
+    return JointScenario(bus=bus, **kw)
 
 
 def load_scenario(name_or_path: str | Path) -> JointScenario:
@@ -124,34 +119,20 @@ def load_scenario(name_or_path: str | Path) -> JointScenario:
     text = str(name_or_path)
     if text in SCENARIO_NAMES:
         raw = resources.files("rh2_sim.data").joinpath(f"joint/{text}.toml").read_text("utf-8")
-        default = text
-    else:
-        path = Path(text)
-        if not path.is_file():
-            raise ConfigError(f"scenario {text!r} is neither a file nor one of: "
-                              f"{', '.join(SCENARIO_NAMES)}{did_you_mean(text, SCENARIO_NAMES)}")
-        raw, default = read_utf8_text(path, "scenario file"), path.stem
-    try:
-        data = tomllib.loads(raw)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"scenario {text!r}: invalid TOML: {exc}") from exc
-    return _from_dict(data, default)
+        return _from_dict(loads_toml(raw, f"scenario {text!r}"), text)
+    path = Path(text)
+    if not path.is_file():
+        raise ConfigError(f"scenario {text!r} is neither a file nor one of: "
+                          f"{', '.join(SCENARIO_NAMES)}{did_you_mean(text, SCENARIO_NAMES)}")
+    return _from_dict(load_toml(path, "scenario file"), path.stem)
 
 
 def scenario_to_toml(s: JointScenario) -> str:
     """The resolved scenario as TOML (every key explicit); loads back to an equal object."""
-    def q(v):
-        if isinstance(v, list | tuple):
-            return "[" + ", ".join(q(x) for x in v) + "]"
-        if isinstance(v, str):  # JSON escapes are TOML basic-string escapes (not raw DEL)
-            return json.dumps(v, ensure_ascii=False).replace("\x7f", "\\u007f")
-        return repr(v)
-    lines = [f"{k} = {q(getattr(s, k))}" for k in _TOP]
-    bus = asdict(s.bus)
-    values = {"bus": bus, "faults": bus["faults"]}
-    for section, keys in _SECTIONS.items():
-        lines.append(f"\n[{section}]")
-        for key, attr in keys.items():
-            v = values[section][attr] if section in values else getattr(s, attr)
-            lines.append(f"{key} = {q(v)}")
-    return "\n".join(lines) + "\n"
+    data: dict = {k: getattr(s, k) for k in _TOP}
+    for section, (prefix, keys) in _SECTIONS.items():
+        data[section] = {k: getattr(s, prefix + k) for k in keys}
+    data["bus"] = {k: v for k, v in to_dict(s.bus).items() if k != "faults"}
+    data["faults"] = {k: v for k, v in to_dict(s.bus.faults).items()
+                      if k != "encoder_outage_joints"}
+    return dump_toml(data)

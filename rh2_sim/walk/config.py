@@ -17,15 +17,14 @@ __all__ = ["WalkConfig"]
 
 @dataclass(frozen=True)
 class WalkConfig:
-    """One closed-loop walk. Delays and the noise seed default to the scenario's."""
+    """One closed-loop walk: the scenario's bus (``[bus]``: cycle, delays, encoder noise)
+    and faults; the noise seed defaults to the scenario's."""
 
     scenario: Scenario = field(default_factory=Scenario)
     controller: str = "ipid"
     """Joint controller on every joint (``rh2_sim.control`` name)."""
     noise_seed: int | None = None
     """Encoder-noise seed; ``None``: the scenario's ``closed_loop.noise_seed``."""
-    encoder_noise_rad: float = 5e-5
-    """Encoder noise σ [rad] (``BusParams`` default)."""
     physics_step_s: float = 0.0002
     """MuJoCo step [s] (the MJCF's 0.2 ms, implicitfast)."""
     settle_s: float = 0.6
@@ -46,14 +45,12 @@ class WalkConfig:
         if self.noise_seed is not None and (not isinstance(self.noise_seed, int)
                                             or self.noise_seed < 0):
             raise ParameterError("noise_seed", self.noise_seed, "an integer >= 0 or None")
-        if not self.encoder_noise_rad >= 0:
-            raise ParameterError("encoder_noise_rad", self.encoder_noise_rad, ">= 0")
         if not 1e-5 <= self.physics_step_s <= 1e-3:
             raise ParameterError("physics_step_s", self.physics_step_s, "1e-5 .. 1e-3 s")
-        cl, tm = self.scenario.closed_loop, self.scenario.timing
-        for name, value in (("timing.control_dt_s", tm.control_dt_s),
-                            ("closed_loop.sensor_delay_s", cl.sensor_delay_s),
-                            ("closed_loop.actuator_delay_s", cl.actuator_delay_s),
+        bus = self.scenario.bus
+        for name, value in (("bus.cycle_s", bus.cycle_s),
+                            ("bus.sensor_delay_s", bus.sensor_delay_s),
+                            ("bus.actuator_delay_s", bus.actuator_delay_s),
                             ("faults.sensor_jitter_s", self.scenario.faults.sensor_jitter_s)):
             delay_steps(name, value, self.physics_step_s)
         cycles = self.settle_s / self.scenario.timing.control_dt_s

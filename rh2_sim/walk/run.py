@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from rh2_sim.bus import BusTiming, EncoderNoise
-from rh2_sim.params import BusParams
 from rh2_sim.planning import GaitPlan, plan_gait
 from rh2_sim.robot import JOINT_NAMES
 from rh2_sim.simulation import fault_generator, run_closed_loop
@@ -75,11 +74,7 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     ``on_tick(k, t)`` is called at every control tick (progress)."""
     sc = config.scenario
     plan = plan_gait(sc) if plan is None else plan
-    cl = sc.closed_loop
-    bus = BusParams(cycle_s=sc.timing.control_dt_s, sensor_delay_s=cl.sensor_delay_s,
-                    actuator_delay_s=cl.actuator_delay_s,
-                    encoder_noise_rad=config.encoder_noise_rad,
-                    faults=sc.faults.bus_faults(tuple(JOINT_NAMES), config.settle_s))
+    bus = replace(sc.bus, faults=sc.faults.bus_faults(tuple(JOINT_NAMES), config.settle_s))
     legs = build_leg_plant(bus, config.physics_step_s, config.robot)
     cols = [plan.joint_names.index(n) for n in legs.joint_names]
     reference = PlanReference(plan.time_s, plan.q_rad[:, cols], plan.qd_rad_per_s[:, cols],

@@ -11,6 +11,7 @@ import json
 import numpy as np
 
 from rh2_sim.cli import main
+from rh2_sim.planning import load_scenario
 from rh2_sim.provenance import RUN_BLOCKS, without_run_blocks
 from rh2_sim.studies.executor import open_executor
 from rh2_sim.studies.mc_study import McStudy
@@ -72,6 +73,8 @@ def test_walk_twice_gives_identical_summary_and_arrays(tmp_path, capsys):
     for out in runs:
         assert main(["walk", str(scenario), "--out", str(out)]) == 0
     assert (runs[0] / "scenario.toml").read_bytes() == (runs[1] / "scenario.toml").read_bytes()
+    # the resolved copy in the run directory loads back to the scenario that ran
+    assert load_scenario(runs[0] / "scenario.toml") == load_scenario(scenario)
     first, second = _same_but_run_blocks(runs[0] / "summary.json", runs[1] / "summary.json")
     assert set(first["timing"]) == {"sim_time_s", "wall_time_s", "realtime_factor"}
     assert first["timing"]["sim_time_s"] == second["timing"]["sim_time_s"]

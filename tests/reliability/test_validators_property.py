@@ -130,6 +130,7 @@ WALK_KEYS = {
     "timing": ["single_support_s", "planning_dt_s", "control_dt_s", "pre_rol_s"],
     "com": ["height_m", "zmp_margin_m"],
     "closed_loop": ["controller", "sensor_delay_s", "actuator_delay_s", "noise_seed"],
+    "bus": ["cycle_s", "sensor_delay_s", "actuator_delay_s", "encoder_noise_rad", "faults"],
     "faults": ["sensor_frame_loss", "sensor_jitter_s", "encoder_outages_s",
                "encoder_outage_joints", "sensor_frame_los"],
     "stepp": ["stride_m"],
