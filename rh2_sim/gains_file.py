@@ -6,45 +6,21 @@ by :func:`rh2_sim.studies.gains.load_gains`) and the per-joint leg gains of the 
 table per controller name; everything a reader does not know is refused with one line
 (:class:`~rh2_sim.errors.ConfigError`) naming the file, the key and what is allowed, so a
 misspelt table (``[ipdi]``) can never silently leave a controller on its package defaults.
+The files themselves are read by :func:`rh2_sim.config.load_toml` (UTF-8, TOML and the
+``schema`` rule).
 """
 
 from __future__ import annotations
 
-import tomllib
 from collections.abc import Callable, Collection, Mapping
 from dataclasses import fields
-from pathlib import Path
 from typing import Any
 
+from rh2_sim.config import check_keys
 from rh2_sim.control import CONTROLLER_NAMES, GAINS_CLASSES
 from rh2_sim.errors import ConfigError, did_you_mean
 
-__all__ = ["check_gains_table", "controller_tables", "read_toml_file"]
-
-
-def read_toml_file(path: str | Path, what: str) -> dict[str, Any]:
-    """Parsed TOML of ``path`` (a ``what``, e.g. ``"gains file"``).
-
-    Refuses, with one line, a missing or unreadable file, a binary one (NUL bytes or not
-    UTF-8) and invalid TOML.
-    """
-    path = Path(path)
-    try:
-        blob = path.read_bytes()
-    except FileNotFoundError as exc:
-        raise ConfigError(f"{what} {str(path)!r} not found") from exc
-    except OSError as exc:
-        raise ConfigError(f"cannot read {what} {str(path)!r}: {exc.strerror}") from exc
-    try:
-        if b"\0" in blob:
-            raise UnicodeError("NUL byte")
-        text = blob.decode("utf-8")
-    except UnicodeError as exc:
-        raise ConfigError(f"{what} {str(path)!r} is a binary file, not TOML text") from exc
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{what} {str(path)!r}: invalid TOML: {exc}") from exc
+__all__ = ["check_gains_table", "controller_tables"]
 
 
 def controller_tables(raw: Mapping[str, Any], where: str, *,
@@ -82,22 +58,19 @@ def controller_tables(raw: Mapping[str, Any], where: str, *,
     return out
 
 
-def check_gains_table(controller: str, table: Any, where: str) -> dict[str, Any]:
-    """``table`` as a gains dict of ``controller``: a table whose keys are fields of the
-    controller's gains dataclass, with values that dataclass accepts (checked here, so the
-    message names the field before any simulation)."""
+def check_gains_table(controller: str, table: Any, file: str, name: str) -> dict[str, Any]:
+    """``table`` (the table ``name`` of the gains file ``file``, e.g. ``"ipid.default"``) as
+    a gains dict of ``controller``: a table whose keys are fields of the controller's gains
+    dataclass (:func:`rh2_sim.config.check_keys`), with values that dataclass accepts
+    (checked here, so the message names the field before any simulation)."""
     if not isinstance(table, Mapping):
-        raise ConfigError(f"{where} = {table!r} is invalid; allowed: a table of "
+        raise ConfigError(f"{file}: {name} = {table!r} is invalid; allowed: a table of "
                           f"{controller}'s gains")
-    valid = [f.name for f in fields(GAINS_CLASSES[controller])]
-    for key in table:
-        if key not in valid:
-            raise ConfigError(f"{where}: unknown key {key!r}{did_you_mean(key, valid)}; "
-                              f"valid keys: {', '.join(valid)}")
+    check_keys(table, [f.name for f in fields(GAINS_CLASSES[controller])], name, file=file)
     try:
         GAINS_CLASSES[controller](**table)
     except TypeError as exc:
-        raise ConfigError(f"{where}: bad gains for {controller!r}: {exc}") from exc
+        raise ConfigError(f"{file}: {name}: bad gains for {controller!r}: {exc}") from exc
     except ConfigError as exc:  # the dataclass names the field: add where it is
-        raise ConfigError(f"{where}: {exc}") from exc
+        raise ConfigError(f"{file}: {name}: {exc}") from exc
     return dict(table)

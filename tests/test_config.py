@@ -150,3 +150,39 @@ def test_walk_config_names_the_bus_keys():
     with pytest.raises(ParameterError, match=r"^bus.sensor_delay_s = 0.00213"):
         WalkConfig(scenario=bad)
     assert BusFaults() == s.bus.faults
+
+
+# -- gains files and tune's writer --
+
+def test_tuned_gains_and_leg_gains_share_the_schema_rule(tmp_path):
+    from rh2_sim.studies.gains import load_gains
+    from rh2_sim.walk.gains import load_leg_gains
+
+    path = tmp_path / "g.toml"
+    path.write_text("schema = 1\n[ipid]\nalpha = 300.0\n")
+    assert load_gains(path) == {"ipid": {"alpha": 300.0}}  # the one rule: schema = 1 is fine
+    path.write_text("schema = 3\n[ipid]\nalpha = 300.0\n")
+    for load in (load_gains, lambda p: load_leg_gains("ipid", p)):
+        with pytest.raises(ConfigError, match="schema = 3 is invalid; allowed: 1"):
+            load(path)
+
+
+def test_merged_gains_file_is_written_by_the_one_writer_and_reads_back(tmp_path):
+    from rh2_sim.studies.gains import load_gains, merge_gains_text
+
+    text = merge_gains_text(None, {"meta": {"budget_s": math.inf, "scenario": "a\"b"},
+                                   "ipid": {"alpha": 0.1 + 0.2}}, "header")
+    assert text.startswith("# header\nschema = 1\n")
+    path = tmp_path / "g.toml"
+    path.write_text(text)
+    assert load_gains(path) == {"ipid": {"alpha": 0.1 + 0.2}}
+    assert tomllib.loads(text)["meta"] == {"budget_s": math.inf, "scenario": "a\"b"}
+
+
+def test_identified_model_is_read_strictly(tmp_path):
+    from rh2_sim.studies.gains import load_identified_model
+
+    path = tmp_path / "m.toml"
+    path.write_text("[model]\na1 = 1.0\na2 = 1.0\na3 = 1.0\ninput_delay_s = 0.0\nr_squre = 1\n")
+    with pytest.raises(ConfigError, match=r"unknown key 'r_squre' in \[model\]"):
+        load_identified_model(path)

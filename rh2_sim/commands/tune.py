@@ -111,10 +111,10 @@ def check_destinations(args: argparse.Namespace, scenario, names) -> Destination
 def run(args: argparse.Namespace) -> int:
     from rich.console import Console
 
+    from rh2_sim.config import dump_toml, to_dict
     from rh2_sim.provenance import provenance
     from rh2_sim.studies import gains as gains_files
     from rh2_sim.studies.autotune import TuneSettings
-    from rh2_sim.studies.gains import toml_text
     from rh2_sim.studies.identification import IdentificationExperiment, identify_nominal
     from rh2_sim.studies.scenario import load_scenario
 
@@ -133,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
     err = Console(stderr=True)
     exp = IdentificationExperiment()
     model, facts = identify_nominal(exp, scenario.bus)
-    model_text = toml_text({"model": asdict(model), "experiment": asdict(exp), "facts": facts},
+    model_text = dump_toml(to_dict({"model": model, "experiment": exp, "facts": facts}),
                            "Identified by: rh2-sim tune (every run; --identify-only: only "
                            "this)\nDriver tracking a multisine set-point on the nominal joint, "
                            "no load; rh2_sim.studies.identification" + stamp)

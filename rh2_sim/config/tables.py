@@ -31,18 +31,20 @@ def _path(where: str, key: str) -> str:
 
 
 def check_keys(data: Mapping[str, Any], valid: Collection[str], where: str,
-               moved: Mapping[str, str] | None = None) -> None:
+               moved: Mapping[str, str] | None = None, *, file: str = "") -> None:
     """Refuse a key of the table ``where`` (``"step"``; ``""``: the top level) that is not
-    in ``valid``: one line naming it, the valid keys and the closest one; a key of
-    ``moved`` (full dotted path → its new place) says where it went instead."""
+    in ``valid``: one line naming it, the valid keys and the closest one (after ``file``,
+    e.g. ``"gains file 'a.toml'"``, if given); a key of ``moved`` (full dotted path → its
+    new place) says where it went instead."""
     moved = moved or {}
+    prefix = f"{file}: " if file else ""
     for key in data:
         if key in valid:
             continue
         full = _path(where, key)
         if full in moved:
-            raise ConfigError(f"{full} moved to {moved[full]}; write it there")
-        raise ConfigError(f"unknown key {key!r} in {_label(where)}; valid keys: "
+            raise ConfigError(f"{prefix}{full} moved to {moved[full]}; write it there")
+        raise ConfigError(f"{prefix}unknown key {key!r} in {_label(where)}; valid keys: "
                           f"{', '.join(valid)}{did_you_mean(key, valid)}")
 
 

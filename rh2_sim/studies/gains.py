@@ -9,16 +9,14 @@ into the existing file: :func:`merge_gains_text`).
 
 from __future__ import annotations
 
-import json
-import tomllib
-from dataclasses import asdict
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from rh2_sim.config import dump_toml, from_dict, load_toml, loads_toml, to_dict
 from rh2_sim.control import JointController, SecondOrderModel, make_controller
 from rh2_sim.errors import ConfigError
-from rh2_sim.gains_file import check_gains_table, controller_tables, read_toml_file
+from rh2_sim.gains_file import check_gains_table, controller_tables
 
 __all__ = [
     "DATA_DIR",
@@ -28,7 +26,6 @@ __all__ = [
     "load_gains",
     "load_identified_model",
     "merge_gains_text",
-    "toml_text",
 ]
 
 DATA_DIR = Path(str(resources.files("rh2_sim.data")))
@@ -48,7 +45,7 @@ def gains_path(name_or_path: str | Path) -> Path:
 
 def _read(path: Path, what: str = "data file") -> dict:
     try:
-        return read_toml_file(path, what)
+        return load_toml(path, what, binary_message=True)
     except ConfigError as exc:
         if path.exists():
             raise
@@ -68,18 +65,18 @@ def load_gains(name_or_path: str | Path) -> dict[str, dict[str, Any]]:
     path = gains_path(name_or_path)
     where = f"gains file {str(path)!r}"
     tables = controller_tables(_read(path, "gains file"), where, other_tables=("meta",))
-    return {name: check_gains_table(name, table, f"{where}: [{name}]")
+    return {name: check_gains_table(name, table, where, name)
             for name, table in tables.items()}
 
 
 def load_identified_model(path: str | Path = MODEL_FILE) -> SecondOrderModel:
-    """The identified :class:`SecondOrderModel` (its ``[model]`` table)."""
+    """The identified :class:`SecondOrderModel` (its ``[model]`` table, read strictly:
+    :func:`rh2_sim.config.from_dict`)."""
     raw = _read(Path(path))
-    try:
-        return SecondOrderModel(**raw["model"])
-    except (KeyError, TypeError) as exc:
+    if not isinstance(raw.get("model"), dict):
         raise ConfigError(f"{str(path)!r}: needs a [model] table with the fields of "
-                          f"SecondOrderModel ({exc})") from exc
+                          "SecondOrderModel")
+    return from_dict(SecondOrderModel, raw["model"], "model")
 
 
 def build_controllers(names, gains: dict[str, dict] | None = None,
@@ -89,26 +86,6 @@ def build_controllers(names, gains: dict[str, dict] | None = None,
     gains = gains or {}
     return [make_controller(n, gains.get(n), **({"model": model} if n == "pidff" else {}))
             for n in names]
-
-
-def _value(v: Any) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, str):
-        return json.dumps(v, ensure_ascii=False)
-    if isinstance(v, float) and v == float("inf"):
-        return "inf"
-    return repr(v)
-
-
-def toml_text(tables: dict[str, dict[str, Any]], header: str = "") -> str:
-    """Flat tables of scalars as TOML, ``header`` as leading comment lines."""
-    lines = [f"# {h}" if h else "#" for h in header.splitlines()]
-    for name, table in tables.items():
-        table = asdict(table) if hasattr(table, "__dataclass_fields__") else table
-        lines.append(f"\n[{name}]")
-        lines += [f"{k} = {_value(v)}" for k, v in table.items()]
-    return "\n".join(lines).lstrip("\n") + "\n"
 
 
 def _header(text: str) -> str:
@@ -131,10 +108,11 @@ def merge_gains_text(base_text: str | None, tuned: dict[str, dict[str, Any]],
     new ones; a shared setting of ``tuned`` (scenario, seed, budget, …) that differs from
     the base's is recorded per tuned controller (``<name>_<key>``), so the meta of the
     untouched controllers stays true. ``header`` is added under the base's comment lines.
+    Written by :func:`rh2_sim.config.dump_toml` (``schema = 1``).
     """
     if base_text is None:
-        return toml_text(tuned, header)
-    base = tomllib.loads(base_text)
+        return dump_toml(to_dict(tuned), header)
+    base = loads_toml(base_text, "gains file")
     names = [n for n in tuned if n != "meta"]
     mine = tuple(f"{n}_" for n in names)
     new_meta = tuned.get("meta", {})
@@ -149,4 +127,4 @@ def merge_gains_text(base_text: str | None, tuned: dict[str, dict[str, Any]],
     tables: dict[str, dict[str, Any]] = {"meta": meta}
     tables.update({k: tuned.get(k, v) for k, v in base.items() if k != "meta"})
     tables.update({n: tuned[n] for n in names})
-    return toml_text(tables, "\n".join(h for h in (_header(base_text), header) if h))
+    return dump_toml(to_dict(tables), "\n".join(h for h in (_header(base_text), header) if h))

@@ -15,10 +15,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
 
+from rh2_sim.config import SCHEMA, check_keys, load_toml
 from rh2_sim.control import CONTROLLER_NAMES, make_controller
 from rh2_sim.control.base import JointController
 from rh2_sim.errors import ConfigError, did_you_mean
-from rh2_sim.gains_file import check_gains_table, controller_tables, read_toml_file
+from rh2_sim.gains_file import check_gains_table, controller_tables
 from rh2_sim.robot import LEG_JOINTS, MODELS_DIR
 from rh2_sim.walk.around_reference import AroundReference
 from rh2_sim.walk.grouped import GroupedController
@@ -27,8 +28,6 @@ __all__ = ["GAINS_PATH", "MODES", "SCHEMA", "LegGains", "load_leg_gains"]
 
 GAINS_PATH = MODELS_DIR / "gains.toml"
 MODES = ("around_reference", "literal")
-SCHEMA = 1
-"""Version of the leg-gains format (top-level ``schema``; absent means this one)."""
 TABLE_KEYS = ("mode", "default", "joint", "note")
 """Keys of one controller's table."""
 
@@ -79,11 +78,6 @@ class LegGains:
         return GroupedController(self.controller, ctrls, list(groups.values()))
 
 
-def _check_schema(value: object) -> None:
-    if type(value) is not int or value != SCHEMA:
-        raise ConfigError(f"schema = {value!r} is invalid; allowed: {SCHEMA}")
-
-
 def load_leg_gains(controller: str, path: str | Path = GAINS_PATH) -> LegGains:
     """Read ``controller``'s table of ``path``; a controller absent from the file runs
     literally with the package defaults.
@@ -95,26 +89,21 @@ def load_leg_gains(controller: str, path: str | Path = GAINS_PATH) -> LegGains:
     """
     path = Path(path)
     where = f"leg gains {str(path)!r}"
-    tables = controller_tables(read_toml_file(path, "leg gains"), where,
-                               scalars={"schema": _check_schema})
+    tables = controller_tables(load_toml(path, "leg gains", binary_message=True), where)
     legs = {name: _leg_gains(name, table, where) for name, table in tables.items()}
     return legs.get(controller) or LegGains(controller=controller)
 
 
 def _leg_gains(controller: str, table: dict, where: str) -> LegGains:
     """One controller's table of a leg-gains file, every gain checked."""
-    unknown = sorted(set(table) - set(TABLE_KEYS))
-    if unknown:
-        raise ConfigError(f"{where}: [{controller}] has unknown key {unknown[0]!r}"
-                          f"{did_you_mean(unknown[0], TABLE_KEYS)}; valid: "
-                          f"{', '.join(TABLE_KEYS)}")
-    default = check_gains_table(controller, table.get("default", {}),
-                                f"{where}: {controller}.default")
+    check_keys(table, TABLE_KEYS, controller, file=where)
+    default = check_gains_table(controller, table.get("default", {}), where,
+                                f"{controller}.default")
     joint = table.get("joint", {})
     if not isinstance(joint, dict):
         raise ConfigError(f"{where}: {controller}.joint = {joint!r} is invalid; allowed: a "
                           "table of joint types")
-    overrides = {jt: check_gains_table(controller, g, f"{where}: {controller}.joint.{jt}")
+    overrides = {jt: check_gains_table(controller, g, where, f"{controller}.joint.{jt}")
                  for jt, g in joint.items()}
     return LegGains(controller=controller, mode=table.get("mode", "literal"),
                     default=default, joint=overrides)

@@ -42,10 +42,12 @@ WALK_BAD = {
     "schema = 2\n[ipid]\nmode = \"literal\"\n": "schema = 2 is invalid; allowed: 1",
     "[ipid]\ndefault = 5\n": "ipid.default = 5 is invalid; allowed: a table of ipid's gains",
     "[ipid]\ndefault = { kpp = 0.1 }\n":
-        "ipid.default: unknown key 'kpp' (did you mean 'kp'?)",
+        ("unknown key 'kpp' in [ipid.default]; valid keys: ", "(did you mean 'kp'?)"),
     "[ipid]\ndefault = { alpha = -1.0 }\n":
         "ipid.default: alpha = -1.0 is invalid; allowed: a finite number > 0",
-    "[ipid]\nmdoe = \"literal\"\n": "unknown key 'mdoe' (did you mean 'mode'?)",
+    "[ipid]\nmdoe = \"literal\"\n":
+        "unknown key 'mdoe' in [ipid]; valid keys: mode, default, joint, note (did you mean "
+        "'mode'?)",
     "[ipid]\njoint = { knee = { kp = \"x\" } }\n": "ipid.joint.knee: kp = 'x' is invalid",
     "[ipid]\njoint = 3\n": "ipid.joint = 3 is invalid",
     # a misspelt table is refused even when the asked controller's table is fine
@@ -59,7 +61,9 @@ def test_walk_gains_refuse_bad_tables(text, tmp_path):
     path.write_text(text)
     with pytest.raises(ConfigError) as exc:
         load_leg_gains("hlpid" if "hlpid" in text else "ipid", path)
-    assert WALK_BAD[text] in str(exc.value), str(exc.value)
+    expected = WALK_BAD[text]
+    for fragment in (expected,) if isinstance(expected, str) else expected:
+        assert fragment in str(exc.value), str(exc.value)
 
 
 def test_walk_gains_absent_controller_gets_defaults_and_schema_is_optional(tmp_path):
