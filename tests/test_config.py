@@ -186,3 +186,43 @@ def test_identified_model_is_read_strictly(tmp_path):
     path.write_text("[model]\na1 = 1.0\na2 = 1.0\na3 = 1.0\ninput_delay_s = 0.0\nr_squre = 1\n")
     with pytest.raises(ConfigError, match=r"unknown key 'r_squre' in \[model\]"):
         load_identified_model(path)
+
+
+# -- actuator data --
+
+def _actuators(tmp_path: Path, old: str, new: str) -> Path:
+    from rh2_sim.robot import ACTUATORS_PATH
+
+    text = ACTUATORS_PATH.read_text()
+    assert old in text
+    path = tmp_path / "actuators.toml"
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+def test_actuator_data_wrong_type_names_the_table_and_key(tmp_path):
+    from rh2_sim.robot import load_actuators
+
+    path = _actuators(tmp_path, "gear_ratio = 240.0", "gear_ratio = \"240\"")
+    with pytest.raises(ParameterError, match=r"joint\.knee\.gear_ratio = '240' is invalid; "
+                                             r"allowed: a real number"):
+        load_actuators(path)
+
+
+def test_actuator_data_follows_the_one_schema_rule(tmp_path):
+    from rh2_sim.robot import load_actuators
+
+    with pytest.raises(ConfigError, match="schema = 2 is invalid; allowed: 1"):
+        load_actuators(_actuators(tmp_path, "schema = 1", "schema = 2"))
+    assert len(load_actuators(_actuators(tmp_path, "schema = 1", ""))) == 12  # optional
+
+
+def test_actuator_drive_table_states_every_value(tmp_path):
+    from rh2_sim.robot import load_actuators
+
+    path = _actuators(tmp_path, "integral_ratio =", "integral_rati =")
+    with pytest.raises(ConfigError, match=r"unknown key 'integral_rati' in \[drive\]"):
+        load_actuators(path)
+    path = _actuators(tmp_path, "integral_ratio = 0.1", "")
+    with pytest.raises(ConfigError, match=r"\[drive\]: missing key 'integral_ratio'"):
+        load_actuators(path)  # DriveParams has defaults, the data file must state them

@@ -121,12 +121,13 @@ def check_value(cls: type, name: str, value: Any, where: str) -> Any:
 
 
 def from_dict(cls: type, data: Any, where: str = "", *, moved: Mapping[str, str] | None = None,
-              **given: Any) -> Any:
+              complete: bool = False, **given: Any) -> Any:
     """The frozen dataclass ``cls`` from the TOML table ``data`` found at ``where``.
 
     Keys are the fields of ``cls`` except those in ``given`` (passed to ``cls`` as they
     are); a field that is a dataclass is read from a sub-table, recursively; arrays become
-    tuples. ``moved`` (dotted path → new place) refuses old keys with where they went.
+    tuples. ``moved`` (dotted path → new place) refuses old keys with where they went;
+    ``complete``: every key must be given, defaults or not (a data file stating each value).
     Raises :class:`~rh2_sim.errors.ConfigError` for an unknown or missing key and a table
     that is not one, :class:`~rh2_sim.errors.ParameterError` (``section.key``, the value,
     what is allowed) for a value of the wrong type.
@@ -140,7 +141,8 @@ def from_dict(cls: type, data: Any, where: str = "", *, moved: Mapping[str, str]
     for f in fields:
         key = _path(where, f.name)
         if f.name not in data:
-            if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+            if complete or (f.default is dataclasses.MISSING
+                            and f.default_factory is dataclasses.MISSING):
                 raise ConfigError(f"{_label(where)}: missing key {f.name!r}")
             continue
         if dataclasses.is_dataclass(hints[f.name]):

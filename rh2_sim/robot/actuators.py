@@ -8,27 +8,18 @@ the sizing needs: continuous and peak joint torque, and no-load speed.
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
 
-from rh2_sim.errors import ConfigError, ParameterError, did_you_mean
+from rh2_sim.config import check_keys, from_dict, load_toml, table_of
+from rh2_sim.errors import ConfigError, ParameterError
 from rh2_sim.params import ActuatorParams, DriveParams, FrictionParams, GearParams, MotorParams
 from rh2_sim.params.validation import check_positive
 from rh2_sim.robot.paths import ACTUATORS_PATH
 from rh2_sim.robot.rh2 import LEG_JOINTS, SIDES
 
 __all__ = ["JointActuator", "load_actuators"]
-
-_MOTOR_KEYS = ("resistance_ohm", "inductance_h", "torque_constant_nm_per_a",
-               "back_emf_v_s_per_rad", "rotor_inertia_kg_m2", "supply_voltage_v",
-               "continuous_torque_nm", "peak_current_a")
-_JOINT_KEYS = ("motor", "gear_ratio", "torque_transfer", "stiffness_nm_per_rad",
-               "viscous_nm_s_per_rad", "coulomb_nm", "coulomb_asymmetry_nm",
-               "gear_rated_torque_nm", "torque_limit_nm")
-_DRIVE_KEYS = ("natural_frequency_hz", "damping_ratio", "integral_ratio")
-
 
 @dataclass(frozen=True)
 class JointActuator:
@@ -70,21 +61,44 @@ class JointActuator:
         return m.max_voltage_v / (m.back_emf_v_s_per_rad * self.params.gear.ratio)
 
 
-def _table(data: dict, key: str, where: str) -> dict:
-    value = data.get(key)
-    if not isinstance(value, dict):
-        raise ConfigError(f"{where}: missing table [{key}]")
-    return value
+@dataclass(frozen=True)
+class _MotorTable:
+    """One ``[motor.<name>]`` table (every key required)."""
+
+    resistance_ohm: float
+    inductance_h: float
+    torque_constant_nm_per_a: float
+    back_emf_v_s_per_rad: float
+    rotor_inertia_kg_m2: float
+    supply_voltage_v: float
+    continuous_torque_nm: float
+    peak_current_a: float
 
 
-def _check_keys(table: dict, allowed: tuple[str, ...], where: str) -> None:
-    for key in table:
-        if key not in allowed:
-            raise ConfigError(f"{where}: unknown key {key!r}{did_you_mean(key, allowed)}; "
-                              f"choose one of: {', '.join(allowed)}")
-    for key in allowed:
-        if key not in table:
-            raise ConfigError(f"{where}: missing key {key!r}")
+@dataclass(frozen=True)
+class _JointTable:
+    """One ``[joint.<joint type>]`` table (every key required)."""
+
+    motor: str
+    gear_ratio: float
+    torque_transfer: float
+    stiffness_nm_per_rad: float
+    viscous_nm_s_per_rad: float
+    coulomb_nm: float
+    coulomb_asymmetry_nm: float
+    gear_rated_torque_nm: float
+    torque_limit_nm: float
+
+
+def _table(cls, data: object, name: str, path: Path, **kw):
+    """``cls`` from the table ``name`` of the actuator file ``path``, strictly
+    (:func:`rh2_sim.config.from_dict`); the message names the file."""
+    try:
+        return from_dict(cls, data, name, **kw)
+    except ParameterError as exc:
+        raise ParameterError(f"{path}: {exc.field}", exc.value, exc.allowed) from None
+    except ConfigError as exc:
+        raise ConfigError(f"{path}: {exc}") from None
 
 
 def _build(where: str, cls, **kwargs):
@@ -99,46 +113,48 @@ def load_actuators(path: str | Path = ACTUATORS_PATH) -> MappingProxyType:
     ``JOINT_NAMES`` order. Raises :class:`~rh2_sim.errors.ConfigError` (naming the file,
     table and key) on any bad entry."""
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except (OSError, tomllib.TOMLDecodeError) as exc:
-        raise ConfigError(f"cannot read actuator data {path}: {exc}") from None
-    if data.get("schema") != 1:
-        raise ConfigError(f"{path}: schema = {data.get('schema')!r}; this loader reads 1")
-    drive_t = _table(data, "drive", str(path))
-    _check_keys(drive_t, _DRIVE_KEYS, f"{path} [drive]")
-    drive = _build(f"{path} [drive]", DriveParams, **drive_t)
-    motors = _table(data, "motor", str(path))
-    joints = _table(data, "joint", str(path))
-    _check_keys(joints, LEG_JOINTS, f"{path} [joint]")
+    data = load_toml(path, "actuator data")
+    check_keys(data, ("drive", "motor", "joint"), "", file=str(path))
+    for key in ("drive", "motor", "joint"):
+        if key not in data:
+            raise ConfigError(f"{path}: missing table [{key}]")
+    drive = _table(DriveParams, data["drive"], "drive", path, complete=True)
+    motor_t, joint_t = (table_of(data, k) for k in ("motor", "joint"))
+    motors = {name: _table(_MotorTable, t, f"motor.{name}", path) for name, t in motor_t.items()}
+    check_keys(joint_t, LEG_JOINTS, "joint", file=str(path))
+    missing = [j for j in LEG_JOINTS if j not in joint_t]
+    if missing:
+        raise ConfigError(f"{path}: missing table [joint.{missing[0]}]")
     out = {}
     for jtype in LEG_JOINTS:
         where = f"{path} [joint.{jtype}]"
-        j = joints[jtype]
-        _check_keys(j, _JOINT_KEYS, where)
-        if j["motor"] not in motors:
-            raise ConfigError(f"{where}: motor {j['motor']!r} is not a [motor.*] table; "
+        j = _table(_JointTable, joint_t[jtype], f"joint.{jtype}", path)
+        if j.motor not in motors:
+            raise ConfigError(f"{where}: motor {j.motor!r} is not a [motor.*] table; "
                               f"choose one of: {', '.join(motors)}")
-        mt = motors[j["motor"]]
-        mwhere = f"{path} [motor.{j['motor']}]"
-        _check_keys(mt, _MOTOR_KEYS, mwhere)
-        motor = _build(mwhere, MotorParams, current_limit_a=mt["peak_current_a"],
-                       **{k: mt[k] for k in _MOTOR_KEYS[:6]})
+        mt = motors[j.motor]
+        mwhere = f"{path} [motor.{j.motor}]"
+        motor = _build(mwhere, MotorParams, current_limit_a=mt.peak_current_a,
+                       resistance_ohm=mt.resistance_ohm, inductance_h=mt.inductance_h,
+                       torque_constant_nm_per_a=mt.torque_constant_nm_per_a,
+                       back_emf_v_s_per_rad=mt.back_emf_v_s_per_rad,
+                       rotor_inertia_kg_m2=mt.rotor_inertia_kg_m2,
+                       supply_voltage_v=mt.supply_voltage_v)
         params = _build(where, ActuatorParams, motor=motor,
-                        gear=_build(where, GearParams, ratio=j["gear_ratio"],
-                                    torque_transfer=j["torque_transfer"]),
+                        gear=_build(where, GearParams, ratio=j.gear_ratio,
+                                    torque_transfer=j.torque_transfer),
                         friction=_build(where, FrictionParams,
-                                        viscous_nm_s_per_rad=j["viscous_nm_s_per_rad"],
-                                        coulomb_nm=j["coulomb_nm"],
-                                        coulomb_asymmetry_nm=j["coulomb_asymmetry_nm"]),
-                        drive=drive, stiffness_nm_per_rad=j["stiffness_nm_per_rad"],
-                        torque_limit_nm=j["torque_limit_nm"])
+                                        viscous_nm_s_per_rad=j.viscous_nm_s_per_rad,
+                                        coulomb_nm=j.coulomb_nm,
+                                        coulomb_asymmetry_nm=j.coulomb_asymmetry_nm),
+                        drive=drive, stiffness_nm_per_rad=j.stiffness_nm_per_rad,
+                        torque_limit_nm=j.torque_limit_nm)
         for side in SIDES:
             name = f"{side}_{jtype}"
-            out[name] = _build(where, JointActuator, joint=name, motor_name=j["motor"],
+            out[name] = _build(where, JointActuator, joint=name, motor_name=j.motor,
                                params=params,
-                               motor_continuous_torque_nm=mt["continuous_torque_nm"],
-                               gear_rated_torque_nm=j["gear_rated_torque_nm"])
+                               motor_continuous_torque_nm=mt.continuous_torque_nm,
+                               gear_rated_torque_nm=j.gear_rated_torque_nm)
     from rh2_sim.robot.rh2 import JOINT_NAMES
 
     return MappingProxyType({name: out[name] for name in JOINT_NAMES})
