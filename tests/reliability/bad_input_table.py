@@ -77,6 +77,19 @@ FILES: dict[str, str | bytes] = {
     "leg_gains_default_scalar": "schema = 1\n[ipid]\nmode = \"around_reference\"\n"
                                 "default = 5\n",
     "tune_no_gains": "name = \"bare\"\n",
+    # -- config layer (issue 16) --
+    "walk_old_bus_key": "[closed_loop]\nsensor_delay_s = 0.002\n",
+    "walk_old_control_dt": "[timing]\ncontrol_dt_s = 0.0024\n",
+    "walk_bus_typo": "[bus]\nsensor_dely_s = 0.002\n",
+    "walk_bus_cycle": "[bus]\ncycle_s = 0.5\n",
+    "walk_bus_faults": "[bus.faults]\nsensor_frame_loss = 0.1\n",
+    "walk_schema": "schema = 2\n",
+    "walk_description_type": "description = 5\n",
+    "joint_schema": "schema = 2\n",
+    "joint_name_type": "name = 5\n",
+    "joint_bus_type": "[bus]\ncycle_s = \"fast\"\n",
+    "gains_schema": "schema = 2\n[ipid]\nalpha = 300.0\n",
+    "actuators_schema": "schema = 2\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -370,6 +383,33 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("walk: default gains not a table", ["walk", "--controller", "ipid", "--gains",
                                          "{leg_gains_default_scalar}"],
      "ipid.default = 5 is invalid; allowed: a table of ipid's gains", 2),
+    # -- config layer (issue 16) --
+    ("walk: delay in the old [closed_loop] place", ["walk", "{walk_old_bus_key}"],
+     "closed_loop.sensor_delay_s moved to [bus] sensor_delay_s; write it there", 2),
+    ("plan: control clock in the old [timing] place", ["plan", "{walk_old_control_dt}"],
+     "timing.control_dt_s moved to [bus] cycle_s; write it there", 2),
+    ("walk: misspelt [bus] key", ["walk", "{walk_bus_typo}"],
+     "unknown key 'sensor_dely_s' in [bus]; valid keys: cycle_s, sensor_delay_s, "
+     "actuator_delay_s, encoder_noise_rad (did you mean 'sensor_delay_s'?)", 2),
+    ("walk: bus cycle too long", ["walk", "{walk_bus_cycle}"],
+     "bus.cycle_s = 0.5 is invalid; allowed: a number in [0.0001, 0.1]", 2),
+    ("walk: faults under [bus]", ["walk", "{walk_bus_faults}"],
+     "bus.faults moved to the top-level [faults] table", 2),
+    ("plan: unknown schema version", ["plan", "{walk_schema}"],
+     "schema = 2 is invalid; allowed: 1", 2),
+    ("plan: description not a string", ["plan", "{walk_description_type}"],
+     "description = 5 is invalid; allowed: a string", 2),
+    ("joint: unknown schema version", ["joint", "--scenario", "{joint_schema}"],
+     "schema = 2 is invalid; allowed: 1", 2),
+    ("joint: name not a string", ["joint", "--scenario", "{joint_name_type}"],
+     "name = 5 is invalid; allowed: a string", 2),
+    ("joint: bus cycle not a number", ["joint", "--scenario", "{joint_bus_type}"],
+     "bus.cycle_s = 'fast' is invalid; allowed: a real number", 2),
+    ("joint: gains file of an unknown schema", ["joint", "--gains", "{gains_schema}"],
+     "schema = 2 is invalid; allowed: 1", 2),
+    ("model: actuator data of an unknown schema",
+     ["model", "--check", "--actuators", "{actuators_schema}"],
+     "schema = 2 is invalid; allowed: 1", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
