@@ -85,8 +85,10 @@ def test_one_schema_rule_for_every_scenario(load, text, tmp_path):
 
 
 def test_load_toml_one_line_errors(tmp_path):
+    with pytest.raises(ConfigError, match="cannot read scenario file .*none.toml"):
+        load_toml(tmp_path / "none.toml", "scenario file")
     with pytest.raises(ConfigError, match="cannot read gains file .*: not found"):
-        load_toml(tmp_path / "none.toml", "gains file")
+        load_toml(tmp_path / "none.toml", "gains file", binary_message=True)
     (tmp_path / "b.toml").write_bytes(b"a = \"\xff\"\n")
     with pytest.raises(ConfigError, match=r"is not UTF-8 text \(byte 0xff at offset 5\)"):
         load_toml(tmp_path / "b.toml", "scenario file")

@@ -14,7 +14,7 @@ from typing import Any
 import tomli_w
 
 from rh2_sim.errors import ConfigError
-from rh2_sim.user_inputs import decode_utf8
+from rh2_sim.user_inputs import read_utf8_text
 
 __all__ = ["SCHEMA", "check_schema", "dump_toml", "load_toml", "loads_toml"]
 
@@ -48,26 +48,26 @@ def load_toml(path: str | Path, what: str, *, binary_message: bool = False) -> d
     """Parsed TOML of the file ``path`` (a ``what``, e.g. ``"scenario file"``).
 
     Refuses, with one line naming the file: a missing or unreadable file, one that is not
-    UTF-8 (the offset of the first bad byte; with ``binary_message``, or a NUL byte: "is a
-    binary file, not TOML text"), invalid TOML and a ``schema`` other than :data:`SCHEMA`.
+    UTF-8 (:func:`rh2_sim.user_inputs.read_utf8_text`: the offset of the first bad byte;
+    with ``binary_message``, as the gains files say it: "is a binary file, not TOML text",
+    also for a NUL byte), invalid TOML and a ``schema`` other than :data:`SCHEMA`.
     """
     path = Path(path)
     where = f"{what} {str(path)!r}"
+    if not binary_message:
+        return loads_toml(read_utf8_text(path, what), where)
     try:
         blob = path.read_bytes()
     except FileNotFoundError as exc:
         raise ConfigError(f"cannot read {where}: not found") from exc
     except OSError as exc:
         raise ConfigError(f"cannot read {where}: {exc.strerror}") from exc
-    if binary_message:
-        try:
-            if b"\0" in blob:
-                raise UnicodeError("NUL byte")
-            text = blob.decode("utf-8")
-        except UnicodeError as exc:
-            raise ConfigError(f"{where} is a binary file, not TOML text") from exc
-    else:
-        text = decode_utf8(blob, where, "a UTF-8 TOML file")
+    try:
+        if b"\0" in blob:
+            raise UnicodeError("NUL byte")
+        text = blob.decode("utf-8")
+    except UnicodeError as exc:
+        raise ConfigError(f"{where} is a binary file, not TOML text") from exc
     return loads_toml(text, where)
 
 
