@@ -77,7 +77,7 @@ class FeedbackController:
     def reset(self, shape: tuple[int, int], dt_s: float) -> None:
         """Clear the held sample, the set-point rate and the controller's own state
         (:meth:`reset_state`) for arrays of ``shape``; ticks are ``dt_s`` [s] apart."""
-        self._shape = tuple(shape)
+        self._shape = (int(shape[0]), int(shape[1]))
         self._hold.reset()
         if self._rate is not None:
             self._rate.reset(dt_s)
