@@ -1,6 +1,7 @@
-"""Generate ``models/rh2/`` and ``models/talos/``: URDF, scene.xml, robot MJCF, README.md.
+"""Generate every registered robot's ``models/<name>/``: URDF, scene.xml, robot MJCF, README.md.
 
-Usage: ``python scripts/generate_models.py [--check] [--robot rh2|talos]`` (default: both).
+Usage: ``python scripts/generate_models.py [--check] [--robot NAME]`` (default: every
+robot of the registry, ``rh2_sim.robot.ROBOTS``).
 The MJCF carries the joint drives (``rh2_sim.plant.add_joint_drive``) built from
 ``models/<robot>/actuators.toml`` with the default bus (``rh2_sim.params.BusParams()``).
 Every file goes to the top-level ``models/`` and to the package's copy
@@ -20,7 +21,8 @@ from pathlib import Path
 from rh2_sim.plant import add_joint_drive
 from rh2_sim.resources import RESOURCES_DIR
 from rh2_sim.resources.sync import source_resources_dir, sync_package_data
-from rh2_sim.robot.generate import ROBOTS, generated_files
+from rh2_sim.robot.generate import generated_files
+from rh2_sim.robot.registry import ROBOT_NAMES
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -28,7 +30,7 @@ REPO = Path(__file__).resolve().parents[1]
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="compare, do not write")
-    parser.add_argument("--robot", choices=ROBOTS, default=None,
+    parser.add_argument("--robot", choices=ROBOT_NAMES, default=None,
                         help="only this robot's files (default: every robot)")
     args = parser.parse_args(argv)
     if RESOURCES_DIR != source_resources_dir(REPO).resolve():
@@ -40,7 +42,7 @@ def main(argv: list[str] | None = None) -> int:
             print(line)
     stale = []
     files = {}
-    for robot in (args.robot,) if args.robot else ROBOTS:
+    for robot in (args.robot,) if args.robot else ROBOT_NAMES:
         files.update(generated_files(add_joint_drive, robot))
     for package_path, text in files.items():
         for path in (REPO / package_path.relative_to(RESOURCES_DIR), package_path):

@@ -17,7 +17,7 @@ from rh2_sim.planning import load_scenario, scenario_to_toml
 from rh2_sim.resources import GAITS_DIR, RESOURCES_DIR, package_ref, resolve_path
 from rh2_sim.resources.sync import sync_tree
 from rh2_sim.robot.paths import URDF_PATH
-from rh2_sim.robot.robots import robot_for_urdf
+from rh2_sim.robot.registry import robot_entry
 
 REPO = Path(__file__).resolve().parents[1]
 SHIPPED = ("models", "gaits")
@@ -55,16 +55,17 @@ from pathlib import Path
 import rh2_sim
 from rh2_sim.planning import load_scenario, scenario_to_toml
 from rh2_sim.planning.scenario_loader import resolve_scenario_path
-from rh2_sim.robot.robots import named_robot, robot_for_urdf
+from rh2_sim.robot.registry import robot_entry
 from rh2_sim.resources import GAITS_DIR
 out = {"package": str(Path(rh2_sim.__file__).parent), "gaits": sorted(
     p.name for p in GAITS_DIR.glob("*.toml"))}
 for name in ("rh2", "talos"):
-    r = named_robot(name)
+    r = robot_entry(name)
     out[name] = [str(p) for p in (r.urdf_path, r.mjcf_path, r.actuators_path, r.gains_path)]
 s = load_scenario(resolve_scenario_path("gaits/talos_step.toml"))
 out["talos_urdf"] = str(s.robot.urdf_path)
-out["talos_robot"] = robot_for_urdf(s.robot.urdf_path)
+out["talos_robot"] = s.robot.name if robot_entry(s.robot.name).owns_urdf(
+    s.robot.urdf_path) else None
 out["resolved"] = scenario_to_toml(s)
 print(json.dumps(out))
 """
@@ -103,21 +104,23 @@ def test_resolved_scenario_works_from_another_directory(tmp_path, monkeypatch):
     (run / "scenario.toml").write_text(text)
     monkeypatch.chdir(tmp_path)
     assert load_scenario(run / "scenario.toml") == s
-    assert s.robot.urdf_path == URDF_PATH and robot_for_urdf(URDF_PATH) == "rh2"
+    assert s.robot.urdf_path == URDF_PATH and s.robot.name == "rh2"
+    assert robot_entry("rh2").owns_urdf(URDF_PATH)
 
 
 def test_user_urdf_is_relative_to_the_scenario_and_recorded_absolute(tmp_path, monkeypatch):
     user = tmp_path / "mine"
     (user / "robots").mkdir(parents=True)
     shutil.copy(REPO / "models/talos/talos.urdf", user / "robots" / "copy.urdf")
-    (user / "step.toml").write_text('[robot]\nurdf_path = "robots/copy.urdf"\n')
+    (user / "step.toml").write_text('[robot]\nname = "talos"\nurdf_path = "robots/copy.urdf"\n')
     monkeypatch.chdir(tmp_path)  # not the scenario's directory
     s = load_scenario(user / "step.toml")
     assert s.robot.urdf_path == user / "robots" / "copy.urdf"
     assert f'urdf_path = "{user / "robots" / "copy.urdf"}"' in scenario_to_toml(s)
-    # a byte-identical copy of a generated URDF is that robot (the walk's legs and gains)
-    assert robot_for_urdf(s.robot.urdf_path) == "talos"
-    assert robot_for_urdf(REPO / "models/talos/talos.urdf") == "talos"
+    # a byte-identical copy of the named robot's generated URDF walks that robot's legs
+    assert robot_entry("talos").owns_urdf(s.robot.urdf_path)
+    assert robot_entry("talos").owns_urdf(REPO / "models/talos/talos.urdf")
+    assert not robot_entry("rh2").owns_urdf(s.robot.urdf_path)
 
 
 def test_package_references():

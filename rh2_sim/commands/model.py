@@ -20,7 +20,7 @@ __all__ = ["add_arguments", "run"]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from rh2_sim.robot.robots import ROBOT_NAMES
+    from rh2_sim.robot.registry import ROBOT_NAMES
 
     parser.add_argument("--check", action="store_true",
                         help="print the robot's mass, CoM, joints and actuator sizing at the "
@@ -102,11 +102,11 @@ def _findings(gaits, sizing) -> tuple[list[str], list[str]]:
 def run(args: argparse.Namespace) -> int:
     from rh2_sim.planning.robot_gaits import planned_gait_torques, shipped_gaits, walk_stance
     from rh2_sim.robot import load_actuators, size_actuators
-    from rh2_sim.robot.robots import named_robot
+    from rh2_sim.robot.registry import robot_entry
 
     if not args.check:
         raise ConfigError("nothing to do; use: rh2-sim model --check")
-    robot = named_robot(getattr(args, "robot", "rh2"))
+    robot = robot_entry(getattr(args, "robot", "rh2"))
     path = args.actuators or robot.actuators_path
     if not Path(path).is_file():
         raise ConfigError(f"actuator data file {path} does not exist")

@@ -24,20 +24,20 @@ __all__ = ["shipped_gaits", "walk_scenario", "walk_stance", "planned_gait_torque
 
 
 def shipped_gaits(robot: str) -> tuple[Path, ...]:
-    """The shipped ``gaits/*.toml`` files whose URDF is ``robot``'s generated one, by name."""
-    from rh2_sim.robot.robots import named_robot, robot_for_urdf
+    """The shipped ``gaits/*.toml`` files that name ``robot`` (``[robot] name``), by name."""
+    from rh2_sim.robot.registry import robot_entry
 
-    named_robot(robot)  # validates the name
+    robot_entry(robot)  # validates the name
     return tuple(p for p in sorted(GAITS_DIR.glob("*.toml"))
-                 if robot_for_urdf(load_scenario(p).robot.urdf_path) == robot)
+                 if load_scenario(p).robot.name == robot)
 
 
 def walk_scenario(robot: str, urdf_path: Path | None = None) -> Scenario:
     """``robot``'s default walk gait (``gaits/<walk_gait>.toml``); ``urdf_path`` replaces its
     URDF (the generator plans on the URDF it is about to write)."""
-    from rh2_sim.robot.robots import named_robot
+    from rh2_sim.robot.registry import robot_entry
 
-    scenario = load_scenario(GAITS_DIR / f"{named_robot(robot).walk_gait}.toml")
+    scenario = load_scenario(GAITS_DIR / f"{robot_entry(robot).walk_gait}.toml")
     if urdf_path is not None:
         scenario = dataclasses.replace(
             scenario, robot=dataclasses.replace(scenario.robot, urdf_path=Path(urdf_path)))
@@ -47,9 +47,9 @@ def walk_scenario(robot: str, urdf_path: Path | None = None) -> Scenario:
 def walk_stance(robot: str, urdf_path: Path | None = None):
     """The :class:`~rh2_sim.robot.stance.Pose` ``robot``'s walk starts, settles and
     pre-rolls in: the first sample of its default gait's plan (trunk position [m],
-    orientation, joints in ``JOINT_NAMES`` order [rad]); ``urdf_path`` as in
+    orientation, joints in the robot's order [rad]); ``urdf_path`` as in
     :func:`walk_scenario`."""
-    from rh2_sim.robot.rh2 import JOINT_NAMES
+    from rh2_sim.robot.registry import robot_entry
     from rh2_sim.robot.stance import Pose
 
     scenario = walk_scenario(robot, urdf_path)
@@ -58,8 +58,9 @@ def walk_stance(robot: str, urdf_path: Path | None = None):
     joints = q[humanoid.q_index]
     by_name = dict(zip(scenario.robot.joint_names, joints, strict=True))
     x, y, z, qx, qy, qz, qw = q[:7]
+    names = robot_entry(robot).joint_names
     return Pose(np.array([x, y, z]), np.array([qw, qx, qy, qz]),
-                np.array([by_name[n] for n in JOINT_NAMES]))
+                np.array([by_name[n] for n in names]), names)
 
 
 def planned_gait_torques(path: Path):

@@ -20,7 +20,8 @@ from rh2_sim.params.validation import (
     check_positive,
     check_range,
 )
-from rh2_sim.resources import recorded_path, robot_models_dir
+from rh2_sim.resources import recorded_path
+from rh2_sim.robot.registry import ROBOT_NAMES, robot_entry
 from rh2_sim.user_inputs import check_name_list, check_path_text, check_run_name
 
 __all__ = [
@@ -164,10 +165,15 @@ class ComSpec:
 class RobotSpec:
     """Which robot, and the names the planner needs; nothing RH-2 specific is hard-coded."""
 
-    urdf_path: Path = robot_models_dir("rh2") / "rh2.urdf"
+    name: str = "rh2"
+    """The registered robot (:data:`rh2_sim.robot.ROBOT_NAMES`, folder ``models/<name>``):
+    the default URDF and joint names, and what the walk simulates (its MJCF, actuators,
+    gains)."""
+    urdf_path: Path | None = None
     """URDF file (in a scenario file: ``package:models/<robot>/<robot>.urdf`` for a shipped
-    model, or a path, relative ones from that file's directory; default: the shipped
-    RH-2)."""
+    model, or a path, relative ones from that file's directory; default: the named robot's
+    generated URDF). Planning takes any URDF with the frames and joints below; the walk
+    needs the named robot's."""
     trunk_frame: str = "trunk"
     left_sole_frame: str = "left_sole"
     right_sole_frame: str = "right_sole"
@@ -175,17 +181,20 @@ class RobotSpec:
     """Sole length along the sole frame's x axis [m]; the sole is centred on the frame."""
     sole_width_m: float = 0.12
     """Sole width along the sole frame's y axis [m]."""
-    joint_names: tuple[str, ...] = field(
-        default_factory=lambda: tuple(
-            f"{side}_{j}"
-            for side in LEGS
-            for j in ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
-        )
-    )
-    """Order of the columns of the joint references."""
+    joint_names: tuple[str, ...] | None = None
+    """Order of the columns of the joint references; default: the named robot's joints."""
 
     def __post_init__(self) -> None:
+        if self.name not in ROBOT_NAMES:
+            raise ParameterError("robot.name", self.name, "a registered robot: "
+                                 + ", ".join(ROBOT_NAMES) + did_you_mean(str(self.name),
+                                                                         ROBOT_NAMES))
+        entry = robot_entry(self.name)
+        if self.urdf_path is None:
+            object.__setattr__(self, "urdf_path", entry.urdf_path)
         object.__setattr__(self, "urdf_path", check_path_text("robot.urdf_path", self.urdf_path))
+        if self.joint_names is None:
+            object.__setattr__(self, "joint_names", entry.joint_names)
         object.__setattr__(self, "joint_names",
                            check_name_list("robot.joint_names", self.joint_names))
         check_range("robot.sole_length_m", self.sole_length_m, 0.01, 1.0)

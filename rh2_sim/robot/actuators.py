@@ -1,4 +1,4 @@
-"""Per-joint actuator data of the legs (``models/rh2/actuators.toml``).
+"""Per-joint actuator data of the legs (``models/<robot>/actuators.toml``).
 
 Each leg joint gets one :class:`rh2_sim.params.ActuatorParams` (the plant) and the ratings
 the sizing needs: continuous and peak joint torque, and no-load speed.
@@ -95,9 +95,10 @@ def _build(where: str, cls, **kwargs):
 
 
 def load_actuators(path: str | Path = ACTUATORS_PATH) -> MappingProxyType:
-    """Read ``path``; returns a read-only mapping joint name → :class:`JointActuator`, in
-    ``JOINT_NAMES`` order. Raises :class:`~rh2_sim.errors.ConfigError` (naming the file,
-    table and key) on any bad entry."""
+    """Read ``path`` (default: RH-2's); returns a read-only mapping joint name →
+    :class:`JointActuator` in the leg pipeline's order (``{side}_{joint}``, left leg first,
+    hip to ankle). Raises :class:`~rh2_sim.errors.ConfigError` (naming the file, table and
+    key) on any bad entry."""
     path = Path(path)
     try:
         data = tomllib.loads(path.read_text())
@@ -139,6 +140,5 @@ def load_actuators(path: str | Path = ACTUATORS_PATH) -> MappingProxyType:
                                params=params,
                                motor_continuous_torque_nm=mt["continuous_torque_nm"],
                                gear_rated_torque_nm=j["gear_rated_torque_nm"])
-    from rh2_sim.robot.rh2 import JOINT_NAMES
-
-    return MappingProxyType({name: out[name] for name in JOINT_NAMES})
+    return MappingProxyType({f"{side}_{jtype}": out[f"{side}_{jtype}"]
+                             for side in SIDES for jtype in LEG_JOINTS})

@@ -12,6 +12,7 @@ from __future__ import annotations
 import tempfile
 from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import mujoco
 
@@ -27,11 +28,14 @@ from rh2_sim.robot.mjcf import (
     scene_mjcf,
     to_mjcf,
 )
+from rh2_sim.robot.registry import SCENE_FILE
+
+if TYPE_CHECKING:
+    from rh2_sim.robot.registry import RobotEntry
 
 __all__ = ["mujoco_files", "STAND_KEY", "SCENE_FILE", "README_FILE"]
 
 STAND_KEY = "stand"
-SCENE_FILE = "scene.xml"
 README_FILE = "README.md"
 
 _SENSOR_TEXT = {"framequat": "trunk orientation, quaternion (w, x, y, z) [-]",
@@ -112,23 +116,18 @@ torque ratings are the joint's (link side).
 """
 
 
-def mujoco_files(robot: str, description: RobotDescription,
+def mujoco_files(robot: RobotEntry, description: RobotDescription,
                  actuators: Mapping[str, JointActuator], add_drive: DriveBuilder,
-                 root_height_m: float, mjcf_path: Path, urdf_text: str) -> dict[Path, str]:
-    """Path → text of ``robot``'s ``scene.xml``, ``<robot>.xml`` (``mjcf_path``) and
-    ``README.md``; ``urdf_text`` is the URDF being generated (the keyframe is planned on
-    it)."""
-    from rh2_sim.robot.robots import named_robot
-
-    named = named_robot(robot)
+                 urdf_text: str) -> dict[Path, str]:
+    """Path → text of ``robot``'s ``scene.xml``, ``<robot>.xml`` and ``README.md`` (in its
+    folder); ``urdf_text`` is the URDF being generated (the keyframe is planned on it)."""
     spec = build_spec(description, drives={n: a.params for n, a in actuators.items()},
-                      add_drive=add_drive, root_height_m=root_height_m, floor=False)
+                      add_drive=add_drive, root_height_m=robot.root_height_m(), floor=False)
     model = spec.compile()
-    spec.add_key(name=STAND_KEY, qpos=_stand_qpos(robot, model, urdf_text))
-    folder = mjcf_path.parent
+    spec.add_key(name=STAND_KEY, qpos=_stand_qpos(robot.name, model, urdf_text))
     return {
-        mjcf_path: to_mjcf(spec),
-        folder / SCENE_FILE: scene_mjcf(mjcf_path.name, f"{robot} scene"),
-        folder / README_FILE: _readme(named.label, robot, description, actuators,
-                                          named.walk_gait),
+        robot.mjcf_path: to_mjcf(spec),
+        robot.scene_path: scene_mjcf(robot.mjcf_path.name, f"{robot.name} scene"),
+        robot.folder / README_FILE: _readme(robot.label, robot.name, description, actuators,
+                                            robot.walk_gait),
     }

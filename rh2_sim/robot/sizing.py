@@ -19,7 +19,6 @@ import numpy as np
 import pinocchio as pin
 
 from rh2_sim.robot.actuators import JointActuator
-from rh2_sim.robot.rh2 import JOINT_NAMES
 from rh2_sim.robot.stance import Pose
 from rh2_sim.robot.statics import inverse_dynamics_torques, static_torques
 
@@ -124,7 +123,7 @@ def size_actuators(actuators: Mapping[str, JointActuator], stance: Pose,
                    model: pin.Model | None = None,
                    gaits: Sequence[GaitTorques] = ()) -> tuple[JointSizing, ...]:
     """Static torques (Pinocchio) of ``stance`` on both soles and the ``gaits``' RMS and
-    peak torques against ``actuators``' ratings, in ``JOINT_NAMES`` order.
+    peak torques against ``actuators``' ratings, in ``stance.joint_names`` order.
 
     ``model``: the robot's free-flyer Pinocchio model (default: RH-2); ``stance``: the walk's
     initial stance (:func:`rh2_sim.planning.robot_gaits.walk_stance`)."""
@@ -133,4 +132,4 @@ def size_actuators(actuators: Mapping[str, JointActuator], stance: Pose,
         JointSizing(name, float(stance_nm[k]), actuators[name].continuous_torque_nm,
                     actuators[name].peak_torque_nm,
                     tuple(g.of(name)[0] for g in gaits), tuple(g.of(name)[1] for g in gaits))
-        for k, name in enumerate(JOINT_NAMES))
+        for k, name in enumerate(stance.joint_names))

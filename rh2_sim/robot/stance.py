@@ -1,9 +1,10 @@
-"""Closed-form leg inverse kinematics of RH-2 (and of any leg of the same layout).
+"""Closed-form leg inverse kinematics of any robot with the leg layout of
+:mod:`rh2_sim.robot.leg_geometry` (RH-2, Talos), and the whole-robot :class:`Pose`.
 
-Valid for the RH-2 layout (spherical hip, hip-yaw at zero, ankle pitch/roll axes meeting):
-given where a sole centre should be in the trunk frame (trunk upright, foot flat and
-parallel to the trunk), the six joint angles follow from the law of cosines. Tests check the
-result against Pinocchio's forward kinematics of the generated URDF.
+Spherical hip, hip-yaw at zero, ankle pitch/roll axes meeting: given where a sole centre
+should be in the trunk frame (trunk upright, foot flat and parallel to the trunk), the six
+joint angles follow from the law of cosines. Tests check the result against Pinocchio's
+forward kinematics of each registered robot's generated URDF.
 """
 
 from __future__ import annotations
@@ -15,21 +16,11 @@ import numpy as np
 
 from rh2_sim.errors import ConfigError
 from rh2_sim.params.validation import check_range
-from rh2_sim.robot.rh2 import JOINT_NAMES, SIDES, Rh2Geometry, rh2_description
+from rh2_sim.robot.description import RobotDescription
+from rh2_sim.robot.leg_geometry import LegGeometry
+from rh2_sim.robot.rh2 import LEG_JOINTS, SIDES
 
 __all__ = ["leg_inverse_kinematics", "spherical_hip_leg_ik", "Pose", "pose_from_soles"]
-
-
-def leg_inverse_kinematics(geometry: Rh2Geometry, side: str, sole_m: np.ndarray) -> np.ndarray:
-    """Joint angles [rad] (hip_yaw … ankle_roll) putting the ``side`` sole centre at
-    ``sole_m`` (trunk frame [m]) with the foot flat and parallel to the trunk. Shape (6,).
-
-    Raises :class:`~rh2_sim.errors.ConfigError` if the sole is out of reach.
-    """
-    g = geometry
-    sign = 1.0 if side == "left" else -1.0
-    hip = np.array([0.0, sign * 0.5 * g.hip_spacing_m, -g.trunk_to_hip_yaw_m - g.hip_yaw_to_hip_m])
-    return spherical_hip_leg_ik(hip, g.thigh_m, g.shank_m, g.ankle_to_sole_m, side, sole_m)
 
 
 def spherical_hip_leg_ik(hip_m: np.ndarray, thigh_m: float, shank_m: float,
@@ -53,19 +44,31 @@ def spherical_hip_leg_ik(hip_m: np.ndarray, thigh_m: float, shank_m: float,
     return np.array([0.0, roll, hip_pitch, knee, -hip_pitch - knee, -roll])
 
 
+def leg_inverse_kinematics(legs: LegGeometry, side: str, sole_m: np.ndarray) -> np.ndarray:
+    """Joint angles [rad] (hip_yaw … ankle_roll) putting the ``side`` sole centre at
+    ``sole_m`` (trunk frame [m]) with the foot flat and parallel to the trunk. Shape (6,).
+
+    Raises :class:`~rh2_sim.errors.ConfigError` if the sole is out of reach.
+    """
+    return spherical_hip_leg_ik(legs.hip_of(side), legs.thigh_m, legs.shank_m,
+                                legs.ankle_to_sole_m, side, sole_m)
+
+
 @dataclass(frozen=True)
 class Pose:
-    """A whole-robot configuration: trunk pose in the world and the 12 joint angles."""
+    """A whole-robot configuration: trunk pose in the world and the joint angles."""
 
     base_position_m: np.ndarray
     """Trunk origin in the world [m], shape (3,)."""
     base_quaternion_wxyz: np.ndarray
     """Trunk orientation (w, x, y, z), shape (4,)."""
     joint_positions_rad: np.ndarray
-    """In ``JOINT_NAMES`` order [rad], shape (12,)."""
+    """In ``joint_names`` order [rad], shape (n,)."""
+    joint_names: tuple[str, ...]
+    """The robot's joints (its description's order, the Pinocchio model's)."""
 
     def pinocchio_q(self) -> np.ndarray:
-        """Pinocchio free-flyer configuration (x, y, z, qx, qy, qz, qw, joints), shape (19,)."""
+        """Pinocchio free-flyer configuration (x, y, z, qx, qy, qz, qw, joints), shape (7 + n,)."""
         w, x, y, z = self.base_quaternion_wxyz
         return np.concatenate([self.base_position_m, [x, y, z, w], self.joint_positions_rad])
 
@@ -78,22 +81,28 @@ class Pose:
         adr = model.joint(ROOT_JOINT_NAME).qposadr[0]
         qpos[adr:adr + 3] = self.base_position_m
         qpos[adr + 3:adr + 7] = self.base_quaternion_wxyz
-        for name, value in zip(JOINT_NAMES, self.joint_positions_rad, strict=True):
+        for name, value in zip(self.joint_names, self.joint_positions_rad, strict=True):
             qpos[model.joint(name).qposadr[0]] = value
         return qpos
 
 
-def pose_from_soles(geometry: Rh2Geometry, trunk_m: np.ndarray,
+def pose_from_soles(description: RobotDescription, legs: LegGeometry, trunk_m: np.ndarray,
                     soles_m: dict[str, np.ndarray]) -> Pose:
     """Upright trunk at ``trunk_m`` (world [m]) and flat feet with sole centres at
-    ``soles_m[side]`` (world [m])."""
+    ``soles_m[side]`` (world [m]), for the robot ``description`` with leg dimensions
+    ``legs`` (:func:`~rh2_sim.robot.leg_geometry.leg_geometry` of it); raises
+    :class:`~rh2_sim.errors.ConfigError` if a joint leaves its range."""
     for side in soles_m:
         if side not in SIDES:
             raise ConfigError(f"unknown side {side!r}; choose one of: {', '.join(SIDES)}")
-    q = np.concatenate([
-        leg_inverse_kinematics(geometry, side, np.asarray(soles_m[side]) - np.asarray(trunk_m))
-        for side in SIDES])
-    for joint, value in zip(rh2_description(geometry).joints, q, strict=True):
+    by_name = {}
+    for side in SIDES:
+        q = leg_inverse_kinematics(legs, side, np.asarray(soles_m[side]) - np.asarray(trunk_m))
+        for kind, value in zip(LEG_JOINTS, q, strict=True):
+            by_name[f"{side}_{kind}"] = value
+    q = np.array([by_name[joint.name] for joint in description.joints])
+    for joint, value in zip(description.joints, q, strict=True):
         check_range(f"{joint.name} (from inverse kinematics)", value, joint.lower_rad,
                     joint.upper_rad)
-    return Pose(np.asarray(trunk_m, dtype=float), np.array([1.0, 0.0, 0.0, 0.0]), q)
+    return Pose(np.asarray(trunk_m, dtype=float), np.array([1.0, 0.0, 0.0, 0.0]), q,
+                description.joint_names)

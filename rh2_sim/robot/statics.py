@@ -13,9 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 import pinocchio as pin
 
-from rh2_sim.robot.rh2 import Rh2Geometry
 from rh2_sim.robot.stance import Pose
-from rh2_sim.robot.stances import pinocchio_model
 
 __all__ = ["static_torques", "inverse_dynamics_torques"]
 
@@ -34,14 +32,16 @@ def _balanced_by_contacts(model: pin.Model, data: pin.Data, q: np.ndarray,
 
 
 def static_torques(pose: Pose, supports: Sequence[str],
-                   geometry: Rh2Geometry | None = None,
                    model: pin.Model | None = None) -> np.ndarray:
     """Joint torques [N·m] holding ``pose`` at rest on the ``supports`` sole frames
-    (e.g. ``("left_sole", "right_sole")``), in ``JOINT_NAMES`` order. Shape (12,).
+    (e.g. ``("left_sole", "right_sole")``), in ``pose.joint_names`` order. Shape (n,).
 
-    ``model``: the free-flyer Pinocchio model of another robot with the same joint names
-    and order (default: RH-2 built from ``geometry``)."""
-    model = model or pinocchio_model(geometry or Rh2Geometry())
+    ``model``: the free-flyer Pinocchio model of the pose's robot, its joints in the pose's
+    order (:meth:`~rh2_sim.robot.registry.RobotEntry.pinocchio_model`; default: RH-2's)."""
+    if model is None:
+        from rh2_sim.robot.registry import DEFAULT_ROBOT, robot_entry
+
+        model = robot_entry(DEFAULT_ROBOT).pinocchio_model()
     data = model.createData()
     q = pose.pinocchio_q()
     g = pin.computeGeneralizedGravity(model, data, q)

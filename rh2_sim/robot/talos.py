@@ -17,7 +17,6 @@ Read from the installed package's URDF (:mod:`rh2_sim.robot.talos_source`) with 
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
@@ -25,11 +24,12 @@ import pinocchio as pin
 
 from rh2_sim.errors import ConfigError
 from rh2_sim.robot.description import Frame, Joint, Link, RobotDescription, Sole
+from rh2_sim.robot.leg_geometry import leg_geometry
 from rh2_sim.robot.rh2 import LEG_JOINTS, SIDES
 from rh2_sim.robot.solids import MassProperties
 from rh2_sim.robot.talos_source import TalosSource, talos_source
 
-__all__ = ["talos_description", "talos_joint_name", "TalosLegGeometry", "talos_leg_geometry",
+__all__ = ["talos_description", "talos_joint_name", "talos_crouch_m",
            "talos_velocity_limits_rad_s", "SOLE_THICKNESS_M"]
 
 SOLE_THICKNESS_M = 0.01
@@ -121,46 +121,10 @@ def talos_description(source: TalosSource | None = None) -> RobotDescription:
                             tuple(soles))
 
 
-@dataclass(frozen=True)
-class TalosLegGeometry:
-    """Leg dimensions of the description [m] (left side; the right mirrors y)."""
-
-    hip_m: tuple[float, float, float]
-    """Left hip centre (yaw, roll and pitch axes meet) in the trunk frame [m]."""
-    thigh_m: float
-    shank_m: float
-    ankle_to_sole_m: float
-
-    def hip_of(self, side: str) -> np.ndarray:
-        x, y, z = self.hip_m
-        return np.array([x, y if side == "left" else -y, z])
-
-    @property
-    def hip_height_straight_m(self) -> float:
-        """Trunk origin above the sole plane with straight legs [m]."""
-        return -self.hip_m[2] + self.thigh_m + self.shank_m + self.ankle_to_sole_m
-
-
-def talos_leg_geometry(description: RobotDescription | None = None) -> TalosLegGeometry:
-    """The hip, thigh, shank and ankle–sole of ``description``; raises
-    :class:`~rh2_sim.errors.ConfigError` unless the legs have the closed-form layout
-    (spherical hip, vertical thigh and shank, ankle axes meeting, sole below the ankle)
-    and mirror each other."""
-    d = description or talos_description()
-    o = {j.name: np.array(j.origin_m) for j in d.joints}
-    sole = {f.name: np.array(f.position_m) for f in d.frames}
-    zero = np.zeros(3)
-    for side in SIDES:
-        vertical = [o[f"{side}_knee"], o[f"{side}_ankle_pitch"], sole[f"{side}_sole"]]
-        spherical = [o[f"{side}_hip_roll"], o[f"{side}_hip_pitch"], o[f"{side}_ankle_roll"]]
-        if (any(np.any(v[:2] != 0.0) for v in vertical)
-                or any(np.any(v != zero) for v in spherical)):
-            raise ConfigError(f"{d.name}: the {side} leg does not have the closed-form layout")
-    left, right = o["left_hip_yaw"], o["right_hip_yaw"]
-    if not np.array_equal(left * [1, -1, 1], right):
-        raise ConfigError(f"{d.name}: the hips are not mirror images ({left}, {right})")
-    return TalosLegGeometry(tuple(left.tolist()), float(-o["left_knee"][2]),
-                            float(-o["left_ankle_pitch"][2]), float(-sole["left_sole"][2]))
+def talos_crouch_m() -> float:
+    """Trunk lowered below its straight-leg height in the SRDF's ``half_sitting`` [m]."""
+    return (leg_geometry(talos_description()).hip_height_straight_m
+            - talos_source().half_sitting_root_height_m)
 
 
 def talos_velocity_limits_rad_s(source: TalosSource | None = None) -> dict[str, float]:

@@ -9,8 +9,7 @@ from rh2_sim.control import CONTROLLER_NAMES
 from rh2_sim.errors import ConfigError, ParameterError, did_you_mean
 from rh2_sim.planning import Scenario
 from rh2_sim.plant.drive import delay_steps
-from rh2_sim.robot import JOINT_NAMES
-from rh2_sim.robot.robots import named_robot, robot_for_urdf
+from rh2_sim.robot.registry import robot_entry
 
 __all__ = ["WalkConfig"]
 
@@ -34,9 +33,6 @@ class WalkConfig:
     reported (phase ``settle``); a whole number of control cycles."""
     gains_path: Path | None = None
     """Per-joint gains file; ``None``: the robot's (``models/<robot>/gains.toml``)."""
-    robot: str | None = None
-    """Which legs to simulate (``"rh2"``, ``"talos"``); ``None``: the robot whose generated
-    URDF the scenario plans on, RH-2 for any other URDF."""
 
     def __post_init__(self) -> None:
         if self.controller not in CONTROLLER_NAMES:
@@ -61,16 +57,26 @@ class WalkConfig:
             raise ParameterError("settle_s", self.settle_s,
                                  "a whole number >= 0 of control cycles "
                                  f"({self.scenario.timing.control_dt_s:g} s)")
-        if self.robot is None:
-            object.__setattr__(self, "robot",
-                               robot_for_urdf(self.scenario.robot.urdf_path) or "rh2")
-        robot = named_robot(self.robot)
-        missing = [n for n in JOINT_NAMES if n not in self.scenario.robot.joint_names]
-        if missing:  # the walk drives all 12 leg joints from the plan's columns
-            raise ParameterError("robot.joint_names", list(self.scenario.robot.joint_names),
-                                 "names that include the 12 leg joints the walk drives; "
-                                 "missing: " + ", ".join(missing))
+        robot = robot_entry(self.robot)
+        spec = self.scenario.robot
+        if not robot.owns_urdf(spec.urdf_path):  # the plan must be of the robot simulated
+            raise ParameterError("robot.urdf_path", str(spec.urdf_path),
+                                 f"robot {robot.name!r}'s generated URDF ({robot.urdf_path}) "
+                                 "or a byte-identical copy: the walk simulates the robot "
+                                 "named by robot.name (any URDF plans, only a registered "
+                                 "robot walks)")
+        missing = [n for n in robot.joint_names if n not in spec.joint_names]
+        if missing:  # the walk drives every joint of the robot from the plan's columns
+            raise ParameterError("robot.joint_names", list(spec.joint_names),
+                                 f"names that include the {len(robot.joint_names)} joints "
+                                 "the walk drives; missing: " + ", ".join(missing))
         object.__setattr__(self, "gains_path", Path(self.gains_path or robot.gains_path))
+
+    @property
+    def robot(self) -> str:
+        """The robot the walk simulates: the scenario's ``robot.name`` (its MJCF,
+        actuators and gains, :func:`rh2_sim.robot.robot_entry`)."""
+        return self.scenario.robot.name
 
     @property
     def seed(self) -> int:

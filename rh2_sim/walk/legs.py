@@ -1,5 +1,5 @@
-"""The legs (RH-2, or Talos) as a :class:`~rh2_sim.plant.Plant`: 12 joints with their full
-drives."""
+"""A registered robot's legs (RH-2, Talos, :data:`rh2_sim.robot.ROBOTS`) as a
+:class:`~rh2_sim.plant.Plant`: every joint with its full drive."""
 
 from __future__ import annotations
 
@@ -10,9 +10,9 @@ import numpy as np
 
 from rh2_sim.params import BusParams
 from rh2_sim.plant import DriveElements, Plant, add_joint_drive
-from rh2_sim.robot import JOINT_NAMES, ContactParams, build_spec, load_actuators
+from rh2_sim.robot import ContactParams, build_spec, load_actuators
 from rh2_sim.robot.mjcf import ROOT_JOINT_NAME
-from rh2_sim.robot.robots import named_robot
+from rh2_sim.robot.registry import DEFAULT_ROBOT, robot_entry
 
 __all__ = ["LegPlant", "build_leg_plant"]
 
@@ -22,14 +22,14 @@ class LegPlant:
     """The legs' plant and what the walk needs besides it."""
 
     plant: Plant
-    """Layout (1, 12), columns in ``JOINT_NAMES`` order."""
+    """Layout (1, n), columns in ``joint_names`` order (the robot's)."""
     joint_names: tuple[str, ...]
     stiffness_nm_per_rad: np.ndarray
-    """Joint spring stiffness c per joint [N·m/rad], shape (12,)."""
+    """Joint spring stiffness c per joint [N·m/rad], shape (n,)."""
     peak_current_a: np.ndarray
-    """Driver current clamp per joint [A], shape (12,)."""
+    """Driver current clamp per joint [A], shape (n,)."""
     peak_torque_nm: np.ndarray
-    """Joint peak torque rating per joint [N·m], shape (12,)."""
+    """Joint peak torque rating per joint [N·m], shape (n,)."""
 
     @property
     def model(self) -> mujoco.MjModel:
@@ -50,11 +50,11 @@ class LegPlant:
 
 
 def build_leg_plant(bus: BusParams, physics_step_s: float = 0.0002,
-                    robot: str = "rh2") -> LegPlant:
-    """Compile ``robot`` (``"rh2"`` or ``"talos"``) standing on the floor with every joint's
-    drive (``models/<robot>`` actuators), bus delays ``bus`` and physics step
-    ``physics_step_s`` [s]."""
-    selected = named_robot(robot)
+                    robot: str = DEFAULT_ROBOT) -> LegPlant:
+    """Compile the registered ``robot`` standing on the floor with every joint's drive
+    (``models/<robot>`` actuators), bus delays ``bus`` and physics step ``physics_step_s``
+    [s]."""
+    selected = robot_entry(robot)
     actuators = load_actuators(selected.actuators_path)
     elements: dict[str, DriveElements] = {}
 
@@ -68,7 +68,7 @@ def build_leg_plant(bus: BusParams, physics_step_s: float = 0.0002,
                       add_drive=record, bus=bus, timestep_s=physics_step_s,
                       root_height_m=selected.root_height_m())
     model = spec.compile()
-    names = tuple(JOINT_NAMES)
+    names = selected.joint_names
     ratio = np.array([[actuators[n].params.gear.ratio for n in names]])
     plant = Plant(model, [[elements[n] for n in names]], ratio)
     return LegPlant(

@@ -11,7 +11,7 @@ import numpy as np
 from rh2_sim.bus import BusTiming, EncoderNoise
 from rh2_sim.params import BusParams
 from rh2_sim.planning import GaitPlan, plan_gait
-from rh2_sim.robot import JOINT_NAMES
+from rh2_sim.robot.registry import robot_entry
 from rh2_sim.simulation import fault_generator, run_closed_loop
 from rh2_sim.simulation.recording import Recording
 from rh2_sim.walk.bodies import BodyRecorder, BodyRecording
@@ -59,7 +59,7 @@ def walk_recording_bytes(config: WalkConfig, n_runs: int = 1) -> float:
     sample), per run the joint recording and the body recording (at least one body per
     joint, plus the trunk), all float64. Checked before planning, so an absurd duration is
     refused at once."""
-    n_joint = len(JOINT_NAMES)
+    n_joint = len(robot_entry(config.robot).joint_names)
     dt = config.scenario.timing.control_dt_s
     n_plan = config.scenario.timing.duration_s / dt + 1
     n_tick = config.duration_s / dt
@@ -79,7 +79,8 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     bus = BusParams(cycle_s=sc.timing.control_dt_s, sensor_delay_s=cl.sensor_delay_s,
                     actuator_delay_s=cl.actuator_delay_s,
                     encoder_noise_rad=config.encoder_noise_rad,
-                    faults=sc.faults.bus_faults(tuple(JOINT_NAMES), config.settle_s))
+                    faults=sc.faults.bus_faults(robot_entry(config.robot).joint_names,
+                                               config.settle_s))
     legs = build_leg_plant(bus, config.physics_step_s, config.robot)
     cols = [plan.joint_names.index(n) for n in legs.joint_names]
     reference = PlanReference(plan.time_s, plan.q_rad[:, cols], plan.qd_rad_per_s[:, cols],

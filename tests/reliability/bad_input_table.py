@@ -77,6 +77,10 @@ FILES: dict[str, str | bytes] = {
     "leg_gains_default_scalar": "schema = 1\n[ipid]\nmode = \"around_reference\"\n"
                                 "default = 5\n",
     "tune_no_gains": "name = \"bare\"\n",
+    # -- a robot is a folder (issue 16) --
+    "walk_robot_unknown": "[robot]\nname = \"rh3\"\n",
+    "walk_robot_other_urdf": "[robot]\nname = \"rh2\"\n"
+                             "urdf_path = \"package:models/talos/talos.urdf\"\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -366,6 +370,14 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("walk: default gains not a table", ["walk", "--controller", "ipid", "--gains",
                                          "{leg_gains_default_scalar}"],
      "ipid.default = 5 is invalid; allowed: a table of ipid's gains", 2),
+    # -- a robot is a folder (issue 16) --
+    ("walk: unknown robot name", ["walk", "{walk_robot_unknown}"],
+     "robot.name = 'rh3' is invalid; allowed: a registered robot: rh2, talos "
+     "(did you mean 'rh2'?)", 2),
+    ("plan: unknown robot name", ["plan", "{walk_robot_unknown}"],
+     "robot.name = 'rh3' is invalid; allowed: a registered robot: rh2, talos", 2),
+    ("walk: URDF of another robot than robot.name", ["walk", "{walk_robot_other_urdf}"],
+     "robot 'rh2''s generated URDF", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 

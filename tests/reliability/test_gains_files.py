@@ -7,9 +7,9 @@ from __future__ import annotations
 import pytest
 
 from rh2_sim.errors import ConfigError
-from rh2_sim.robot.talos_generate import TALOS_GAINS_PATH
+from rh2_sim.robot.registry import ROBOT_NAMES, robot_entry
 from rh2_sim.studies.gains import DATA_DIR, load_gains
-from rh2_sim.walk.gains import GAINS_PATH, load_leg_gains
+from rh2_sim.walk.gains import load_leg_gains
 
 BAD_FILES = {  # name: (content, text of the message)
     "binary": (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR", "is a binary file, not TOML text"),
@@ -73,7 +73,7 @@ def test_walk_gains_absent_controller_gets_defaults_and_schema_is_optional(tmp_p
     assert adrc.mode == "literal" and dict(adrc.default) == {}
 
 
-@pytest.mark.parametrize("path", [GAINS_PATH, TALOS_GAINS_PATH])
+@pytest.mark.parametrize("path", [robot_entry(name).gains_path for name in ROBOT_NAMES])
 def test_shipped_leg_gains_files_load(path):
     for name in ("pid", "hlpid", "pidff", "ipid", "ipid2", "adrc"):
         load_leg_gains(name, path)

@@ -1,4 +1,4 @@
-"""Pinocchio (URDF) vs MuJoCo (MJCF) pose agreement, shared by the RH-2 and Talos tests."""
+"""Pinocchio (URDF) vs MuJoCo (MJCF) pose agreement of any registered robot."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
-from rh2_sim.robot import JOINT_NAMES, ROOT_JOINT_NAME
+from rh2_sim.robot import ROOT_JOINT_NAME
 
 POSE_TOL_M = 1e-9
 ROT_TOL = 1e-9
@@ -26,13 +26,14 @@ def random_configs(pin_model, rng: np.random.Generator, n: int) -> Iterator[np.n
         yield q
 
 
-def mj_qpos(m: mujoco.MjModel, q: np.ndarray) -> np.ndarray:
-    """MuJoCo qpos of Pinocchio's ``q`` (quaternion xyzw → wxyz; rotors left at qpos0)."""
+def mj_qpos(m: mujoco.MjModel, q: np.ndarray, joint_names) -> np.ndarray:
+    """MuJoCo qpos of Pinocchio's ``q`` (quaternion xyzw → wxyz; rotors left at qpos0),
+    whose joints are ``joint_names`` in order."""
     qpos = m.qpos0.copy()
     adr = m.joint(ROOT_JOINT_NAME).qposadr[0]
     qpos[adr:adr + 3] = q[:3]
     qpos[adr + 3:adr + 7] = [q[6], q[3], q[4], q[5]]
-    for k, name in enumerate(JOINT_NAMES):
+    for k, name in enumerate(joint_names):
         qpos[m.joint(name).qposadr[0]] = q[7 + k]
     return qpos
 
@@ -44,7 +45,7 @@ def assert_frames_agree(m: mujoco.MjModel, pin_model, frames: Iterable[str],
     d = mujoco.MjData(m)
     pdata = pin_model.createData()
     for q in configs:
-        d.qpos[:] = mj_qpos(m, q)
+        d.qpos[:] = mj_qpos(m, q, pin_model.names[2:])
         mujoco.mj_kinematics(m, d)
         pin.framesForwardKinematics(pin_model, pdata, q)
         for name in frames:
@@ -67,7 +68,7 @@ def assert_mass_and_com_agree(m: mujoco.MjModel, pin_model,
     pdata = pin_model.createData()
     assert abs(float(np.sum(m.body_mass)) - pin.computeTotalMass(pin_model)) <= MASS_TOL_KG
     for q in configs:
-        d.qpos[:] = mj_qpos(m, q)
+        d.qpos[:] = mj_qpos(m, q, pin_model.names[2:])
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         com = pin.centerOfMass(pin_model, pdata, q)

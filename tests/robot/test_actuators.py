@@ -1,21 +1,35 @@
-"""Actuator data: loading, validation naming the bad field, sizing margins."""
+"""Actuator data of every registered robot: loading, validation naming the bad field,
+sizing margins; Talos's: the URDF's torque limits, speeds above the URDF's, and gravity
+torques of its walk within every joint's continuous torque."""
 
 from __future__ import annotations
+
+import xml.etree.ElementTree as ET
 
 import pytest
 
 from rh2_sim.errors import ConfigError, ParameterError
 from rh2_sim.params import ActuatorParams
-from rh2_sim.robot import ACTUATORS_PATH, JOINT_NAMES, load_actuators, size_actuators
+from rh2_sim.robot import ACTUATORS_PATH, load_actuators, robot_entry, size_actuators
+from rh2_sim.robot.talos import talos_joint_name
+from rh2_sim.robot.talos_source import talos_source
+
+GEAR_RATIO_RANGE = {"rh2": None, "talos": (100.0, 160.0)}
+"""Per robot: the range its gear ratios keep to (``None``: not a rule of its data)."""
+SPEED_MARGIN = 1.1
+"""Talos: no-load speed over Talos's URDF velocity limit (actuators.toml's sizing rule)."""
 
 
-def test_every_joint_has_validated_params():
-    actuators = load_actuators()
-    assert tuple(actuators) == JOINT_NAMES
+def test_every_joint_has_validated_params(robot):
+    actuators = load_actuators(robot.actuators_path)
+    assert tuple(actuators) == robot.joint_names
+    ratios = GEAR_RATIO_RANGE[robot.name]
     for a in actuators.values():
         assert isinstance(a.params, ActuatorParams)
         assert a.params.stiffness_nm_per_rad >= 1e4  # structural, not the paper's 200
         assert a.params.motor.torque_constant_nm_per_a == a.params.motor.back_emf_v_s_per_rad
+        if ratios is not None:
+            assert ratios[0] <= a.params.gear.ratio <= ratios[1]
 
 
 def _write(tmp_path, old: str, new: str):
@@ -69,3 +83,58 @@ def test_sizing_sees_the_known_loads():
     assert sizing["left_knee"].stance_nm > 10.0
     assert sizing["right_hip_roll"].gait_peak_nm[0] > 10.0 * sizing["right_hip_roll"].stance_nm
     assert sizing["right_knee"].gait_peak_nm[0] > sizing["left_knee"].gait_peak_nm[0]
+
+
+# -- Talos only: its ratings are Talos's URDF ones --
+
+@pytest.fixture(scope="module")
+def talos_actuators():
+    return load_actuators(robot_entry("talos").actuators_path)
+
+
+@pytest.fixture(scope="module")
+def talos_limits():
+    root = ET.parse(talos_source().urdf_path).getroot()
+    out = {}
+    for j in root.findall("joint"):
+        limit = j.find("limit")
+        if limit is not None:
+            out[j.get("name")] = (float(limit.get("effort")), float(limit.get("velocity")))
+    return out
+
+
+def test_limits_are_talos_urdf_ones(talos_actuators, talos_limits):
+    for name, a in talos_actuators.items():
+        effort, velocity = talos_limits[talos_joint_name(name)]
+        assert a.peak_torque_nm == effort
+        assert a.params.torque_limit_nm == effort
+        assert a.no_load_speed_rad_s >= SPEED_MARGIN * velocity
+
+
+def test_generated_urdf_limits(talos_limits):
+    root = ET.parse(robot_entry("talos").urdf_path).getroot()
+    for j in root.findall("joint"):
+        if j.get("type") != "revolute":
+            continue
+        effort, velocity = talos_limits[talos_joint_name(j.get("name"))]
+        limit = j.find("limit")
+        assert float(limit.get("effort")) == effort
+        assert float(limit.get("velocity")) == velocity
+
+
+def test_talos_walk_torques_within_continuous_torque(talos_actuators):
+    from rh2_sim.planning.robot_gaits import planned_gait_torques, shipped_gaits, walk_stance
+
+    talos = robot_entry("talos")
+    gaits = tuple(planned_gait_torques(p) for p in shipped_gaits("talos"))
+    sizing = size_actuators(talos_actuators, walk_stance("talos"),
+                            model=talos.pinocchio_model(), gaits=gaits)
+    for s in sizing:
+        assert s.continuous_margin > 0.0, s
+        assert s.peak_margin > 0.0, s
+        for k in range(len(gaits)):
+            assert s.rms_margin(k) > 0.0, s
+    loads = {s.joint: s for s in sizing}
+    # the joints this model loads most (numbers in models/talos/actuators.toml)
+    assert loads["right_knee"].gait_peak_nm[0] > loads["right_knee"].stance_nm > 40.0
+    assert loads["right_hip_roll"].gait_peak_nm[0] > 80.0

@@ -13,13 +13,11 @@ import pytest
 from rh2_sim.params import BusParams
 from rh2_sim.planning import plan_gait
 from rh2_sim.planning.robot_gaits import walk_scenario
-from rh2_sim.robot import FLOOR_NAME, JOINT_NAMES
+from rh2_sim.robot import FLOOR_NAME
 from rh2_sim.robot.mjcf import IMU_SITE
 from rh2_sim.robot.model_files import README_FILE, SCENE_FILE, STAND_KEY
-from rh2_sim.robot.robots import named_robot
 from rh2_sim.walk.legs import DEFAULT_SINK_M, build_leg_plant
 
-ROBOTS = ("rh2", "talos")
 SENSORS = {"imu_orientation": ("framequat", IMU_SITE), "imu_gyro": ("gyro", IMU_SITE),
            "imu_accelerometer": ("accelerometer", IMU_SITE),
            "left_ankle_force": ("force", "left_ankle"),
@@ -31,11 +29,12 @@ TYPES = {"framequat": mujoco.mjtSensor.mjSENS_FRAMEQUAT, "gyro": mujoco.mjtSenso
          "force": mujoco.mjtSensor.mjSENS_FORCE, "torque": mujoco.mjtSensor.mjSENS_TORQUE}
 
 
-@pytest.fixture(scope="module", params=ROBOTS)
-def scene(request):
-    robot = named_robot(request.param)
+@pytest.fixture(scope="module")
+def scene(robot):
+    """Each registered robot (``robot``, tests/robot/conftest.py) and its scene."""
     path = robot.mjcf_path.parent / SCENE_FILE
-    return request.param, robot, path, mujoco.MjModel.from_xml_path(str(path))
+    assert path == robot.scene_path
+    return robot.name, robot, path, mujoco.MjModel.from_xml_path(str(path))
 
 
 def _arrays(model: mujoco.MjModel) -> dict[str, np.ndarray]:
@@ -138,7 +137,7 @@ def test_readme_says_what_is_in_the_files(scene):
     text = (robot.mjcf_path.parent / README_FILE).read_text()
     assert f"MuJoCo\n{mujoco.__version__}" in text or f"MuJoCo {mujoco.__version__}" in text
     assert "scripts/generate_models.py" in text and "Units" in text
-    for joint in JOINT_NAMES:
+    for joint in robot.joint_names:
         assert f"`{joint}`" in text and f"`{joint}_motor`" in text
     for sensor in SENSORS:
         assert f"`{sensor}`" in text

@@ -17,36 +17,49 @@ from rh2_sim.planning.robot_gaits import (
     walk_scenario,
     walk_stance,
 )
-from rh2_sim.robot import JOINT_NAMES, static_torques
-from rh2_sim.robot.robots import named_robot
+from rh2_sim.robot import robot_entry, static_torques
 from rh2_sim.robot.sizing import BOTH_SOLES, GaitTorques, JointSizing
 from rh2_sim.robot.statics import inverse_dynamics_torques
 
-ROBOTS = ("rh2", "talos")
+WITHIN_CONTINUOUS = {"rh2": False, "talos": True}
+"""Per robot: whether every joint's load of every shipped gait is within its continuous
+rating (RH-2's knees and left hip pitch are above it, reported as warnings)."""
 
 
-@pytest.fixture(scope="module", params=ROBOTS)
-def check(request):
-    """(robot, exit code, printed lines, the walk's plan) of ``model --robot R --check``."""
+@pytest.fixture(scope="module")
+def check(robot):
+    """(robot name, exit code, printed lines, the walk's plan) of
+    ``model --robot R --check``, for each registered robot."""
     import contextlib
     import io
 
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
-        code = main(["model", "--robot", request.param, "--check"])
-    return request.param, code, out.getvalue().splitlines(), plan_gait(
-        walk_scenario(request.param))
+        code = main(["model", "--robot", robot.name, "--check"])
+    return robot.name, code, out.getvalue().splitlines(), plan_gait(walk_scenario(robot.name))
 
 
-def _rows(lines: list[str], first: int) -> dict[str, list[str]]:
+def _rows(lines: list[str], first: int, names: tuple[str, ...]) -> dict[str, list[str]]:
     rows = {}
     for line in lines[first:]:
         cells = line.split()
-        if cells and cells[0] in JOINT_NAMES and cells[0] not in rows:
+        if cells and cells[0] in names and cells[0] not in rows:
             rows[cells[0]] = cells
-        if len(rows) == len(JOINT_NAMES):
+        if len(rows) == len(names):
             break
     return rows
+
+
+def test_model_check_prints_the_robots_table(check):
+    robot, code, lines, _ = check
+    entry = robot_entry(robot)
+    assert code == 0
+    assert lines[0].startswith(f"{entry.label}: mass {entry.description().total_mass_kg:.2f} kg")
+    rows = [line.split()[0] for line in lines[3:3 + len(entry.joint_names)]]
+    assert rows == list(entry.joint_names)
+    assert not any("stale" in line for line in lines)
+    within = lines[-1] == "sizing: every joint within its continuous torque"
+    assert within == WITHIN_CONTINUOUS[robot]
 
 
 def test_initial_configuration_is_the_plans_first_sample():
@@ -57,9 +70,10 @@ def test_initial_configuration_is_the_plans_first_sample():
 
 def test_the_sized_stance_is_the_walks_initial_stance(check):
     robot, _, lines, plan = check
-    rows = _rows(lines, 3)
-    cols = [plan.joint_names.index(n) for n in JOINT_NAMES]
-    printed = np.array([float(rows[n][3]) for n in JOINT_NAMES])  # the "stance [rad]" column
+    names = robot_entry(robot).joint_names
+    rows = _rows(lines, 3, names)
+    cols = [plan.joint_names.index(n) for n in names]
+    printed = np.array([float(rows[n][3]) for n in names])  # the "stance [rad]" column
     np.testing.assert_allclose(printed, plan.q_rad[0, cols], atol=6e-4)
     pose = walk_stance(robot)
     np.testing.assert_array_equal(pose.joint_positions_rad, plan.q_rad[0, cols])
@@ -69,13 +83,14 @@ def test_the_sized_stance_is_the_walks_initial_stance(check):
 def test_rms_and_peak_per_joint_per_gait(check):
     robot, code, lines, _ = check
     gaits = [planned_gait_torques(p) for p in shipped_gaits(robot)]
-    assert gaits and all(g.joint_names == tuple(JOINT_NAMES) for g in gaits)
+    names = robot_entry(robot).joint_names
+    assert gaits and all(g.joint_names == names for g in gaits)
     header = next(k for k, line in enumerate(lines) if line.startswith("joint torque per gait"))
     for g in gaits:
         assert f"{g.gait} ({g.duration_s:.2f} s)" in lines[header + 1]
     assert lines[header + 2].split()[:5] == ["joint", "RMS", "[Nm]", "peak", "[Nm]"]
-    rows = _rows(lines, header + 3)
-    actuators = named_robot(robot)
+    rows = _rows(lines, header + 3, names)
+    actuators = robot_entry(robot)
     from rh2_sim.robot import load_actuators
 
     ratings = load_actuators(actuators.actuators_path)
@@ -101,7 +116,7 @@ def test_rms_and_peak_per_joint_per_gait(check):
 
 def test_inverse_dynamics_at_rest_is_the_static_torque():
     pose = walk_stance("rh2")
-    model = named_robot("rh2").pinocchio_model()
+    model = robot_entry("rh2").pinocchio_model()
     zero = np.zeros(model.nv)
     for supports in (BOTH_SOLES, ("right_sole",)):
         np.testing.assert_allclose(
@@ -141,5 +156,5 @@ def test_a_peak_above_its_rating_fails_and_rms_above_continuous_warns():
 def test_the_sized_gait_is_the_walks_default():
     from rh2_sim.commands.walk import DEFAULT_SCENARIO
 
-    assert named_robot("rh2").walk_gait == DEFAULT_SCENARIO.stem
-    assert [p.stem for p in shipped_gaits("talos")] == [named_robot("talos").walk_gait]
+    assert robot_entry("rh2").walk_gait == DEFAULT_SCENARIO.stem
+    assert [p.stem for p in shipped_gaits("talos")] == [robot_entry("talos").walk_gait]

@@ -1,4 +1,5 @@
-"""The robot stands for 2 s on its drives (full actuator model, default bus delays)."""
+"""Every registered robot stands for 2 s on its drives (full actuator model, default bus
+delays)."""
 
 from __future__ import annotations
 
@@ -7,16 +8,7 @@ import numpy as np
 import pytest
 
 from rh2_sim.plant import Plant, add_joint_drive
-from rh2_sim.robot import (
-    JOINT_NAMES,
-    ContactParams,
-    Rh2Geometry,
-    build_spec,
-    load_actuators,
-    rh2_description,
-    standing_pose,
-    static_torques,
-)
+from rh2_sim.robot import ContactParams, build_spec, load_actuators, static_torques
 
 DURATION_S = 2.0
 SLIDE_TOL_M = 1e-3
@@ -25,13 +17,14 @@ SINK_REL_TOL = 0.05
 JOINT_TOL_RAD = 1e-3
 AVERAGE_S = 0.2
 """The contact force is averaged over the last 0.2 s: the drives keep a ±1 % force ripple
-at ≈ 28 Hz, so one sample says little about the mean."""
+at ≈ 28 Hz (RH-2 and Talos alike), so one sample says little about the mean."""
 
 
 @pytest.fixture(scope="module")
-def standing_run():
-    description = rh2_description()
-    actuators = load_actuators()
+def standing_run(robot):
+    description = robot.description()
+    actuators = load_actuators(robot.actuators_path)
+    names = robot.joint_names
     elements = []
 
     def record(*args, **kwargs):
@@ -40,19 +33,19 @@ def standing_run():
         return el
 
     spec = build_spec(description, drives={n: a.params for n, a in actuators.items()},
-                      add_drive=record, root_height_m=Rh2Geometry().hip_height_straight_m)
+                      add_drive=record, root_height_m=robot.root_height_m())
     model = spec.compile()
-    ratio = np.array([[actuators[n].params.gear.ratio for n in JOINT_NAMES]])
-    stiffness = np.array([actuators[n].params.stiffness_nm_per_rad for n in JOINT_NAMES])
+    ratio = np.array([[actuators[n].params.gear.ratio for n in names]])
+    stiffness = np.array([actuators[n].params.stiffness_nm_per_rad for n in names])
     plant = Plant(model, [elements], ratio)
-    pose = standing_pose()
+    pose = robot.standing_pose()
     qpos = pose.mujoco_qpos(model)
     qpos[2] -= ContactParams().sink_m  # start at the resting sink
     plant.reset(qpos=qpos)
     # Stiff position loop: drivers hold the motors where the springs carry gravity.
-    setpoint = pose.joint_positions_rad + static_torques(pose, ("left_sole", "right_sole")) / (
-        stiffness)
-    zero = np.zeros((1, len(JOINT_NAMES)))
+    tau = static_torques(pose, ("left_sole", "right_sole"), model=robot.pinocchio_model())
+    setpoint = pose.joint_positions_rad + tau / stiffness
+    zero = np.zeros((1, len(names)))
     plant.set_command(setpoint[None], zero, zero)
     plant.data.qpos[plant.rotor_qpos] = ratio * setpoint[None]
     mujoco.mj_forward(model, plant.data)
