@@ -76,3 +76,24 @@ def test_walk_needs_the_named_robots_urdf(tmp_path):
     same = dataclasses.replace(scenario, robot=dataclasses.replace(scenario.robot,
                                                                    urdf_path=copy))
     assert WalkConfig(scenario=same).robot == "rh2"
+
+
+def test_extending_lists_the_files_and_fields_of_a_robot(robot):
+    """docs/extending.md, *Add a robot*: every file it names exists for each registered
+    robot (``<name>`` and ``<walk_gait>`` filled in), and it names every field of
+    :class:`RobotEntry`."""
+    import re
+    from dataclasses import fields
+    from pathlib import Path
+
+    repo = Path(__file__).resolve().parents[2]
+    text = (repo / "docs" / "extending.md").read_text()
+    section = text.split("## Add a robot", 1)[1].split("\n## ", 1)[0]
+    rows = re.findall(r"^\| `([^`]+)` \|", section, re.MULTILINE)
+    assert rows, "no file table in the section"
+    for row in rows:
+        path = row.replace("<name>", robot.name).replace("<walk_gait>", robot.walk_gait)
+        matches = sorted(repo.glob(path))
+        assert matches, f"docs/extending.md names {row}: nothing at {path}"
+    for field in fields(type(robot)):
+        assert f"`{field.name}`" in section, field.name
