@@ -68,7 +68,7 @@ class WalkConfig:
         missing = [n for n in robot.joint_names if n not in spec.joint_names]
         if missing:  # the walk drives every joint of the robot from the plan's columns
             raise ParameterError("robot.joint_names", list(spec.joint_names),
-                                 f"names that include the {len(robot.joint_names)} joints "
+                                 f"names that include the {len(robot.joint_names)} leg joints "
                                  "the walk drives; missing: " + ", ".join(missing))
         object.__setattr__(self, "gains_path", Path(self.gains_path or robot.gains_path))
 
