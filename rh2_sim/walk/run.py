@@ -10,7 +10,7 @@ import numpy as np
 
 from rh2_sim.bus import BusTiming, EncoderNoise
 from rh2_sim.planning import GaitPlan, plan_gait
-from rh2_sim.robot import JOINT_NAMES
+from rh2_sim.robot.registry import robot_entry
 from rh2_sim.simulation import fault_generator, run_closed_loop
 from rh2_sim.simulation.recording import Recording
 from rh2_sim.walk.bodies import BodyRecorder, BodyRecording
@@ -58,7 +58,7 @@ def walk_recording_bytes(config: WalkConfig, n_runs: int = 1) -> float:
     sample), per run the joint recording and the body recording (at least one body per
     joint, plus the trunk), all float64. Checked before planning, so an absurd duration is
     refused at once."""
-    n_joint = len(JOINT_NAMES)
+    n_joint = len(robot_entry(config.robot).joint_names)
     dt = config.scenario.timing.control_dt_s
     n_plan = config.scenario.timing.duration_s / dt + 1
     n_tick = config.duration_s / dt
@@ -82,9 +82,9 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     ``on_tick(k, t)`` is called at every control tick (progress)."""
     sc = config.scenario
     plan = plan_gait(sc) if plan is None else plan
-    bus = replace(sc.bus, faults=sc.faults.bus_faults(tuple(JOINT_NAMES), config.settle_s))
-    # WalkConfig.__post_init__ resolves the robot and its gains file
-    assert config.robot is not None and config.gains_path is not None
+    bus = replace(sc.bus, faults=sc.faults.bus_faults(robot_entry(config.robot).joint_names,
+                                                      config.settle_s))
+    assert config.gains_path is not None  # WalkConfig.__post_init__ resolves it
     legs = build_leg_plant(bus, config.physics_step_s, config.robot)
     cols = [plan.joint_names.index(n) for n in legs.joint_names]
     reference = PlanReference(plan.time_s, plan.q_rad[:, cols], plan.qd_rad_per_s[:, cols],

@@ -92,6 +92,10 @@ FILES: dict[str, str | bytes] = {
     "joint_bus_type": "[bus]\ncycle_s = \"fast\"\n",
     "gains_schema": "schema = 2\n[ipid]\nalpha = 300.0\n",
     "actuators_schema": "schema = 2\n",
+    # -- a robot is a folder (issue 16) --
+    "walk_robot_unknown": "[robot]\nname = \"rh3\"\n",
+    "walk_robot_other_urdf": "[robot]\nname = \"rh2\"\n"
+                             "urdf_path = \"package:models/talos/talos.urdf\"\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -416,6 +420,14 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("model: actuator data of an unknown schema",
      ["model", "--check", "--actuators", "{actuators_schema}"],
      "schema = 2 is invalid; allowed: 1", 2),
+    # -- a robot is a folder (issue 16) --
+    ("walk: unknown robot name", ["walk", "{walk_robot_unknown}"],
+     "robot.name = 'rh3' is invalid; allowed: a registered robot: rh2, talos "
+     "(did you mean 'rh2'?)", 2),
+    ("plan: unknown robot name", ["plan", "{walk_robot_unknown}"],
+     "robot.name = 'rh3' is invalid; allowed: a registered robot: rh2, talos", 2),
+    ("walk: URDF of another robot than robot.name", ["walk", "{walk_robot_other_urdf}"],
+     "robot 'rh2''s generated URDF", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
