@@ -129,7 +129,7 @@ def walk():
 
 def test_fig8_names_every_phase_in_degrees_legend_off_data(walk):
     fig = fig8_figure(walk)
-    names = {n.replace("_", " ") for n in walk.config.phase_windows_s}
+    names = {n.replace("_", " ") for n in walk.phase_windows_s}
     assert names <= band_names(fig)
     assert_units_on_y(fig)
     assert_legends_off_data(fig)
@@ -139,7 +139,7 @@ def test_fig9_has_a_time_colour_bar_and_named_phases(walk):
     fig = fig9_figure(walk)
     bars = [ax for ax in fig.axes if ax.get_label() == "<colorbar>"]
     assert len(bars) == 1 and "time [s]" in bars[0].get_ylabel()
-    w = walk.config.phase_windows_s
+    w = walk.phase_windows_s
     lo, hi = bars[0].get_ylim()
     assert lo == pytest.approx(w["pre_roll"][0]) and hi >= w["final_double_support"][1] - 0.1
     names = {n.replace("_", " ") for n in w}

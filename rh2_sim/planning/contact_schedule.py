@@ -1,4 +1,9 @@
-"""Which feet are on the ground when, where they are, and where the swing foot goes."""
+"""Which feet are on the ground when, where they are, and where the swing foot goes.
+
+Generic over a :class:`~rh2_sim.planning.gait.Gait` (any number of footsteps): a support
+polygon per phase, one swing trajectory per footstep (from the foot's previous foothold to
+the footstep), the sole states at any time and the nominal ZMP.
+"""
 
 from __future__ import annotations
 
@@ -6,104 +11,107 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rh2_sim.planning.scenario import Scenario
+from rh2_sim.planning.gait import FEET, Foothold, Gait
 from rh2_sim.planning.support import SupportPolygon, sole_corners
 from rh2_sim.planning.swing import SwingTrajectory
 
 __all__ = ["ContactSchedule"]
 
-_DOUBLE = ("pre_roll", "double_support", "final_double_support", "post_roll")
+
+def _xy(hold: Foothold) -> np.ndarray:
+    return np.asarray(hold.position_m, dtype=float)[:2]
 
 
 @dataclass(frozen=True)
 class ContactSchedule:
-    """The contact sequence of one step.
+    """The contact sequence of ``gait`` for soles ``sole_length_m`` × ``sole_width_m`` [m]
+    (rectangles centred on the sole frame, turned by each foothold's yaw)."""
 
-    ``initial_soles_m``: ``{"left": (3,), "right": (3,)}`` sole positions before the step
-    [m]. Soles stay flat and axis-aligned (zero yaw) throughout.
-    """
-
-    scenario: Scenario
-    initial_soles_m: dict
-
-    def __post_init__(self) -> None:
-        soles = {
-            leg: np.array(p, dtype=float).reshape(3) for leg, p in self.initial_soles_m.items()
-        }
-        for p in soles.values():
-            p.setflags(write=False)
-        object.__setattr__(self, "initial_soles_m", soles)
-
-    @property
-    def swing_leg(self) -> str:
-        return self.scenario.step.swing_leg
-
-    @property
-    def stance_leg(self) -> str:
-        return self.scenario.step.stance_leg
-
-    @property
-    def final_soles_m(self) -> dict:
-        """Sole positions after touchdown [m]."""
-        final = dict(self.initial_soles_m)
-        final[self.swing_leg] = self.initial_soles_m[self.swing_leg] + np.array(
-            [self.scenario.step.stride_m, 0.0, 0.0]
-        )
-        return final
-
-    @property
-    def swing(self) -> SwingTrajectory:
-        timing = self.scenario.timing
-        return SwingTrajectory(
-            start_m=self.initial_soles_m[self.swing_leg],
-            end_m=self.final_soles_m[self.swing_leg],
-            lift_height_m=self.scenario.step.lift_height_m,
-            t_start_s=timing.lift_off_s,
-            duration_s=timing.single_support_s,
-        )
+    gait: Gait
+    sole_length_m: float
+    sole_width_m: float
 
     def phase_index(self, t_s: np.ndarray) -> np.ndarray:
-        """Index into ``timing.phase_names`` of each time (phase k holds on [t_k, t_k+1))."""
-        starts = np.array(self.scenario.timing.phase_starts_s)
-        t = np.atleast_1d(np.asarray(t_s, dtype=float))
-        return np.clip(np.searchsorted(starts, t + 1e-9, side="right") - 1, 0, len(starts) - 1)
+        """Index into ``gait.phases`` of each time (phase k holds on [start_k, stop_k))."""
+        return self.gait.phase_index(t_s)
 
-    def _polygon(self, soles: list[np.ndarray]) -> SupportPolygon:
-        robot = self.scenario.robot
-        corners = [sole_corners(p[:2], robot.sole_length_m, robot.sole_width_m) for p in soles]
+    def _polygon(self, holds: tuple[Foothold, ...]) -> SupportPolygon:
+        corners = [sole_corners(_xy(h), self.sole_length_m, self.sole_width_m, h.yaw_rad)
+                   for h in holds]
         return SupportPolygon.hull_of(np.vstack(corners))
 
     def polygons(self) -> tuple[SupportPolygon, ...]:
-        """Support polygon of each phase, same order as ``timing.phase_names``."""
-        before = self._polygon(list(self.initial_soles_m.values()))
-        single = self._polygon([self.initial_soles_m[self.stance_leg]])
-        after = self._polygon(list(self.final_soles_m.values()))
-        return (before, before, single, after, after)
+        """Support polygon of each phase (hull of the soles on the ground), same order as
+        ``gait.phases``."""
+        return tuple(self._polygon(self.gait.support_footholds(k))
+                     for k in range(len(self.gait.phases)))
+
+    def swings(self) -> tuple[SwingTrajectory, ...]:
+        """One swing per footstep, from its foot's previous foothold to the footstep."""
+        out = []
+        for step in self.gait.footsteps:
+            start = self.gait.foothold(step.foot, step.lift_off_s)
+            out.append(SwingTrajectory(start_m=np.asarray(start.position_m, dtype=float),
+                                       end_m=np.asarray(step.position_m, dtype=float),
+                                       lift_height_m=step.lift_height_m,
+                                       t_start_s=step.lift_off_s,
+                                       duration_s=step.swing_duration_s))
+        return tuple(out)
+
+    def _zmp_knots(self) -> tuple[list[float], list[np.ndarray]]:
+        """Times [s] and ZMP targets [m] the nominal ZMP passes through, linear between."""
+        gait = self.gait
+        times: list[float] = []
+        values: list[np.ndarray] = []
+        for k, p in enumerate(gait.phases):
+            if p.duration_s <= 0.0:
+                continue  # holds no time
+            holds = gait.support_footholds(k)
+            if p.kind == "single_support":
+                start = end = _xy(holds[0])
+            else:
+                middle = 0.5 * (_xy(holds[0]) + _xy(holds[1]))
+                start = values[-1] if values else middle
+                nxt = next((q for q in gait.phases[k + 1:] if q.duration_s > 0.0), None)
+                end = (_xy(gait.foothold(nxt.stance_foot, nxt.start_s))
+                       if nxt is not None and nxt.kind == "single_support" else middle)
+            if not times:
+                times, values = [p.start_s], [start]
+            times.append(p.stop_s)
+            values.append(end)
+        return times, values
 
     def zmp_reference_m(self, t_s: np.ndarray) -> np.ndarray:
-        """Nominal ZMP [m], shape (n, 2): the support's centre, moved linearly in double
-        support from the previous support's centre to the next one's."""
-        timing = self.scenario.timing
+        """Nominal ZMP [m], shape (n, 2): in single support the stance sole's centre; in a
+        double support it moves linearly from where the previous phase left it to the next
+        stance sole (to the middle of both soles if no single support follows)."""
         t = np.atleast_1d(np.asarray(t_s, dtype=float))
-        mid0 = 0.5 * sum(p[:2] for p in self.initial_soles_m.values())
-        stance = self.initial_soles_m[self.stance_leg][:2]
-        mid1 = 0.5 * sum(p[:2] for p in self.final_soles_m.values())
-        s0 = timing.pre_roll_s
-        s1 = timing.touchdown_s
-        knots_t = [0.0, s0, s0 + timing.double_support_s, s1, s1 + timing.final_double_support_s]
-        knots_p = np.array([mid0, mid0, stance, stance, mid1])
-        return np.column_stack([np.interp(t, knots_t, knots_p[:, i]) for i in range(2)])
+        times, values = self._zmp_knots()
+        knots = np.array(values)
+        return np.column_stack([np.interp(t, times, knots[:, i]) for i in range(2)])
 
     def sole_states(self, t_s: np.ndarray) -> dict:
-        """``{leg: (pos, vel, acc)}`` of each sole at ``t_s``, each array (n, 3) [m, m/s, m/s²]."""
+        """``{foot: (pos, vel, acc)}`` of each sole at ``t_s``, each array (n, 3)
+        [m, m/s, m/s²]: resting on its foothold, or on the swing of its current step."""
         t = np.atleast_1d(np.asarray(t_s, dtype=float))
-        zeros = np.zeros((t.size, 3))
-        stance = self.initial_soles_m[self.stance_leg]
-        return {
-            self.stance_leg: (np.tile(stance, (t.size, 1)), zeros, zeros.copy()),
-            self.swing_leg: self.swing.evaluate(t),
-        }
+        swings = self.swings()
+        out = {}
+        for foot in FEET:
+            mine = [k for k, s in enumerate(self.gait.footsteps) if s.foot == foot]
+            if not mine:
+                zeros = np.zeros((t.size, 3))
+                rest = np.asarray(self.gait.initial_foothold(foot).position_m, dtype=float)
+                out[foot] = (np.tile(rest, (t.size, 1)), zeros, zeros.copy())
+                continue
+            lift_off = np.array([self.gait.footsteps[k].lift_off_s for k in mine])
+            which = np.clip(np.searchsorted(lift_off, t, side="right") - 1, 0, len(mine) - 1)
+            pos, vel, acc = (np.empty((t.size, 3)) for _ in range(3))
+            for i, k in enumerate(mine):
+                sel = which == i
+                pos[sel], vel[sel], acc[sel] = swings[k].evaluate(t[sel])
+            out[foot] = (pos, vel, acc)
+        return out
 
     def is_double_support(self, phase: int) -> bool:
         """True if phase index ``phase`` has both feet on the ground."""
-        return self.scenario.timing.phase_names[phase] in _DOUBLE
+        return self.gait.phases[phase].kind == "double_support"

@@ -18,17 +18,38 @@ _PHASE_COLOURS = {
     "final_double_support": "#c9dbef",
     "post_roll": "#eeeeee",
 }
+_KIND_COLOURS = {"double_support": "#dde8f5", "single_support": "#f5e3d0"}
+"""Colour of a phase not named in ``_PHASE_COLOURS`` (e.g. step k's ``single_support_k``)."""
 
 
 def _shade_phases(ax, plan: GaitPlan) -> None:
-    """Shade each phase of ``plan`` on ``ax`` and name it along the top."""
+    """Shade each phase of ``plan``'s gait on ``ax`` and name it along the top."""
     bands = {}
-    for i, name in enumerate(plan.phase_names):
+    for i, phase in enumerate(plan.gait.phases):
         sel = plan.time_s[plan.phase == i]
-        if name in _PHASE_COLOURS and sel.size:
-            ax.axvspan(sel[0], sel[-1], color=_PHASE_COLOURS[name], lw=0)
-            bands[name] = (sel[0], sel[-1])
+        if sel.size:
+            colour = _PHASE_COLOURS.get(phase.name, _KIND_COLOURS[phase.kind])
+            ax.axvspan(sel[0], sel[-1], color=colour, lw=0)
+            bands[phase.name] = (sel[0], sel[-1])
     label_bands(ax, bands)
+
+
+def _support_label(plan: GaitPlan, phase: int) -> str:
+    p = plan.gait.phases[phase]
+    soles = "both soles" if p.kind == "double_support" else f"{p.stance_foot} sole"
+    return f"support: {soles}, {p.name.replace('_', ' ')}"
+
+
+def _title(plan: GaitPlan) -> str:
+    """The scenario and its footsteps: foot, displacement from its last foothold, apex."""
+    gait = plan.gait
+    steps = []
+    for s in gait.footsteps:
+        before = gait.foothold(s.foot, s.lift_off_s).position_m
+        dx, dy = (s.position_m[i] - before[i] for i in range(2))
+        steps.append(f"{s.foot} foot {dx:+.2f} m x{f', {dy:+.2f} m y' if abs(dy) > 5e-3 else ''}"
+                     f", apex {s.lift_height_m:g} m")
+    return f"{plan.metadata.get('scenario', '')}: " + ("; ".join(steps) or "standing")
 
 
 def plot_plan(plan: GaitPlan, path: str | Path) -> Path:
@@ -58,19 +79,15 @@ def plan_figure(plan: GaitPlan):
     ax.grid(alpha=0.3)
 
     ax = axes[0, 1]
-    labels = {
-        "pre_roll": ("both soles, before the step", "tab:blue"),
-        "single_support": ("stance sole", "tab:orange"),
-        "final_double_support": ("both soles, after the step", "tab:purple"),
-    }
-    for k in np.unique(plan.phase):
-        name = plan.phase_names[k]
-        if name not in labels:
-            continue
+    drawn: list[np.ndarray] = []
+    for k in np.unique(plan.phase):  # each distinct support polygon once, first phase named
         poly = plan.support_polygon_m(int(np.flatnonzero(plan.phase == k)[0]))
+        if any(p.shape == poly.shape and np.allclose(p, poly, atol=1e-9) for p in drawn):
+            continue
         closed = np.vstack([poly, poly[:1]])
-        text, colour = labels[name]
-        ax.plot(closed[:, 0], closed[:, 1], lw=1.2, color=colour, label=f"support: {text}")
+        ax.plot(closed[:, 0], closed[:, 1], lw=1.2, color=f"C{len(drawn) + 1}",
+                label=_support_label(plan, int(k)))
+        drawn.append(poly)
     ax.plot(plan.com_m[:, 0], plan.com_m[:, 1], "k", label="CoM")
     ax.plot(plan.zmp_m[:, 0], plan.zmp_m[:, 1], color="tab:green", label="ZMP (cart-table)")
     k = int(np.argmin(plan.zmp_margin_m))
@@ -95,8 +112,5 @@ def plan_figure(plan: GaitPlan):
         ax.set(xlabel="time [s]", ylabel="θ_d [deg]", title=f"{leg} leg joint references")
         legend_beside(ax)
         ax.grid(alpha=0.3)
-    fig.suptitle(
-        f"{plan.metadata.get('scenario', '')}: {plan.metadata.get('swing_leg')} leg swings "
-        f"{plan.metadata.get('stride_m')} m, apex {plan.metadata.get('lift_height_m')} m"
-    )
+    fig.suptitle(_title(plan))
     return fig

@@ -10,10 +10,11 @@ import numpy as np
 
 from rh2_sim.errors import ConfigError
 from rh2_sim.npz_header import ArraySpec, save_npz
+from rh2_sim.planning.gait import Gait
 
 __all__ = ["GaitPlan", "PLAN_ARRAYS"]
 
-_META = ("joint_names", "phase_names", "metadata")
+_META = ("joint_names", "gait", "metadata")
 
 _SJ = ("sample", "joint")
 PLAN_ARRAYS: dict[str, ArraySpec] = {
@@ -46,17 +47,19 @@ PLAN_ARRAYS: dict[str, ArraySpec] = {
     "support_vertex_count": ArraySpec("1", ("sample",), "real vertex count of the sample's "
                                                         "support polygon"),
     "phase": ArraySpec("index", ("sample",), "phase of the sample, index into the header's "
-                                             "phase_names"),
+                                             "gait.phases (and phase_names)"),
 }
 """Unit, axes and meaning of every :class:`GaitPlan` array (``plan.npz``'s header)."""
 
 
 @dataclass(frozen=True)
 class GaitPlan:
-    """Joint, foot, CoM and ZMP references of one step, sampled every ``control_dt_s``.
+    """Joint, foot, CoM and ZMP references of one gait, sampled every ``control_dt_s``.
 
     ``n_t`` samples, ``n_j`` joints in the order of ``joint_names``. Arrays are read-only.
-    Soles are flat with zero yaw and the trunk upright (identity rotation) throughout.
+    ``gait`` holds the footsteps and phases the plan was made for (what the walk's metrics,
+    figures and the sizing read). Soles are flat with zero yaw and the trunk upright
+    (identity rotation) throughout.
     """
 
     time_s: np.ndarray
@@ -94,8 +97,9 @@ class GaitPlan:
     support_vertex_count: np.ndarray
     """Vertices of each sample's polygon, shape (n_t,)."""
     phase: np.ndarray
-    """Phase index per sample into ``phase_names``, shape (n_t,)."""
-    phase_names: tuple[str, ...]
+    """Phase index per sample into ``gait.phases``, shape (n_t,)."""
+    gait: Gait
+    """Initial footholds, footsteps and phases (:class:`~rh2_sim.planning.gait.Gait`)."""
     metadata: dict
     """Scenario name, robot, timing, achieved margins and IK residuals (JSON-able)."""
 
@@ -110,13 +114,21 @@ class GaitPlan:
             value.setflags(write=False)
             object.__setattr__(self, f.name, value)
         object.__setattr__(self, "joint_names", tuple(self.joint_names))
-        object.__setattr__(self, "phase_names", tuple(self.phase_names))
+        if not isinstance(self.gait, Gait):
+            raise ValueError(f"gait must be a Gait, got {type(self.gait).__name__}")
+        if n_t and (self.phase.min() < 0 or self.phase.max() >= len(self.gait.phases)):
+            raise ValueError(f"phase indices outside the gait's {len(self.gait.phases)} phases")
         if self.q_rad.shape != (n_t, len(self.joint_names)):
             raise ValueError(f"q_rad has shape {self.q_rad.shape}, expected (n_t, n_joint)")
 
     @property
     def n_samples(self) -> int:
         return int(self.time_s.shape[0])
+
+    @property
+    def phase_names(self) -> tuple[str, ...]:
+        """Name of each phase of ``gait``, in time order."""
+        return self.gait.phase_names
 
     @property
     def phase_labels(self) -> tuple[str, ...]:
@@ -129,11 +141,11 @@ class GaitPlan:
 
     def save(self, path: str | Path) -> Path:
         """Write an ``.npz`` file (arrays plus a JSON header, :mod:`rh2_sim.npz_header`,
-        which also holds ``joint_names``, ``phase_names`` and ``metadata``); returns the
-        path."""
+        which also holds ``joint_names``, ``phase_names``, ``gait`` and ``metadata``);
+        returns the path."""
         arrays = {f.name: getattr(self, f.name) for f in fields(self) if f.name not in _META}
         meta = {"joint_names": list(self.joint_names), "phase_names": list(self.phase_names),
-                "metadata": self.metadata}
+                "gait": self.gait.to_dict(), "metadata": self.metadata}
         return save_npz(path, arrays, PLAN_ARRAYS,
                         {"joint": self.joint_names, "xyz": "xyz", "xy": "xy"}, meta)
 
@@ -146,4 +158,13 @@ class GaitPlan:
                 arrays = {f.name: npz[f.name] for f in fields(cls) if f.name not in _META}
         except (OSError, KeyError, ValueError) as exc:
             raise ConfigError(f"cannot read gait plan {str(path)!r}: {exc}") from exc
-        return cls(**arrays, **{name: header[name] for name in _META})
+        if "gait" not in header:
+            raise ConfigError(f"cannot read gait plan {str(path)!r}: its header has no 'gait' "
+                              "(footsteps and phases; written by an older rh2-sim): plan it "
+                              "again")
+        try:
+            gait = Gait.from_dict(header["gait"])
+        except ConfigError as exc:
+            raise ConfigError(f"cannot read gait plan {str(path)!r}: {exc}") from exc
+        return cls(**arrays, joint_names=header["joint_names"], gait=gait,
+                   metadata=header["metadata"])

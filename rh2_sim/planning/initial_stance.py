@@ -12,11 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from rh2_sim.planning.contact_schedule import ContactSchedule
 from rh2_sim.planning.ik import IKTargets, WholeBodyIK
+from rh2_sim.planning.planner import schedule_and_com
 from rh2_sim.planning.robot import HumanoidModel
 from rh2_sim.planning.scenario import Scenario
-from rh2_sim.planning.zmp_planner import plan_com
 
 __all__ = ["initial_configuration", "initial_joint_positions_rad"]
 
@@ -25,8 +24,7 @@ def initial_configuration(scenario: Scenario, robot: HumanoidModel | None = None
     """Pinocchio free-flyer configuration (x, y, z, qx, qy, qz, qw, joints in URDF order)
     of ``plan_gait(scenario).configuration[0]`` [m, rad], shape (nq,)."""
     robot = robot or HumanoidModel(scenario.robot)
-    schedule = ContactSchedule(scenario, robot.neutral_soles_m())
-    com_plan = plan_com(schedule, float(np.linalg.norm(robot.model.gravity.linear)))
+    schedule, com_plan, _ = schedule_and_com(scenario, robot)
     t = np.zeros(1)
     com = com_plan.evaluate(t)[0]
     soles = schedule.sole_states(t)

@@ -1,7 +1,9 @@
 """From a scenario to a :class:`~rh2_sim.planning.gait_plan.GaitPlan`.
 
-1. Soles start where the robot's neutral pose puts them (flat on z = 0, centred on x = 0).
-2. The contact schedule gives support polygons, the swing-foot polynomial and ZMP targets.
+1. Soles start where the robot's neutral pose puts them (flat on z = 0, centred on x = 0);
+   the scenario's ``[step]`` is a :class:`~rh2_sim.planning.gait.Gait` from there
+   (:func:`~rh2_sim.planning.step_gait.step_gait`), or any gait passed in.
+2. The contact schedule gives support polygons, the swing-foot polynomials and ZMP targets.
 3. The CoM is planned with the cart-table ZMP QP (:mod:`rh2_sim.planning.zmp_planner`).
 4. Every control-clock sample is solved by the whole-body IK (placo), and the joint
    velocities and accelerations follow analytically (:mod:`rh2_sim.planning.task_rates`).
@@ -11,25 +13,55 @@ from __future__ import annotations
 
 import numpy as np
 
+from rh2_sim.errors import ParameterError
 from rh2_sim.planning.contact_schedule import ContactSchedule
+from rh2_sim.planning.gait import Gait
 from rh2_sim.planning.gait_plan import GaitPlan
 from rh2_sim.planning.ik import IKTargets, WholeBodyIK
 from rh2_sim.planning.infeasible import InfeasiblePlanError
 from rh2_sim.planning.multibody_zmp import multibody_zmp_m
 from rh2_sim.planning.robot import HumanoidModel
 from rh2_sim.planning.scenario import Scenario
+from rh2_sim.planning.step_gait import step_gait
 from rh2_sim.planning.task_rates import TaskRates
-from rh2_sim.planning.zmp_planner import plan_com
+from rh2_sim.planning.zmp_planner import ComPlan, plan_com
 from rh2_sim.resources import recorded_path
 
-__all__ = ["plan_gait", "control_times_s"]
+__all__ = ["plan_gait", "control_times_s", "schedule_and_com"]
+
+
+def _control_times_s(duration_s: float, control_dt_s: float) -> np.ndarray:
+    n_t = int(np.floor(duration_s / control_dt_s + 1e-9)) + 1
+    return control_dt_s * np.arange(n_t)
 
 
 def control_times_s(scenario: Scenario) -> np.ndarray:
     """Samples ``k · control_dt_s`` covering the scenario's duration [s], shape (n_t,)."""
-    timing = scenario.timing
-    n_t = int(np.floor(timing.duration_s / timing.control_dt_s + 1e-9)) + 1
-    return timing.control_dt_s * np.arange(n_t)
+    return _control_times_s(scenario.timing.duration_s, scenario.timing.control_dt_s)
+
+
+def _check_plannable(gait: Gait) -> None:
+    """The IK keeps the soles axis-aligned: refuse a turned foothold before any work."""
+    holds = [(f"gait.initial_footholds[{k}].yaw_rad", h.yaw_rad)
+             for k, h in enumerate(gait.initial_footholds)]
+    holds += [(f"footsteps[{k}].yaw_rad", s.yaw_rad) for k, s in enumerate(gait.footsteps)]
+    for name, yaw in holds:
+        if yaw != 0.0:
+            raise ParameterError(name, yaw, "0 (the planner keeps the soles axis-aligned; "
+                                 "turning footsteps are not planned yet)")
+
+
+def schedule_and_com(scenario: Scenario, robot: HumanoidModel,
+                     gait: Gait | None = None) -> tuple[ContactSchedule, ComPlan, np.ndarray]:
+    """The contact schedule of ``gait`` (default: the scenario's ``[step]`` from the robot's
+    neutral soles), its CoM plan and the control-clock samples [s] covering it."""
+    gait = gait if gait is not None else step_gait(scenario, robot.neutral_soles_m())
+    _check_plannable(gait)
+    schedule = ContactSchedule(gait, scenario.robot.sole_length_m, scenario.robot.sole_width_m)
+    t = _control_times_s(gait.duration_s, scenario.timing.control_dt_s)
+    com_plan = plan_com(schedule, scenario.com, scenario.timing.planning_dt_s, t,
+                        float(np.linalg.norm(robot.model.gravity.linear)))
+    return schedule, com_plan, t
 
 
 def _supports(schedule: ContactSchedule, phase: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -57,16 +89,19 @@ def _check_velocity_limits(robot: HumanoidModel, t: np.ndarray, qd: np.ndarray) 
     return float(ratio[k, j])
 
 
-def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None) -> GaitPlan:
-    """Plan ``scenario``'s step; ``robot`` defaults to the scenario's URDF.
+def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
+              gait: Gait | None = None) -> GaitPlan:
+    """Plan ``scenario``'s step, or ``gait`` (footsteps and phases from the robot's neutral
+    soles) with the scenario's CoM, robot and clocks; ``robot`` defaults to the scenario's
+    URDF.
 
     Raises :class:`~rh2_sim.planning.infeasible.InfeasiblePlanError` when no plan keeps
     the ZMP margin, the IK cannot reach a target or a joint would exceed its limits.
     """
     robot = robot or HumanoidModel(scenario.robot)
-    schedule = ContactSchedule(scenario, robot.neutral_soles_m())
-    com_plan = plan_com(schedule, float(np.linalg.norm(robot.model.gravity.linear)))
-    t = control_times_s(scenario)
+    own_step = gait is None
+    schedule, com_plan, t = schedule_and_com(scenario, robot, gait)
+    gait = schedule.gait
     com, com_vel, com_acc = com_plan.evaluate(t)
     zmp = com_plan.zmp_m(t)
     phase = schedule.phase_index(t)
@@ -96,18 +131,18 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None) -> GaitPla
         [polygons[k].margin_m(p) for k, p in zip(phase, whole_body_zmp, strict=True)]
     )
     timing = scenario.timing
+    steps = gait.footsteps
     metadata = {
         "scenario": scenario.name,
         "urdf_path": recorded_path(scenario.robot.urdf_path),
         "robot_mass_kg": robot.mass_kg,
-        "duration_s": timing.duration_s,
+        "duration_s": gait.duration_s,
         "control_dt_s": timing.control_dt_s,
         "planning_dt_s": timing.planning_dt_s,
-        "lift_off_s": timing.lift_off_s,
-        "touchdown_s": timing.touchdown_s,
-        "swing_leg": scenario.step.swing_leg,
-        "stride_m": scenario.step.stride_m,
-        "lift_height_m": scenario.step.lift_height_m,
+        "lift_off_s": steps[0].lift_off_s if steps else None,
+        "touchdown_s": steps[-1].touchdown_s if steps else None,
+        **({"swing_leg": scenario.step.swing_leg, "stride_m": scenario.step.stride_m,
+            "lift_height_m": scenario.step.lift_height_m} if own_step else {}),
         "com_height_m": scenario.com.height_m,
         "zmp_margin_required_m": scenario.com.zmp_margin_m,
         "zmp_margin_achieved_m": float(margin.min()),
@@ -138,6 +173,6 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None) -> GaitPla
         support_vertices_m=vertices,
         support_vertex_count=counts,
         phase=phase,
-        phase_names=timing.phase_names,
+        gait=gait,
         metadata=metadata,
     )

@@ -64,12 +64,12 @@ def walk_stance(robot: str, urdf_path: Path | None = None):
 
 def planned_gait_torques(path: Path):
     """:class:`~rh2_sim.robot.sizing.GaitTorques` of the gait file ``path``: its plan
-    (:func:`~rh2_sim.planning.plan_gait`) by inverse dynamics on its URDF."""
+    (:func:`~rh2_sim.planning.plan_gait`) by inverse dynamics on its URDF, contacts from the
+    plan's gait."""
     from rh2_sim.robot.sizing import gait_torques
 
     scenario = load_scenario(path)
     plan = plan_gait(scenario)
     model = pin.buildModelFromUrdf(str(scenario.robot.urdf_path), pin.JointModelFreeFlyer())
-    stance = scenario.robot.sole_frame(scenario.step.stance_leg)
-    return gait_torques(scenario.name, plan, model, stance,
+    return gait_torques(scenario.name, plan, model,
                         (scenario.robot.left_sole_frame, scenario.robot.right_sole_frame))

@@ -9,10 +9,15 @@ import numpy as np
 __all__ = ["SupportPolygon", "sole_corners"]
 
 
-def sole_corners(center_xy: np.ndarray, length_m: float, width_m: float) -> np.ndarray:
-    """Corners of an axis-aligned sole rectangle centred on ``center_xy`` [m], shape (4, 2)."""
+def sole_corners(center_xy: np.ndarray, length_m: float, width_m: float,
+                 yaw_rad: float = 0.0) -> np.ndarray:
+    """Corners of a sole rectangle centred on ``center_xy`` [m], its length along the sole's
+    x axis turned by ``yaw_rad`` [rad] from the world's x axis, shape (4, 2)."""
     hx, hy = 0.5 * length_m, 0.5 * width_m
     offsets = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
+    if yaw_rad != 0.0:
+        c, s = np.cos(yaw_rad), np.sin(yaw_rad)
+        offsets = offsets @ np.array([[c, s], [-s, c]])
     return np.asarray(center_xy, dtype=float)[:2] + offsets
 
 

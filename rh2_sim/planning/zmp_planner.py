@@ -1,7 +1,7 @@
 """CoM planning with the cart-table model: a ZMP-constrained quadratic program.
 
 Decision variables: the CoM jerk of both horizontal axes on the planning grid over the
-moving part of the step (double support, single support, final double support).
+moving span of the gait (every phase but the first and the last, where the robot stands).
 Hard constraints: the ZMP lies inside the support polygon, shrunk by the margin, at every
 planning knot *and* every control-clock sample (so the plan's ZMP — not only the LIPM's
 knots — respects the sole, docs/paper-readings.md §16); the CoM starts and ends at rest. Cost: ZMP
@@ -20,6 +20,7 @@ import placo
 from rh2_sim.planning.contact_schedule import ContactSchedule
 from rh2_sim.planning.infeasible import InfeasiblePlanError
 from rh2_sim.planning.lipm import STANDARD_GRAVITY_M_PER_S2, JerkBasis
+from rh2_sim.planning.scenario import ComSpec
 
 __all__ = ["ComPlan", "plan_com", "ZMP_WEIGHT", "JERK_WEIGHT"]
 
@@ -64,34 +65,36 @@ class ComPlan:
         return pos[:, :2] - (self.height_m / self.gravity_m_per_s2) * acc[:, :2]
 
 
-def _constraint_times(schedule: ContactSchedule, basis: JerkBasis) -> np.ndarray:
-    timing = schedule.scenario.timing
+def _constraint_times(basis: JerkBasis, control_times_s: np.ndarray) -> np.ndarray:
     knots = basis.t0_s + basis.dt_s * np.arange(basis.n_knot + 1)
-    n_ctrl = int(np.floor(timing.duration_s / timing.control_dt_s + 1e-9)) + 1
-    ctrl = timing.control_dt_s * np.arange(n_ctrl)
+    ctrl = np.asarray(control_times_s, dtype=float)
     ctrl = ctrl[(ctrl >= basis.t0_s) & (ctrl <= basis.t_end_s)]
     return np.unique(np.round(np.concatenate([knots, ctrl]), 12))
 
 
 def plan_com(
-    schedule: ContactSchedule, gravity_m_per_s2: float = STANDARD_GRAVITY_M_PER_S2
+    schedule: ContactSchedule,
+    com: ComSpec,
+    planning_dt_s: float,
+    control_times_s: np.ndarray,
+    gravity_m_per_s2: float = STANDARD_GRAVITY_M_PER_S2,
 ) -> ComPlan:
-    """Solve the ZMP QP for ``schedule``'s scenario; raise if no plan keeps the margin.
+    """Solve the ZMP QP for ``schedule``'s gait; raise if no plan keeps the margin.
 
-    ``gravity_m_per_s2``: use the dynamics model's value so both ZMPs agree.
+    ``com``: CoM height and ZMP margin; ``planning_dt_s``: the jerk grid [s];
+    ``control_times_s``: the control-clock samples [s] the ZMP constraint also holds at;
+    ``gravity_m_per_s2``: use the dynamics model's value so both ZMPs agree. The horizon
+    is the gait's moving span (the robot stands before and after it).
     """
-    scenario = schedule.scenario
-    timing, com = scenario.timing, scenario.com
-    t0 = timing.pre_roll_s
-    t1 = timing.touchdown_s + timing.final_double_support_s
-    n = int(round((t1 - t0) / timing.planning_dt_s))
-    basis = JerkBasis(t0_s=t0, dt_s=timing.planning_dt_s, n_knot=n)
+    t0, t1 = schedule.gait.moving_span_s
+    n = int(round((t1 - t0) / planning_dt_s))
+    basis = JerkBasis(t0_s=t0, dt_s=planning_dt_s, n_knot=n)
     ref = schedule.zmp_reference_m(np.array([t0]))
     start = ref[0]
     end = schedule.zmp_reference_m(np.array([t1]))[0]
     h_over_g = com.height_m / gravity_m_per_s2
 
-    t = _constraint_times(schedule, basis)
+    t = _constraint_times(basis, control_times_s)
     p_mat, v_mat, a_mat = basis.matrices(t)
     zmp_mat = p_mat - h_over_g * a_mat  # p = start + zmp_mat @ u, per axis
     zero = np.zeros_like(zmp_mat)

@@ -62,20 +62,22 @@ class GaitTorques:
         return self.rms_nm[k], self.peak_nm[k]
 
 
-def gait_torques(name: str, plan, model: pin.Model, stance_sole: str,
+def gait_torques(name: str, plan, model: pin.Model,
                  soles: Sequence[str] = BOTH_SOLES) -> GaitTorques:
     """Inverse dynamics (Pinocchio) of ``plan`` (a :class:`~rh2_sim.planning.GaitPlan` on
     the free-flyer ``model`` of its URDF): at each control sample, rigid flat contacts on
-    both ``soles`` (least-norm wrench split) except in single support, where
-    ``stance_sole`` alone carries the robot. RMS and peak |τ| per planned joint."""
-    single = plan.phase_names.index("single_support")
+    the soles its gait has on the ground (``soles``: the left and the right sole frame;
+    least-norm wrench split in double support, the stance sole alone in single support).
+    RMS and peak |τ| per planned joint."""
+    frame = dict(zip(("left", "right"), soles, strict=True))
+    supports = [tuple(frame[f] for f in p.feet_on_ground) for p in plan.gait.phases]
     v_index = np.array([model.joints[model.getJointId(n)].idx_v - 6 for n in plan.joint_names])
     tau = np.empty((plan.time_s.size, len(plan.joint_names)))
     for k in range(plan.time_s.size):
-        supports = (stance_sole,) if plan.phase[k] == single else tuple(soles)
         tau[k] = inverse_dynamics_torques(model, plan.configuration[k],
                                           plan.generalized_velocity[k],
-                                          plan.generalized_acceleration[k], supports)[v_index]
+                                          plan.generalized_acceleration[k],
+                                          supports[plan.phase[k]])[v_index]
     peak_k = np.argmax(np.abs(tau), axis=0)
     dt = float(plan.time_s[1] - plan.time_s[0]) if plan.time_s.size > 1 else 0.0
     return GaitTorques(

@@ -31,7 +31,8 @@ class WalkConfig:
     settle_s: float = 0.6
     """Extra standing before the plan starts [s], so the controllers settle: the springs
     start relaxed and take their gravity deflection in the first ticks. Simulated and
-    reported (phase ``settle``); a whole number of control cycles."""
+    reported (window ``settle`` of :attr:`rh2_sim.walk.WalkResult.phase_windows_s`; the
+    other windows come from the plan's gait); a whole number of control cycles."""
     gains_path: Path | None = None
     """Per-joint gains file; ``None``: the robot's (``models/<robot>/gains.toml``)."""
     robot: str | None = None
@@ -81,22 +82,6 @@ class WalkConfig:
     @property
     def settle_ticks(self) -> int:
         return round(self.settle_s / self.scenario.timing.control_dt_s)
-
-    @property
-    def phase_windows_s(self) -> dict[str, tuple[float, float]]:
-        """Simulation-time windows [s]: settle, pre_roll, maneuver (step start to t_f),
-        final_double_support, post_roll."""
-        tm = self.scenario.timing
-        o = self.settle_s
-        return {
-            "settle": (0.0, o),
-            "pre_roll": (o, o + tm.pre_roll_s),
-            "maneuver": (o + tm.pre_roll_s, o + tm.touchdown_s),
-            "final_double_support": (o + tm.touchdown_s,
-                                     o + tm.touchdown_s + tm.final_double_support_s),
-            "post_roll": (o + tm.touchdown_s + tm.final_double_support_s,
-                          o + tm.duration_s + 1e-9),
-        }
 
     @property
     def duration_s(self) -> float:

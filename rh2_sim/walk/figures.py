@@ -11,6 +11,7 @@ from matplotlib.colors import Normalize
 
 from rh2_sim.plotting import label_bands, new_figure
 from rh2_sim.walk.metrics import foot_error_m, foot_reference_m
+from rh2_sim.walk.phases import swing_foot
 from rh2_sim.walk.run import WalkResult
 
 __all__ = ["plot_fig8", "plot_fig9", "fig8_figure", "fig9_figure", "FIG8_JOINTS"]
@@ -19,15 +20,18 @@ FIG8_JOINTS = ("knee", "ankle_roll", "ankle_pitch")
 """The paper's Fig. 8 joints (of the swing leg)."""
 _PHASE_COLORS = {"settle": "#eeeeee", "pre_roll": "#f4f4f4", "maneuver": "#e3f0fb",
                  "final_double_support": "#fbf1e0", "post_roll": "#f4f4f4"}
+_OTHER_PHASE_COLOR = "#f4f4f4"
 
 
 def _shade(ax, result: WalkResult, named: bool = False) -> None:
-    """Shade the phases of the walk on ``ax``; ``named``: also name them along its top."""
-    windows = result.config.phase_windows_s
+    """Shade the phases of the walk on ``ax`` and mark every lift-off; ``named``: also name
+    the phases along its top."""
+    windows = result.phase_windows_s
     for name, (a, b) in windows.items():
-        ax.axvspan(a, b, color=_PHASE_COLORS[name], zorder=0, lw=0)
-    ss0 = result.config.settle_s + result.config.scenario.timing.lift_off_s
-    ax.axvline(ss0, color="0.5", lw=0.6, ls=":", label="swing foot lift-off", zorder=0.5)
+        ax.axvspan(a, b, color=_PHASE_COLORS.get(name, _OTHER_PHASE_COLOR), zorder=0, lw=0)
+    for k, step in enumerate(result.plan.gait.footsteps):
+        ax.axvline(result.config.settle_s + step.lift_off_s, color="0.5", lw=0.6, ls=":",
+                   label="swing foot lift-off" if k == 0 else None, zorder=0.5)
     if named:
         label_bands(ax, windows)
 
@@ -57,7 +61,7 @@ def fig8_figure(result: WalkResult):
     """Swing leg's knee, ankle roll, ankle pitch: θ_d and θ_l [deg], error [deg] and load
     (spring torque) [N·m], phases shaded and named in the legend below (a matplotlib
     Figure, not managed by pyplot)."""
-    side = result.config.scenario.step.swing_leg
+    side = swing_foot(result.plan.gait)
     t = result.time_s
     rec = result.joints
     fig = new_figure(figsize=(12, 9.5), layout="constrained")
@@ -95,8 +99,8 @@ def _side_view(ax, result: WalkResult) -> None:
     model = result.legs.model
     pos = result.bodies.body_position_m
     trunk = names.index("trunk")
-    w = result.config.phase_windows_s
-    times = np.arange(w["pre_roll"][0], w["final_double_support"][1] + 1e-9, 0.1)
+    o, gait = result.config.settle_s, result.plan.gait
+    times = np.arange(o, o + gait.moving_span_s[1] + 1e-9, 0.1)  # plan start to standing
     cmap = colormaps["viridis"]
     for n, ts in enumerate(times):
         k = int(np.argmin(np.abs(result.time_s - ts)))
@@ -128,7 +132,7 @@ def fig9_figure(result: WalkResult):
     """Swing sole x and z against the plan [m], its error (x, y, z) [mm] and a side-view
     schematic of the robot's evolution, colour = time (a matplotlib Figure; not managed
     by pyplot)."""
-    side = result.config.scenario.step.swing_leg
+    side = swing_foot(result.plan.gait)
     t = result.time_s
     act = result.bodies.sole_m(side)
     ref = foot_reference_m(result, side)

@@ -6,6 +6,7 @@ import numpy as np
 
 from rh2_sim.simulation import RUNAWAY_LINK_RAD
 from rh2_sim.walk.falls import FallCriteria, detect_fall
+from rh2_sim.walk.phases import stance_masks, swing_foot
 from rh2_sim.walk.run import WalkResult
 
 __all__ = ["CURRENT_SATURATION_FRACTION", "joint_metrics", "foot_error_m", "summarize",
@@ -98,13 +99,13 @@ def fault_record(result: WalkResult) -> dict:
 
 def summarize(result: WalkResult, criteria: FallCriteria | None = None) -> dict:
     """The run's ``summary.json`` content. Top level: the maneuver (step start to t_f);
-    ``phases.<name>`` repeats joints and foot for every window (none dropped)."""
+    ``phases.<name>`` repeats joints and foot for every window of non-zero length. Phases,
+    contacts and the reported (first stepping) foot come from the plan's gait."""
     cfg = result.config
-    windows = cfg.phase_windows_s
-    swing = cfg.scenario.step.swing_leg
-    swinging = np.array(result.plan.phase_labels)[result.plan_index] == "single_support"
-    stance = {side: ~swinging if side == swing else np.ones_like(swinging)
-              for side in ("left", "right")}
+    gait = result.plan.gait
+    windows = result.phase_windows_s
+    swing = swing_foot(gait)
+    stance = stance_masks(gait, result.plan.phase[result.plan_index])
     fall = detect_fall(result.time_s, result.bodies, stance, criteria or FallCriteria())
     phases = {name: {"window_s": list(w), "joints": joint_metrics(result, w),
                      "foot": _foot(result, swing, w)}

@@ -15,6 +15,7 @@ import mujoco
 import numpy as np
 
 from rh2_sim.walk.metrics import foot_reference_m
+from rh2_sim.walk.phases import swing_foot
 from rh2_sim.walk.run import WalkResult
 
 __all__ = ["save_rerun"]
@@ -64,7 +65,7 @@ def save_rerun(result: WalkResult, path: str | Path) -> Path:
     import rerun as rr
     import rerun.blueprint as rrb
 
-    swing = result.config.scenario.step.swing_leg
+    swing = swing_foot(result.plan.gait)
     rec = rr.RecordingStream("rh2_sim_walk")
     rec.save(str(path), default_blueprint=_blueprint(rrb, swing))
     with rec:

@@ -18,6 +18,7 @@ from rh2_sim.walk.bodies import BodyRecorder, BodyRecording
 from rh2_sim.walk.config import WalkConfig
 from rh2_sim.walk.gains import LegGains, load_leg_gains
 from rh2_sim.walk.legs import DEFAULT_SINK_M, LegPlant, build_leg_plant
+from rh2_sim.walk.phases import phase_windows_s
 from rh2_sim.walk.reference import PlanReference
 
 __all__ = ["WalkResult", "run_walk", "walk_recording_bytes"]
@@ -43,6 +44,12 @@ class WalkResult:
     @property
     def time_s(self) -> np.ndarray:
         return self.joints.time_s
+
+    @property
+    def phase_windows_s(self) -> dict[str, tuple[float, float]]:
+        """Simulation-time windows [s] of the plan's phases after the settle
+        (:func:`rh2_sim.walk.phases.phase_windows_s`)."""
+        return phase_windows_s(self.plan.gait, self.config.settle_s)
 
     @property
     def sim_time_s(self) -> float:
