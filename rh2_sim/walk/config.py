@@ -85,6 +85,10 @@ class WalkConfig:
 
     @property
     def duration_s(self) -> float:
-        """Simulated time [s]: settle + the whole plan (its last sample included)."""
-        tm = self.scenario.timing
-        return self.settle_s + tm.duration_s + tm.control_dt_s
+        """Simulated time [s] of the scenario's own plan (:meth:`duration_for_s`)."""
+        return self.duration_for_s(self.scenario.timing.duration_s)
+
+    def duration_for_s(self, plan_duration_s: float) -> float:
+        """Simulated time [s] of a plan lasting ``plan_duration_s`` [s]: settle + the whole
+        plan (its last sample included)."""
+        return self.settle_s + plan_duration_s + self.scenario.timing.control_dt_s

@@ -96,11 +96,12 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     timing = BusTiming.build(bus, legs.plant.shape, config.physics_step_s)
     noise = EncoderNoise(bus.encoder_noise_rad, np.random.default_rng(config.seed))
     qpos = legs.qpos_from_plan(plan.configuration[0], plan.q_rad[0, cols], DEFAULT_SINK_M)
-    n_tick = int(round(config.duration_s / sc.timing.control_dt_s))
+    duration_s = config.duration_for_s(plan.gait.duration_s)  # the plan's, whatever its gait
+    n_tick = int(round(duration_s / sc.timing.control_dt_s))
     recorder = BodyRecorder(legs.model, legs.plant.data, n_tick)
     start = time.perf_counter()
     joints, diverged = run_closed_loop(legs.plant, controller, reference, timing, noise,
-                                       config.duration_s,
+                                       duration_s,
                                        on_tick=recorder if on_tick is None
                                        else lambda k, t: (recorder(k, t), on_tick(k, t)),
                                        initial_qpos=qpos, raise_on_divergence=False,

@@ -1,0 +1,48 @@
+"""A walk of a gait other than the scenario's step: two footsteps on RH-2 (left, then
+right, each 0.10 m forward). The walk simulates the plan's whole gait and its windows,
+contacts and metrics follow the plan's phases, not the scenario's ``[step]``."""
+
+from __future__ import annotations
+
+import pytest
+
+from rh2_sim.planning import Footstep, HumanoidModel, gait_from_footsteps, load_scenario, plan_gait
+from rh2_sim.walk import WalkConfig, run_walk
+from rh2_sim.walk.metrics import summarize
+
+ADVANCE_M = 0.10
+ANKLE_KNEE_MAX_DEG = 1.0
+FOOT_MAX_M = 0.01
+
+
+@pytest.fixture(scope="module")
+def two_steps():
+    scenario = load_scenario("gaits/acyclic_step.toml")
+    robot = HumanoidModel(scenario.robot)
+    soles = robot.neutral_soles_m()
+    steps = tuple(Footstep(foot, tuple(soles[foot] + [ADVANCE_M, 0.0, 0.0]), lift_off, 0.5,
+                           0.04) for foot, lift_off in (("left", 0.7), ("right", 1.6)))
+    plan = plan_gait(scenario, robot, gait_from_footsteps(soles, steps, 0.3, 2.7, 3.0))
+    result = run_walk(WalkConfig(scenario=scenario), plan)
+    return result, summarize(result)
+
+
+def test_the_walk_covers_the_plans_gait_not_the_scenarios_timing(two_steps):
+    result, s = two_steps
+    gait = result.plan.gait
+    assert gait.duration_s > result.config.scenario.timing.duration_s
+    assert result.time_s[-1] >= result.config.settle_s + gait.duration_s - 1e-9
+    assert list(s["phases"]) == ["settle", "pre_roll", "maneuver", "final_double_support",
+                                 "post_roll"]
+    assert s["maneuver_window_s"] == pytest.approx([0.9, 0.6 + 2.1])
+
+
+def test_two_steps_walk_without_falling(two_steps):
+    result, s = two_steps
+    assert not s["fell"] and not s["diverged"], s["fall"]["message"]
+    for side in ("left", "right"):
+        sole = result.bodies.sole_m(side)
+        assert sole[-1, 0] - sole[0, 0] == pytest.approx(ADVANCE_M, abs=FOOT_MAX_M)
+        for joint in ("knee", "ankle_pitch", "ankle_roll"):
+            assert s["joints"][f"{side}_{joint}"]["max_abs_error_deg"] < ANKLE_KNEE_MAX_DEG
+    assert s["foot"]["side"] == "left"
