@@ -40,8 +40,9 @@ def control_times_s(scenario: Scenario) -> np.ndarray:
     return _control_times_s(scenario.timing.duration_s, scenario.timing.control_dt_s)
 
 
-def _check_plannable(gait: Gait) -> None:
-    """The IK keeps the soles axis-aligned: refuse a turned foothold before any work."""
+def _check_plannable(gait: Gait, planning_dt_s: float) -> None:
+    """Refuse, before any work, a turned foothold (the IK keeps the soles axis-aligned) and
+    a moving span that is not a whole number of planning steps (the CoM's jerk grid)."""
     holds = [(f"gait.initial_footholds[{k}].yaw_rad", h.yaw_rad)
              for k, h in enumerate(gait.initial_footholds)]
     holds += [(f"footsteps[{k}].yaw_rad", s.yaw_rad) for k, s in enumerate(gait.footsteps)]
@@ -49,6 +50,13 @@ def _check_plannable(gait: Gait) -> None:
         if yaw != 0.0:
             raise ParameterError(name, yaw, "0 (the planner keeps the soles axis-aligned; "
                                  "turning footsteps are not planned yet)")
+    t0, t1 = gait.moving_span_s
+    steps = (t1 - t0) / planning_dt_s
+    if t1 <= t0 or abs(steps - round(steps)) > 1e-6:
+        raise ParameterError("gait moving span", f"{t0:g}-{t1:g} s",
+                             f"a positive whole multiple of timing.planning_dt_s = "
+                             f"{planning_dt_s:g} s (from the end of the first phase to the "
+                             "start of the last)")
 
 
 def schedule_and_com(scenario: Scenario, robot: HumanoidModel,
@@ -56,7 +64,7 @@ def schedule_and_com(scenario: Scenario, robot: HumanoidModel,
     """The contact schedule of ``gait`` (default: the scenario's ``[step]`` from the robot's
     neutral soles), its CoM plan and the control-clock samples [s] covering it."""
     gait = gait if gait is not None else step_gait(scenario, robot.neutral_soles_m())
-    _check_plannable(gait)
+    _check_plannable(gait, scenario.timing.planning_dt_s)
     schedule = ContactSchedule(gait, scenario.robot.sole_length_m, scenario.robot.sole_width_m)
     t = _control_times_s(gait.duration_s, scenario.timing.control_dt_s)
     com_plan = plan_com(schedule, scenario.com, scenario.timing.planning_dt_s, t,

@@ -118,3 +118,11 @@ def test_a_turned_footstep_is_refused_before_planning(walked):
     gait = dataclasses.replace(plan.gait, footsteps=(step, *plan.gait.footsteps[1:]))
     with pytest.raises(ConfigError, match=r"footsteps\[0\].yaw_rad.*axis-aligned"):
         plan_gait(scenario, robot, gait)
+
+
+def test_a_moving_span_off_the_planning_grid_is_refused_before_planning(walked):
+    scenario, robot, plan = walked
+    soles = {h.foot: np.array(h.position_m) for h in plan.gait.initial_footholds}
+    gait = gait_from_footsteps(soles, plan.gait.footsteps, 0.3, 3.605, 3.9)
+    with pytest.raises(ConfigError, match="moving span.*whole multiple of timing.planning_dt_s"):
+        plan_gait(scenario, robot, gait)
