@@ -17,6 +17,7 @@ from rh2_sim.walk.bodies import BodyRecorder, BodyRecording
 from rh2_sim.walk.config import WalkConfig
 from rh2_sim.walk.gains import LegGains, load_leg_gains
 from rh2_sim.walk.legs import DEFAULT_SINK_M, LegPlant, build_leg_plant
+from rh2_sim.walk.phases import phase_windows_s
 from rh2_sim.walk.reference import PlanReference
 
 __all__ = ["WalkResult", "run_walk", "walk_recording_bytes"]
@@ -42,6 +43,12 @@ class WalkResult:
     @property
     def time_s(self) -> np.ndarray:
         return self.joints.time_s
+
+    @property
+    def phase_windows_s(self) -> dict[str, tuple[float, float]]:
+        """Simulation-time windows [s] of the plan's phases after the settle
+        (:func:`rh2_sim.walk.phases.phase_windows_s`)."""
+        return phase_windows_s(self.plan.gait, self.config.settle_s)
 
     @property
     def sim_time_s(self) -> float:
@@ -94,11 +101,12 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     timing = BusTiming.build(bus, legs.plant.shape, config.physics_step_s)
     noise = EncoderNoise(bus.encoder_noise_rad, np.random.default_rng(config.seed))
     qpos = legs.qpos_from_plan(plan.configuration[0], plan.q_rad[0, cols], DEFAULT_SINK_M)
-    n_tick = int(round(config.duration_s / sc.timing.control_dt_s))
+    duration_s = config.duration_for_s(plan.gait.duration_s)  # the plan's, whatever its gait
+    n_tick = int(round(duration_s / sc.timing.control_dt_s))
     recorder = BodyRecorder(legs.model, legs.plant.data, n_tick)
     start = time.perf_counter()
     joints, diverged = run_closed_loop(legs.plant, controller, reference, timing, noise,
-                                       config.duration_s,
+                                       duration_s,
                                        on_tick=recorder if on_tick is None
                                        else _both(recorder, on_tick),
                                        initial_qpos=qpos, raise_on_divergence=False,
