@@ -12,7 +12,9 @@ Exact semantics (all instants are physics-step boundaries; ``dt`` is the physics
   :class:`numpy.random.Generator`, once per tick and joint.
 - **Controller → actuator (T_ca).** A command computed at t_k is used by the motor driver
   from the physics step starting at t_k + T_ca until the next command arrives (zero-order
-  hold). T_ca must be a whole number of steps; commands arrive in the order sent.
+  hold). T_ca must be a whole number of steps; commands arrive in the order sent. (MuJoCo's
+  actuator history delays the controls themselves; :class:`CommandBuffer` keeps the same
+  commands for the loop, which evaluates the driver's voltage law at the ticks.)
 - Delays are not rounded: one that is not a whole number of physics steps is an error.
 - **Faults** (:class:`rh2_sim.params.BusFaults`, off by default): per tick and joint, a
   lost sensor frame or an encoder outage makes the sample invalid (the controller holds its
@@ -32,7 +34,7 @@ from rh2_sim.errors import ParameterError
 from rh2_sim.params import BusFaults, BusParams
 from rh2_sim.plant.drive import delay_steps
 
-__all__ = ["BusTiming", "EncoderNoise", "FaultInjector"]
+__all__ = ["BusTiming", "CommandBuffer", "EncoderNoise", "FaultInjector"]
 
 
 @dataclass(frozen=True)
@@ -141,3 +143,45 @@ class FaultInjector:
     def extra_sensor_steps(self) -> np.ndarray:
         """Jitter of this tick's samples, whole physics steps."""
         return self.rng.integers(0, self.jitter_steps + 1)
+
+
+class CommandBuffer:
+    """The commands in flight on the bus: which one each driver uses at a physics step (the
+    last one sent at least T_ca before it; before the first arrival, the reset command).
+
+    Commands are motor-side control triplets (r, ṙ, u_ff), shape (3, n_sim, n_joint), sent
+    once per tick at the tick's first physics step. Any T_ca, also one per drive.
+    """
+
+    def __init__(self, timing: BusTiming, first: np.ndarray):
+        """``first``: the reset command, in effect until the first command arrives."""
+        self.depth = int(timing.actuator_delay_steps.max()) // timing.cycle_steps + 2
+        self.buf = np.repeat(first[None], self.depth, axis=0)
+        self.sent_step = np.full(self.depth, -(10**9), dtype=np.int64)
+        self.timing = timing
+        delays = timing.actuator_delay_steps
+        # one T_ca for every drive (the usual case): one slot per step, no gather
+        self._uniform_delay = int(delays.flat[0]) if np.all(delays == delays.flat[0]) else None
+        self._rows, self._cols = np.indices(delays.shape)
+
+    def push(self, step: int, command: np.ndarray) -> None:
+        """Send ``command`` (3, n_sim, n_joint) at physics step ``step`` (a tick's first)."""
+        slot = (step // self.timing.cycle_steps) % self.depth
+        self.buf[slot] = command
+        self.sent_step[slot] = step
+
+    def in_effect(self, step: int) -> np.ndarray:
+        """Control triplets (3, n_sim, n_joint) the drivers use at physics step ``step``."""
+        cyc = self.timing.cycle_steps
+        if self._uniform_delay is not None:
+            tick = max((step - self._uniform_delay) // cyc, -1)
+            slot = tick % self.depth if tick >= 0 else -1
+            known = self.sent_step[slot] == tick * cyc
+            return self.buf[slot if known else -1]
+        tick = np.maximum((step - self.timing.actuator_delay_steps) // cyc, -1)
+        slot = np.where(tick >= 0, tick % self.depth, -1)
+        known = self.sent_step[slot] == tick * cyc
+        idx = np.where(known, slot, -1)
+        # before the first arrival: the reset command (slot content of the oldest entry)
+        out = self.buf[idx, :, self._rows, self._cols]  # (n_sim, n_joint, 3)
+        return np.moveaxis(out, -1, 0)

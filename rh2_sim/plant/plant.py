@@ -100,6 +100,8 @@ class Plant:
         self.tendon = tendon
         self.stiffness = m.tendon_stiffness[tendon]
         self.resistance = m.actuator_gainprm[motor_a, 0]
+        self._r_over_k = self.resistance / self.motor_constant
+        self._neg_voltage_limit = -self.voltage_limit
         self.gear_ratio = np.asarray(gear_ratio, dtype=float).reshape(self.shape)
         self.coulomb_asymmetry_nm = np.vectorize(lambda el: el.coulomb_asymmetry_nm,
                                                  otypes=[float])(grid)
@@ -260,3 +262,29 @@ class Plant:
     def spring_torque_nm(self) -> np.ndarray:
         """Flexible torque τ_fl = c (θ_m/N − θ_l) at the joint [N·m]."""
         return self.stiffness * self.data.ten_length[self.tendon]
+
+    # -- the driver's voltage law ------------------------------------------------------------
+    def driver_voltage_demand(self, controls: np.ndarray) -> np.ndarray:
+        """The drivers' voltage law (the Siciliano loop, :mod:`rh2_sim.plant.motor_map`) at
+        the current state, before the clamp: ``V' = (R/K) τ_cmd + K θ̇_m`` with
+        ``τ_cmd = kp (r − θ_m) + kd (ṙ − θ̇_m) + ki ∫e + u_ff``.
+
+        ``controls``: the triplets (r, ṙ, u_ff) in effect, shape (3, n_sim, n_joint) (from
+        :class:`~rh2_sim.bus.CommandBuffer`). Returns V' [V, MuJoCo side: s × the physical
+        voltage], shape (n_sim, n_joint); ``V' / voltage_limit`` is the demand relative to
+        the clamp.
+        """
+        th, w = self.motor_position(), self.motor_velocity()
+        x_i = self.driver_integrator()
+        tau = (self.kp * (controls[0] - th) + self.kd * (controls[1] - w) + self.ki * x_i
+               + controls[2])
+        return self._r_over_k * tau + self.motor_constant * w
+
+    def driver_modulation(self, demand_v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The driver's output for the demand ``demand_v`` [V, MuJoCo side]: the voltage
+        modulation u_m = V'/(s E) after the clamp |V'| ≤ ``voltage_limit`` [-], and a
+        boolean array, true where it clamps."""
+        clamped = np.abs(demand_v) >= self.voltage_limit
+        v = np.minimum(np.maximum(demand_v, self._neg_voltage_limit),
+                       self.voltage_limit)  # np.clip, less overhead
+        return v / self.supply_scaled, clamped

@@ -7,7 +7,7 @@ Saturation constraint (``max_saturation`` = S < 1): the fraction of ticks with t
 voltage clamped must stay ≤ S. That fraction is a step function of the gains (no useful
 finite differences), so SLSQP sees the equivalent continuous constraint
 ``g = 1 − q_{1−S}(|V_demand| / E) ≥ 0``, q the (1 − S) quantile over the window of the
-driver's unclamped demand (:class:`~rh2_sim.studies.voltage_demand.VoltageDemandProbe`):
+driver's unclamped demand (:class:`~rh2_sim.simulation.VoltageDemandRecorder`):
 at most a fraction S of the ticks can exceed the supply exactly when that quantile is ≤ 1,
 and unlike a soft count it keeps a gradient however deep the saturation. The true fraction
 is checked afterwards on the scenario's full window (``gains_file_tables``). The best

@@ -25,13 +25,13 @@ from rh2_sim.simulation import (
     Recording,
     Sinusoid,
     SinusoidalLoad,
+    VoltageDemandRecorder,
     fault_generator,
     run_closed_loop,
 )
 from rh2_sim.studies.gains import build_controllers, load_gains, load_identified_model
 from rh2_sim.studies.metrics import JointMetrics, joint_metrics
 from rh2_sim.studies.scenario import JointScenario
-from rh2_sim.studies.voltage_demand import VoltageDemandProbe
 
 __all__ = ["BenchmarkResult", "check_names", "run_benchmark", "simulate_rows",
            "simulate_rows_with_demand", "window_metrics"]
@@ -65,7 +65,7 @@ def simulate_rows_with_demand(scenario: JointScenario, controllers: Sequence[Joi
                               params: JointFixtureParams = JointFixtureParams(),
                               ) -> tuple[Recording, np.ndarray, np.ndarray]:
     """:func:`simulate_rows` plus the driver's unclamped voltage demand V/E, shape
-    (n_tick, n_rows, 1) (:class:`~rh2_sim.studies.voltage_demand.VoltageDemandProbe`)."""
+    (n_tick, n_rows, 1) (:class:`~rh2_sim.simulation.VoltageDemandRecorder`)."""
     return _simulate(scenario, controllers, rows, params, None, True)
 
 
@@ -77,14 +77,12 @@ def _simulate(scenario, controllers, rows, params, on_tick, with_demand):
     reference = Sinusoid(scenario.reference_amplitude_rad, scenario.reference_frequency_hz)
     load = SinusoidalLoad(scenario.load_amplitude_nm, scenario.load_frequency_hz, plant.shape)
     duration_s = scenario.pre_roll_s + scenario.duration_s
-    probe = None
-    if with_demand:
-        probe = VoltageDemandProbe(plant, timing, int(round(duration_s / timing.cycle_s)))
-        on_tick = probe
+    demand = VoltageDemandRecorder() if with_demand else None
     rec, diverged = run_closed_loop(plant, stack, reference, timing, noise, duration_s,
                                     load=load, raise_on_divergence=False, on_tick=on_tick,
-                                    fault_rng=fault_generator(scenario.seed))
-    return rec, diverged[:, 0], None if probe is None else probe.demand
+                                    fault_rng=fault_generator(scenario.seed),
+                                    recorders=() if demand is None else (demand,))
+    return rec, diverged[:, 0], None if demand is None else demand.result()
 
 
 def window_metrics(rec: Recording, start_s: float, stop_s: float) -> list[JointMetrics]:

@@ -1,15 +1,16 @@
 """Tick-by-tick recording of what the joint recording does not hold: bodies, soles, CoM,
-contacts. Called from the closed loop's ``on_tick`` (before the physics advances)."""
+contacts. A recorder of the closed loop (:class:`rh2_sim.simulation.recorders.Recorder`):
+it records the tick's state before the physics advances."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
 
-import mujoco
 import numpy as np
 
 from rh2_sim.npz_header import ArraySpec
 from rh2_sim.robot import FLOOR_NAME
+from rh2_sim.simulation.stepper import ClosedLoopStepper
 
 __all__ = ["BodyRecording", "BodyRecorder", "BODY_ARRAYS"]
 
@@ -80,9 +81,13 @@ class BodyRecording:
 
 
 class BodyRecorder:
-    """Fills a :class:`BodyRecording` for ``n_tick`` ticks of ``model``/``data``."""
+    """Fills a :class:`BodyRecording` from the stepper's plant (a walk's legs: one MuJoCo
+    model with a ``trunk`` body, ``left_sole``/``right_sole`` sites and geoms and the
+    floor)."""
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, n_tick: int):
+    def start(self, n_tick: int, stepper: ClosedLoopStepper) -> None:
+        """Prepare for ``n_tick`` ticks of the stepper's model and data."""
+        model, data = stepper.plant.model, stepper.plant.data
         self.m, self.d = model, data
         self.bodies = np.arange(1, model.nbody)
         self.names = tuple(model.body(int(b)).name for b in self.bodies)
@@ -104,7 +109,8 @@ class BodyRecorder:
         self._site_xpos, self._com = data.site_xpos, data.subtree_com[self.trunk]
         self._xmat = data.xmat
 
-    def __call__(self, k: int, t: float) -> None:
+    def record(self, k: int, stepper: ClosedLoopStepper) -> None:
+        """Keep tick ``k`` of the data's current state."""
         d = self.d
         self.pos[k] = self._xpos
         self.quat[k] = self._xquat

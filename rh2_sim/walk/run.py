@@ -89,16 +89,14 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     timing = BusTiming.build(bus, legs.plant.shape, config.physics_step_s)
     noise = EncoderNoise(bus.encoder_noise_rad, np.random.default_rng(config.seed))
     qpos = legs.qpos_from_plan(plan.configuration[0], plan.q_rad[0, cols], DEFAULT_SINK_M)
-    n_tick = int(round(config.duration_s / sc.timing.control_dt_s))
-    recorder = BodyRecorder(legs.model, legs.plant.data, n_tick)
+    bodies = BodyRecorder()
     start = time.perf_counter()
     joints, diverged = run_closed_loop(legs.plant, controller, reference, timing, noise,
-                                       config.duration_s,
-                                       on_tick=recorder if on_tick is None
-                                       else lambda k, t: (recorder(k, t), on_tick(k, t)),
-                                       initial_qpos=qpos, raise_on_divergence=False,
+                                       config.duration_s, recorders=(bodies,),
+                                       on_tick=on_tick, initial_qpos=qpos,
+                                       raise_on_divergence=False,
                                        fault_rng=fault_generator(config.seed))
     wall = time.perf_counter() - start
     index = np.clip(np.arange(joints.time_s.size) - config.settle_ticks, 0, plan.n_samples - 1)
-    return WalkResult(config, plan, gains, legs, joints, recorder.result(), index, wall,
+    return WalkResult(config, plan, gains, legs, joints, bodies.result(), index, wall,
                       bool(diverged.any()))
