@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 from rh2_sim.commands.options import add_controllers, add_no_progress, add_scenario
+from rh2_sim.physics_steps import MC_PHYSICS_STEP_S
 
 __all__ = ["add_arguments", "run"]
 
@@ -30,7 +31,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="valid sample: J_tot <= this (default: 0.2)")
     parser.add_argument("--physics-step", type=float, default=None, metavar="S",
                         help="MuJoCo step [s], a divisor of the control cycle; its "
-                             "convergence table is in docs/performance.md (default: 0.0002)")
+                             "convergence table is in docs/performance.md "
+                             f"(default: {MC_PHYSICS_STEP_S:g})")
     parser.add_argument("--integrator", choices=("euler", "implicitfast"), default=None,
                         help="MuJoCo integrator; the benchmark's is implicitfast "
                              "(default: euler)")

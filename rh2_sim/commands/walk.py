@@ -11,6 +11,7 @@ import argparse
 from pathlib import Path
 
 from rh2_sim.commands.options import add_controllers, add_no_progress, add_scenario
+from rh2_sim.physics_steps import WALK_PHYSICS_STEP_S
 
 __all__ = ["add_arguments", "run", "EXIT_FELL"]
 
@@ -30,8 +31,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="encoder-noise seed (default: the scenario's)")
     parser.add_argument("--gains", type=Path, default=None, metavar="FILE.toml",
                         help="per-joint gains file (default: models/<robot>/gains.toml)")
-    parser.add_argument("--physics-step", type=float, default=0.0002, metavar="S",
-                        help="MuJoCo time step [s] (default: 0.0002)")
+    parser.add_argument("--physics-step", type=float, default=WALK_PHYSICS_STEP_S, metavar="S",
+                        help=f"MuJoCo time step [s] (default: {WALK_PHYSICS_STEP_S:g})")
     parser.add_argument("--out", type=Path, default=None, metavar="DIR",
                         help="run directory (default: runs/walk-<scenario>-<timestamp>)")
     parser.add_argument("--rerun", type=Path, default=None, metavar="FILE.rrd",

@@ -18,14 +18,15 @@ import numpy as np
 from rh2_sim.errors import ParameterError
 from rh2_sim.params import ActuatorParams, BusParams, JointFixtureParams
 from rh2_sim.params.validation import check_positive
+from rh2_sim.physics_steps import BENCHMARK_PHYSICS_STEP_S
 from rh2_sim.plant.drive import add_joint_drive
 from rh2_sim.plant.plant import Plant
 
 __all__ = ["build_fixture_spec", "build_fixture", "DEFAULT_PHYSICS_STEP_S", "INTEGRATORS"]
 
-DEFAULT_PHYSICS_STEP_S = 1e-4
-"""0.1 ms: 24 steps per 2.4 ms cycle; well below the two-mass and inner-loop periods
-(the current is integrated exactly by MuJoCo, so L/R = 0.27 ms does not limit it)."""
+DEFAULT_PHYSICS_STEP_S = BENCHMARK_PHYSICS_STEP_S
+"""The fixture's default step: the single-joint benchmark's
+(:data:`rh2_sim.physics_steps.BENCHMARK_PHYSICS_STEP_S`, 0.1 ms)."""
 
 INTEGRATORS = {"implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
                "euler": mujoco.mjtIntegrator.mjINT_EULER}

@@ -29,6 +29,7 @@ import numpy as np
 
 from rh2_sim.errors import ConfigError
 from rh2_sim.params import ActuatorParams, BusParams
+from rh2_sim.physics_steps import WALK_PHYSICS_STEP_S
 from rh2_sim.robot.contact import CONDIM, STANDARD_GRAVITY_M_S2, ContactParams
 from rh2_sim.robot.description import RobotDescription
 from rh2_sim.robot.solids import Solid
@@ -39,9 +40,9 @@ __all__ = ["build_spec", "to_mjcf", "scene_mjcf", "robot_sensors", "DriveBuilder
 
 FLOOR_NAME = "floor"
 ROOT_JOINT_NAME = "root"
-DEFAULT_TIMESTEP_S = 0.0002
-"""Physics step [s]: 0.2 and 0.4 ms agree (implicitfast, docs/paper-readings.md §16); 0.2 ms also
-resolves the motors' electrical time constant L/R ≈ 0.27 ms."""
+DEFAULT_TIMESTEP_S = WALK_PHYSICS_STEP_S
+"""Physics step of the generated model files [s]: the walk's
+(:data:`rh2_sim.physics_steps.WALK_PHYSICS_STEP_S`, 0.2 ms)."""
 CORNERS_PER_SOLE = 4
 """A flat sole box on the floor gives MuJoCo's box–plane collision four corner contacts:
 the support polygon is exactly the sole rectangle."""

@@ -18,6 +18,7 @@ import pyarrow as pa
 from rh2_sim.control import SecondOrderModel
 from rh2_sim.errors import ConfigError
 from rh2_sim.params import BusParams, friction_bias_on_purpose
+from rh2_sim.physics_steps import MC_PHYSICS_STEP_S
 from rh2_sim.plant.fixture import INTEGRATORS
 from rh2_sim.studies.benchmark import check_names
 from rh2_sim.studies.gains import build_controllers
@@ -27,8 +28,8 @@ from rh2_sim.studies.sampling import McDistribution, draw_sample
 
 __all__ = ["McStudy", "run_batch", "STUDY_PHYSICS_STEP_S", "STUDY_INTEGRATOR"]
 
-STUDY_PHYSICS_STEP_S = 2e-4
-"""The study's MuJoCo step [s]: 0.2 ms, twice the single-joint benchmark's 0.1 ms."""
+STUDY_PHYSICS_STEP_S = MC_PHYSICS_STEP_S
+"""The study's MuJoCo step [s] (:data:`rh2_sim.physics_steps.MC_PHYSICS_STEP_S`, 0.2 ms)."""
 STUDY_INTEGRATOR = "euler"
 """The study's MuJoCo integrator (the benchmark's: implicitfast). Step and integrator are
 chosen for throughput; their convergence table on J_tot (``python scripts/bench.py --only

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from rh2_sim.control import CONTROLLER_NAMES
 from rh2_sim.errors import ConfigError, ParameterError, did_you_mean
+from rh2_sim.physics_steps import WALK_PHYSICS_STEP_S
 from rh2_sim.planning import Scenario
 from rh2_sim.plant.drive import delay_steps
 from rh2_sim.robot import JOINT_NAMES
@@ -26,8 +27,9 @@ class WalkConfig:
     """Encoder-noise seed; ``None``: the scenario's ``closed_loop.noise_seed``."""
     encoder_noise_rad: float = 5e-5
     """Encoder noise σ [rad] (``BusParams`` default)."""
-    physics_step_s: float = 0.0002
-    """MuJoCo step [s] (the MJCF's 0.2 ms, implicitfast)."""
+    physics_step_s: float = WALK_PHYSICS_STEP_S
+    """MuJoCo step [s] (:data:`~rh2_sim.physics_steps.WALK_PHYSICS_STEP_S`, 0.2 ms, the
+    model files' step; implicitfast)."""
     settle_s: float = 0.6
     """Extra standing before the plan starts [s], so the controllers settle: the springs
     start relaxed and take their gravity deflection in the first ticks. Simulated and

@@ -9,6 +9,7 @@ import mujoco
 import numpy as np
 
 from rh2_sim.params import BusParams
+from rh2_sim.physics_steps import WALK_PHYSICS_STEP_S
 from rh2_sim.plant import DriveElements, Plant, add_joint_drive
 from rh2_sim.robot import JOINT_NAMES, ContactParams, build_spec, load_actuators
 from rh2_sim.robot.mjcf import ROOT_JOINT_NAME
@@ -49,7 +50,7 @@ class LegPlant:
         return qpos
 
 
-def build_leg_plant(bus: BusParams, physics_step_s: float = 0.0002,
+def build_leg_plant(bus: BusParams, physics_step_s: float = WALK_PHYSICS_STEP_S,
                     robot: str = "rh2") -> LegPlant:
     """Compile ``robot`` (``"rh2"`` or ``"talos"``) standing on the floor with every joint's
     drive (``models/<robot>`` actuators), bus delays ``bus`` and physics step
