@@ -160,8 +160,11 @@ _CATEGORIES = (
     ("controller", ("rh2_sim/control/", "rh2_sim/estimation/", "walk/grouped.py",
                     "walk/around_reference.py")),
     ("reference", ("walk/reference.py",)),
-    ("bus_recording", ("bus.py", "plant/plant.py", "walk/bodies.py", "simulation/loop.py:")),
+    ("bus_recording", ("bus.py", "plant/plant.py", "walk/bodies.py", "simulation/loop.py:",
+                       "simulation/stepper.py:", "simulation/recorders.py:")),
 )
+_STEPPER_TICK = ("tick", "send", "advance")
+"""ClosedLoopStepper methods that are the loop itself (with run_closed_loop)."""
 
 
 def _category(where: str) -> str:
@@ -172,7 +175,8 @@ def _category(where: str) -> str:
 
 
 def bench_profile(controller: str = "ipid") -> dict:
-    """Split the closed loop's time by its direct callees (cProfile)."""
+    """Split the closed loop's time (run_closed_loop and the stepper's tick) by what it
+    calls directly (cProfile)."""
     from rh2_sim.walk import WalkConfig, run_walk
 
     scenario, plan = _plan()
@@ -185,13 +189,19 @@ def bench_profile(controller: str = "ipid") -> dict:
     stats = pstats.Stats(prof).stats
     loop_key = next(k for k in stats if k[0].endswith("simulation/loop.py")
                     and k[2] == "run_closed_loop")
+    # the loop is run_closed_loop and the stepper's tick methods: their own lines are the
+    # loop body; what they call is split by category
+    loop_keys = {loop_key} | {k for k in stats if k[0].endswith("simulation/stepper.py")
+                              and k[2] in _STEPPER_TICK}
     total = stats[loop_key][3]
     shares = {name: 0.0 for name, _ in _CATEGORIES}
-    shares["python_overhead"] = stats[loop_key][2]  # the loop body's own lines
+    shares["python_overhead"] = sum(stats[k][2] for k in loop_keys)
     callees = []
     for key, (_, _, _, _, callers) in stats.items():
-        if loop_key in callers:
-            ct = callers[loop_key][3]
+        if key in loop_keys:
+            continue
+        ct = sum(callers[k][3] for k in loop_keys if k in callers)
+        if ct:
             where = f"{key[0]}:{key[2]}".replace(os.sep, "/")
             cat = "python_overhead" if "numpy" in where else _category(where)
             shares[cat] += ct

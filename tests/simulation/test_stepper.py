@@ -1,0 +1,169 @@
+"""The loop split: the stepper's tick contract, the bus's command buffer, the recorders."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rh2_sim.bus import BusTiming, CommandBuffer, EncoderNoise
+from rh2_sim.params import BusFaults, BusParams, JointFixtureParams
+from rh2_sim.plant import build_fixture
+from rh2_sim.simulation import (
+    ClosedLoopStepper,
+    JointRecorder,
+    Sinusoid,
+    VoltageDemandRecorder,
+    run_closed_loop,
+)
+from tests.simulation.test_loop import _Reflect
+
+DT = 1e-4
+
+
+def _in_effect_by_definition(sent, step, delay, first):
+    """The last command sent at a step <= step - delay, else the reset command."""
+    known = [c for s, c in sent if s <= step - delay]
+    return known[-1] if known else first
+
+
+@pytest.mark.parametrize("delays", [[[0, 0]], [[7, 7]], [[24, 24]], [[0, 13], [30, 5]]])
+def test_command_buffer_gives_the_last_command_sent_at_least_t_ca_earlier(delays):
+    delays = np.array(delays)
+    shape, cyc = delays.shape, 12
+    timing = BusTiming(DT, cyc, np.zeros(shape, dtype=int), delays, (BusFaults(),) * shape[0])
+    rng = np.random.default_rng(1)
+    first = rng.normal(size=(3, *shape))
+    buf = CommandBuffer(timing, first)
+    sent = []
+    for k in range(12):
+        step = k * cyc
+        command = rng.normal(size=(3, *shape))
+        buf.push(step, command)
+        sent.append((step, command))
+        for s in range(step, step + cyc):  # every physics step of the tick
+            got = buf.in_effect(s)
+            for i, j in np.ndindex(shape):
+                want = _in_effect_by_definition(sent, s, delays[i, j], first)
+                assert np.array_equal(got[:, i, j], want[:, i, j]), (k, s, i, j)
+
+
+def _stepper(faults=None, n_sim=3, actuator_delays_s=(0.004, 0.0006, 0.0048)):
+    faults = BusFaults() if faults is None else faults
+    buses = [BusParams(actuator_delay_s=d, faults=faults) for d in actuator_delays_s[:n_sim]]
+    plant = build_fixture([JointFixtureParams()] * n_sim, buses)
+    timing = BusTiming.build(buses, plant.shape, DT)
+    reference = Sinusoid(np.array([[0.3], [0.2], [0.1]])[:n_sim], 4.0)  # saturates
+    return ClosedLoopStepper(plant, _Reflect(), reference, timing,
+                             EncoderNoise(5e-5, np.random.default_rng(0)),
+                             raise_on_divergence=False, fault_rng=np.random.default_rng(2))
+
+
+class _Clock:
+    """Records the plant's clock and the stepper's tick time at each record."""
+
+    def start(self, n_tick, stepper):
+        self.seen = np.full((n_tick, 2), np.nan)
+
+    def record(self, k, stepper):
+        self.seen[k] = stepper.plant.time_s, stepper.t_s
+
+    def result(self):
+        return self.seen
+
+
+def test_recorders_see_the_tick_state_before_the_physics_advances():
+    stepper = _stepper()
+    stepper.reset()
+    clock = _Clock()
+    n = 40
+    clock.start(n, stepper)
+    for k in range(n):
+        stepper.send(k)
+        clock.record(k, stepper)
+        stepper.advance()
+        assert stepper.plant.time_s == pytest.approx((k + 1) * stepper.cycle_s, abs=1e-12)
+    want = np.arange(n) * stepper.cycle_s
+    np.testing.assert_allclose(clock.result()[:, 0], want, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(clock.result()[:, 1], want, rtol=0, atol=1e-12)
+
+
+def test_stepping_by_hand_gives_run_closed_loops_recording():
+    n = 60
+    stepper = _stepper()
+    stepper.reset()
+    joints = JointRecorder()
+    joints.start(n, stepper)
+    for k in range(n):
+        stepper.send(k)
+        joints.record(k, stepper)
+        stepper.advance()
+    by_hand = joints.result()
+    s = _stepper()
+    rec, diverged = run_closed_loop(s.plant, s.controller, s.reference, s.timing, s.noise,
+                                    n * s.cycle_s, raise_on_divergence=False,
+                                    fault_rng=np.random.default_rng(2))
+    for name in ("link_rad", "encoder_rad", "setpoint_rad", "voltage_modulation", "current_a"):
+        assert np.array_equal(getattr(by_hand, name), getattr(rec, name)), name
+    assert not diverged.any()
+
+
+@pytest.mark.parametrize("faults", [BusFaults(), BusFaults(command_frame_loss=0.3,
+                                                           sensor_frame_loss=0.2)])
+def test_voltage_demand_channel_agrees_with_the_recorded_driver_output(faults):
+    # per-drive T_ca and lost commands: the demand is the law for the command in effect
+    s = _stepper(faults)
+    demand = VoltageDemandRecorder()
+    rec, _ = run_closed_loop(s.plant, s.controller, s.reference, s.timing, s.noise, 0.3,
+                             recorders=(demand,), raise_on_divergence=False,
+                             fault_rng=np.random.default_rng(2))
+    d = demand.result()
+    sat = rec.saturated
+    assert sat.any() and (~sat).any()
+    assert faults == BusFaults() or not rec.command_delivered.all()
+    assert np.array_equal(np.abs(d) >= 1.0, sat)
+    # u_m = V'/(s E) and d = V'/V_max: unclamped, d V_max = u_m s E
+    p = s.plant
+    free = ~sat
+    np.testing.assert_allclose((d * p.voltage_limit)[free],
+                               (rec.voltage_modulation * p.supply_scaled)[free],
+                               rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(np.abs(rec.voltage_modulation[sat] * p.supply_scaled
+                                      / np.broadcast_to(p.voltage_limit, d.shape)[sat]),
+                               1.0, rtol=1e-12)
+
+
+class _LawOnTheCommandSentEarlier:
+    """The driver law, written out, on the command sent ⌈T_ca / cycle⌉ ticks earlier (the
+    reset command before the first arrives)."""
+
+    def start(self, n_tick, stepper):
+        self.lag = -(-stepper.timing.actuator_delay_steps // stepper.cycle_steps)
+        self.sent = []
+        self.first = stepper.plant.command_triplets().copy()
+        self.worst = 0.0
+
+    def record(self, k, stepper):
+        p = stepper.plant
+        self.sent.append(p.command_triplets().copy())
+        src = k - self.lag
+        ctrl = np.empty((3, *p.shape))
+        for i, j in np.ndindex(p.shape):
+            ctrl[:, i, j] = (self.sent[src[i, j]] if src[i, j] >= 0 else self.first)[:, i, j]
+        th, w = p.motor_position(), p.motor_velocity()
+        tau = (p.kp * (ctrl[0] - th) + p.kd * (ctrl[1] - w) + p.ki * p.driver_integrator()
+               + ctrl[2])
+        want = p.resistance / p.motor_constant * tau + p.motor_constant * w
+        self.worst = max(self.worst, float(np.max(np.abs(stepper.voltage_demand - want)
+                                                  / (1.0 + np.abs(want)))))
+
+    def result(self):
+        return self.worst
+
+
+def test_the_driver_law_acts_on_the_command_in_effect_not_the_last_sent():
+    s = _stepper(BusFaults(command_frame_loss=0.3))
+    law = _LawOnTheCommandSentEarlier()
+    run_closed_loop(s.plant, s.controller, s.reference, s.timing, s.noise, 0.2,
+                    recorders=(law,), raise_on_divergence=False,
+                    fault_rng=np.random.default_rng(2))
+    assert law.result() < 1e-12
