@@ -57,10 +57,11 @@ def run_closed_loop(
     for recorder in channels:
         recorder.start(n_tick, stepper)
     send, advance = stepper.send, stepper.advance
+    records = [recorder.record for recorder in channels]
     for k in range(n_tick):
         send(k)
-        for recorder in channels:
-            recorder.record(k, stepper)
+        for record in records:
+            record(k, stepper)
         if on_tick is not None:
             on_tick(k, stepper.t_s)
         advance()
