@@ -75,14 +75,6 @@ def walk_recording_bytes(config: WalkConfig, n_runs: int = 1) -> float:
                                                 + Recording.bytes_for(n_tick, n_joint))
 
 
-def _both(first: Callable[[int, float], None],
-          second: Callable[[int, float], None]) -> Callable[[int, float], None]:
-    def both(k: int, t: float) -> None:
-        first(k, t)
-        second(k, t)
-    return both
-
-
 def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
              on_tick: Callable[[int, float], None] | None = None) -> WalkResult:
     """Simulate ``config``; ``plan`` (the scenario's) is computed when not given.
@@ -102,16 +94,14 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     noise = EncoderNoise(bus.encoder_noise_rad, np.random.default_rng(config.seed))
     qpos = legs.qpos_from_plan(plan.configuration[0], plan.q_rad[0, cols], DEFAULT_SINK_M)
     duration_s = config.duration_for_s(plan.gait.duration_s)  # the plan's, whatever its gait
-    n_tick = int(round(duration_s / sc.timing.control_dt_s))
-    recorder = BodyRecorder(legs.model, legs.plant.data, n_tick)
+    bodies = BodyRecorder()
     start = time.perf_counter()
     joints, diverged = run_closed_loop(legs.plant, controller, reference, timing, noise,
-                                       duration_s,
-                                       on_tick=recorder if on_tick is None
-                                       else _both(recorder, on_tick),
-                                       initial_qpos=qpos, raise_on_divergence=False,
+                                       duration_s, recorders=(bodies,),
+                                       on_tick=on_tick, initial_qpos=qpos,
+                                       raise_on_divergence=False,
                                        fault_rng=fault_generator(config.seed))
     wall = time.perf_counter() - start
     index = np.clip(np.arange(joints.time_s.size) - config.settle_ticks, 0, plan.n_samples - 1)
-    return WalkResult(config, plan, gains, legs, joints, recorder.result(), index, wall,
+    return WalkResult(config, plan, gains, legs, joints, bodies.result(), index, wall,
                       bool(diverged.any()))
