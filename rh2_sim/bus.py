@@ -9,7 +9,9 @@ Exact semantics (all instants are physics-step boundaries; ``dt`` is the physics
   of steps. (Implemented by MuJoCo sensor history buffers; see
   :func:`rh2_sim.plant.add_joint_drive`.)
 - **Noise.** Additive, white, Gaussian N(0, σ²), drawn from an explicit seeded
-  :class:`numpy.random.Generator`, once per tick and joint.
+  :class:`numpy.random.Generator`, once per tick and joint (:class:`EncoderNoise`: one
+  generator for all rows; :class:`PerRowNoise`: one generator per row, so a row's noise
+  does not depend on which other rows share its model).
 - **Controller → actuator (T_ca).** A command computed at t_k is used by the motor driver
   from the physics step starting at t_k + T_ca until the next command arrives (zero-order
   hold). T_ca must be a whole number of steps; commands arrive in the order sent. (MuJoCo's
@@ -34,7 +36,7 @@ from rh2_sim.errors import ParameterError
 from rh2_sim.params import BusFaults, BusParams
 from rh2_sim.plant.drive import delay_steps
 
-__all__ = ["BusTiming", "CommandBuffer", "EncoderNoise", "FaultInjector"]
+__all__ = ["BusTiming", "CommandBuffer", "EncoderNoise", "FaultInjector", "PerRowNoise"]
 
 
 @dataclass(frozen=True)
@@ -114,6 +116,49 @@ class EncoderNoise:
         draw = cache[self._next]
         self._next += 1
         return reading_rad + self.sigma_rad * draw
+
+
+class PerRowNoise:
+    """Additive white Gaussian noise σ_i [rad] per row, from per-row seeded generators.
+
+    :class:`EncoderNoise` draws every row from one generator, so a row's noise would depend
+    on which other rows share its model. Here row i has its own generator
+    ``default_rng(seed_i)``; a robustness sample's noise is then the same whatever batch it
+    runs in, and whatever controller drives it (rows with equal seeds get equal noise). As
+    in :class:`EncoderNoise`, each generator fills a block of ticks at once; numpy fills
+    arrays in order, so the values are exactly those of one draw per tick.
+
+    Args:
+        sigma_rad: σ per drive, shape (n_sim, n_joint) or broadcastable to it.
+        seeds: one non-negative integer seed per row (n_sim).
+    """
+
+    block_ticks = 256
+    """Ticks drawn at once per generator."""
+
+    def __init__(self, sigma_rad: np.ndarray | float, seeds: Sequence[int]):
+        self.sigma_rad = np.asarray(sigma_rad, dtype=float)
+        self.seeds = tuple(int(s) for s in seeds)
+        unique = sorted(set(self.seeds))
+        self._gens = [np.random.default_rng(s) for s in unique]
+        self._row_of = np.array([unique.index(s) for s in self.seeds])
+        self._block: np.ndarray | None = None  # (ticks, n_sim, n_joint), rows expanded
+        self._next = 0
+
+    def __call__(self, reading_rad: np.ndarray) -> np.ndarray:
+        """``reading_rad`` (n_sim, n_joint) plus one fresh sample per element."""
+        block = self._block
+        if block is None or self._next == block.shape[0]:
+            n_joint = reading_rad.shape[1]
+            draws = np.stack([g.standard_normal((self.block_ticks, n_joint))
+                              for g in self._gens], axis=1)
+            block = self._block = self.sigma_rad * draws[:, self._row_of]
+            self._next = 0
+        elif block.shape[2] != reading_rad.shape[1]:
+            raise ValueError("PerRowNoise: the reading's shape changed mid-block")
+        noise = block[self._next]
+        self._next += 1
+        return reading_rad + noise
 
 
 class FaultInjector:

@@ -8,8 +8,8 @@ held stops at once with one line naming the holder's pid.
 
 Claims are kept per process: claiming a path this process already holds returns the same
 claim, so a command can claim its ``--out`` before its long work
-(:func:`rh2_sim.rundir.check_destination`) and write it later
-(:func:`rh2_sim.rundir.atomic_run_dir`). The CLI releases every claim still held when a
+(:func:`rh2_sim.run_directory.check_destination`) and write it later
+(:func:`rh2_sim.run_directory.atomic_run_dir`). The CLI releases every claim still held when a
 command ends (:func:`release_all`). Directories created to hold the lock file (a new
 ``runs/``) are removed again on release if they are still empty.
 """

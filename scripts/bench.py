@@ -157,8 +157,7 @@ def bench_walk(repeats: int) -> dict:
 
 _CATEGORIES = (
     ("mujoco", ("mujoco", "plant/plant.py:step")),
-    ("controller", ("rh2_sim/control/", "rh2_sim/estimation/", "walk/grouped.py",
-                    "walk/around_reference.py")),
+    ("controller", ("rh2_sim/control/", "rh2_sim/estimation/")),
     ("reference", ("walk/reference.py",)),
     ("bus_recording", ("bus.py", "plant/plant.py", "walk/bodies.py", "simulation/loop.py:",
                        "simulation/stepper.py:", "simulation/recorders.py:")),
@@ -297,8 +296,8 @@ def bench_scaling(duration_s: float) -> dict:
 def bench_mc_steps(samples: int) -> dict:
     """The study's batch (``run_batch``) under each of :data:`MC_NUMERICS`, same samples;
     each as the study runs it (drawn delays rounded to its step)."""
-    from rh2_sim.studies.mc_setup import controller_setup
-    from rh2_sim.studies.mc_study import McStudy, run_batch
+    from rh2_sim.studies.joint_case_setup import controller_setup
+    from rh2_sim.studies.robustness.study import McStudy, run_batch
     from rh2_sim.studies.scenario import load_scenario
 
     scenario = load_scenario("feasible")

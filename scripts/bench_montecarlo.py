@@ -47,12 +47,12 @@ class _PeakMemory(threading.Thread):
 def main() -> None:
     from rh2_sim.studies.executor import open_executor
     from rh2_sim.studies.gains import build_controllers
-    from rh2_sim.studies.mc_case import Case, make_case
-    from rh2_sim.studies.mc_rows import simulate_cases
-    from rh2_sim.studies.mc_setup import controller_setup
-    from rh2_sim.studies.mc_study import McStudy
-    from rh2_sim.studies.montecarlo import run_montecarlo
-    from rh2_sim.studies.sampling import draw_sample
+    from rh2_sim.studies.joint_case import Case, make_case
+    from rh2_sim.studies.joint_case_batch import simulate_cases
+    from rh2_sim.studies.joint_case_setup import controller_setup
+    from rh2_sim.studies.robustness.montecarlo import run_montecarlo
+    from rh2_sim.studies.robustness.sampling import draw_sample
+    from rh2_sim.studies.robustness.study import McStudy
     from rh2_sim.studies.scenario import load_scenario
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])

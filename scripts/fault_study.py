@@ -25,7 +25,7 @@ from pathlib import Path
 
 from rh2_sim.control import CONTROLLER_NAMES
 from rh2_sim.provenance import provenance
-from rh2_sim.rundir import atomic_run_dir, check_destination
+from rh2_sim.run_directory import atomic_run_dir, check_destination
 
 FRAME_LOSS = (0.0, 0.01, 0.05, 0.20)
 """Sensor frame-loss probabilities of the single-joint grid [-]."""

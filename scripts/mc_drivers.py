@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow.parquet as pq
 
-from rh2_sim.studies.mc_case import SYMBOLS
+from rh2_sim.studies.joint_case import SYMBOLS
 
 
 def main() -> None:

@@ -18,7 +18,7 @@ from rh2_sim.planning import plan_gait
 from rh2_sim.planning.figure import plan_figure
 from rh2_sim.studies.benchmark import run_benchmark
 from rh2_sim.studies.figures import fig5_figure
-from rh2_sim.studies.mc_report import fig6_figure
+from rh2_sim.studies.robustness.report import fig6_figure
 from rh2_sim.studies.scenario import load_scenario
 from rh2_sim.walk import WalkConfig, run_walk
 from rh2_sim.walk.figures import fig8_figure, fig9_figure

@@ -33,7 +33,7 @@ def test_the_default_steps_are_typed_only_in_physics_steps():
 def test_every_use_defaults_to_its_constant():
     from rh2_sim.commands import montecarlo, walk
     from rh2_sim.plant import build_fixture
-    from rh2_sim.studies.mc_study import McStudy
+    from rh2_sim.studies.robustness.study import McStudy
     from rh2_sim.walk import WalkConfig
 
     assert WalkConfig().physics_step_s == WALK_PHYSICS_STEP_S

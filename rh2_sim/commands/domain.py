@@ -44,12 +44,12 @@ def run(args: argparse.Namespace) -> int:
     from rh2_sim.memory import check_fits, format_seconds
     from rh2_sim.progress import progress_bar, progress_enabled
     from rh2_sim.provenance import provenance
-    from rh2_sim.rundir import atomic_run_dir, check_destination
+    from rh2_sim.run_directory import atomic_run_dir, check_destination
     from rh2_sim.studies.domain import DomainSearch, probe_recording_bytes, search_domains
     from rh2_sim.studies.domain_report import domain_summary, domain_table
     from rh2_sim.studies.executor import open_executor
-    from rh2_sim.studies.mc_setup import controller_setup, scenario_case
-    from rh2_sim.studies.sampling import PHYSICAL
+    from rh2_sim.studies.joint_case import PHYSICAL
+    from rh2_sim.studies.joint_case_setup import controller_setup, scenario_case
     from rh2_sim.studies.scenario import load_scenario
 
     scenario = load_scenario(args.scenario)

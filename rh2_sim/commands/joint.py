@@ -10,7 +10,7 @@ from pathlib import Path
 
 from rh2_sim.commands.options import add_controllers, add_no_progress, add_scenario
 from rh2_sim.errors import ConfigError
-from rh2_sim.rundir import atomic_run_dir, check_destination, default_run_dir
+from rh2_sim.run_directory import atomic_run_dir, check_destination, default_run_dir
 
 __all__ = ["BENCHMARK_JOINT", "add_arguments", "run"]
 

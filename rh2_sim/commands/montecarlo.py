@@ -53,7 +53,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _distribution(path: Path | None):
     from rh2_sim.studies.domain_io import bounds_from_domain_summary
-    from rh2_sim.studies.sampling import McDistribution
+    from rh2_sim.studies.robustness.sampling import McDistribution
 
     return McDistribution() if path is None else McDistribution(
         bounds=bounds_from_domain_summary(path))
@@ -67,9 +67,9 @@ def run(args: argparse.Namespace) -> int:
     from rh2_sim.provenance import provenance
     from rh2_sim.simulation.recording import Recording
     from rh2_sim.studies.executor import open_executor
-    from rh2_sim.studies.mc_setup import controller_setup
-    from rh2_sim.studies.mc_study import McStudy
-    from rh2_sim.studies.montecarlo import run_montecarlo
+    from rh2_sim.studies.joint_case_setup import controller_setup
+    from rh2_sim.studies.robustness.montecarlo import run_montecarlo
+    from rh2_sim.studies.robustness.study import McStudy
     from rh2_sim.studies.scenario import load_scenario
 
     if args.resume and args.out is None:

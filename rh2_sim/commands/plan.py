@@ -27,7 +27,7 @@ def run(args: argparse.Namespace) -> int:
     from rh2_sim.planning import load_scenario, plan_gait, plot_plan, scenario_to_toml
     from rh2_sim.planning.scenario_loader import resolve_scenario_path
     from rh2_sim.provenance import provenance
-    from rh2_sim.rundir import atomic_run_dir, check_destination, default_run_dir
+    from rh2_sim.run_directory import atomic_run_dir, check_destination, default_run_dir
 
     scenario = load_scenario(resolve_scenario_path(Path(scenario_arg(args))))
     out = check_destination(args.out or default_run_dir("plan", scenario.name))

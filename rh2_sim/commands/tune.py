@@ -20,7 +20,12 @@ from pathlib import Path
 
 from rh2_sim.commands.options import add_controllers, add_scenario
 from rh2_sim.errors import ConfigError
-from rh2_sim.rundir import atomic_run_dir, check_destination, check_parent_writable, write_atomic
+from rh2_sim.run_directory import (
+    atomic_run_dir,
+    check_destination,
+    check_parent_writable,
+    write_atomic,
+)
 
 __all__ = ["add_arguments", "run"]
 

@@ -43,7 +43,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _check_rerun_path(path: Path | None) -> None:
     from rh2_sim.errors import ConfigError
-    from rh2_sim.rundir import check_parent_writable
+    from rh2_sim.run_directory import check_parent_writable
 
     if path is None:
         return
@@ -76,12 +76,12 @@ def run(args: argparse.Namespace) -> int:
     from rh2_sim.planning.scenario_loader import resolve_scenario_path
     from rh2_sim.progress import progress_bar, progress_enabled
     from rh2_sim.provenance import provenance
-    from rh2_sim.rundir import check_destination, default_run_dir
+    from rh2_sim.run_directory import check_destination, default_run_dir
     from rh2_sim.walk import WalkConfig, load_leg_gains, run_walk
     from rh2_sim.walk.metrics import summarize
+    from rh2_sim.walk.outputs import write_run_dir
     from rh2_sim.walk.report import print_comparison, print_walk
     from rh2_sim.walk.run import walk_recording_bytes
-    from rh2_sim.walk.rundir import write_run_dir
 
     scenario = load_scenario(resolve_scenario_path(Path(scenario_arg(args))))
     names = controller_names(args.controllers or scenario.closed_loop.controller)

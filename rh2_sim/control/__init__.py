@@ -1,7 +1,10 @@
-"""Joint controllers (pure numpy, vectorised over ``(n_sim, n_joint)``) and their registry."""
+"""Joint controllers (pure numpy, vectorised over ``(n_sim, n_joint)``), their registry and
+their compositions (stacked rows, grouped columns, error coordinates around a reference)."""
 
 from rh2_sim.control.adrc import AdrcController, AdrcGains
+from rh2_sim.control.around_reference import AroundReference
 from rh2_sim.control.base import DriveCommand, JointController, Observation, Reference
+from rh2_sim.control.grouped import GroupedController
 from rh2_sim.control.hlpid import HlpidController, HlpidGains
 from rh2_sim.control.identification import SecondOrderModel, identify_second_order
 from rh2_sim.control.ipid import IpidController, IpidGains
@@ -21,11 +24,13 @@ from rh2_sim.control.stack import StackedController
 __all__ = [
     "AdrcController",
     "AdrcGains",
+    "AroundReference",
     "CONTROLLERS",
     "CONTROLLER_NAMES",
     "ControllerSpec",
     "DriveCommand",
     "GAINS_CLASSES",
+    "GroupedController",
     "HlpidController",
     "HlpidGains",
     "Ipid2Controller",

@@ -37,9 +37,8 @@ from rh2_sim.errors import ConfigError
 from rh2_sim.params import friction_bias_on_purpose, table2_row
 from rh2_sim.studies.benchmark import check_names
 from rh2_sim.studies.gains import build_controllers
-from rh2_sim.studies.mc_case import Case, make_case
-from rh2_sim.studies.mc_rows import simulate_cases
-from rh2_sim.studies.sampling import PHYSICAL
+from rh2_sim.studies.joint_case import PHYSICAL, Case, make_case
+from rh2_sim.studies.joint_case_batch import simulate_cases
 
 __all__ = ["DomainSearch", "probe", "search_domains", "MAY_BE_ZERO"]
 

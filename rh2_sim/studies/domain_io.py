@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from rh2_sim.errors import ConfigError
-from rh2_sim.studies.sampling import PHYSICAL
+from rh2_sim.studies.joint_case import PHYSICAL
 
 __all__ = ["bounds_from_domain_summary"]
 

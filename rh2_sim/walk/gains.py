@@ -1,7 +1,7 @@
 """Per-joint controller gains of the legs (``models/rh2/gains.toml``) → one controller.
 
 The file has one table per controller name: ``mode`` (``"around_reference"``: the
-controller works on the deviation from θ_d, see :mod:`rh2_sim.walk.around_reference`;
+controller works on the deviation from θ_d, see :mod:`rh2_sim.control.around_reference`;
 ``"literal"``: on θ itself, as in the single-joint benchmark), ``default`` gains (keys of
 that controller's gains dataclass; absent: the package defaults) and optional
 ``joint.<joint type>`` overrides applied to the left and the right joint of that type.
@@ -17,13 +17,13 @@ from types import MappingProxyType
 
 from rh2_sim.config import SCHEMA, check_keys, load_toml
 from rh2_sim.control import check_name, make_controller
+from rh2_sim.control.around_reference import AroundReference
 from rh2_sim.control.base import JointController
+from rh2_sim.control.grouped import GroupedController
 from rh2_sim.control.registry import get as controller_spec
 from rh2_sim.errors import ConfigError, did_you_mean
 from rh2_sim.gains_file import check_gains_table, controller_tables
 from rh2_sim.robot import LEG_JOINTS, MODELS_DIR
-from rh2_sim.walk.around_reference import AroundReference
-from rh2_sim.walk.grouped import GroupedController
 
 __all__ = ["GAINS_PATH", "MODES", "SCHEMA", "LegGains", "load_leg_gains"]
 

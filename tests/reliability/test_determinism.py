@@ -14,8 +14,8 @@ from rh2_sim.cli import main
 from rh2_sim.planning import load_scenario
 from rh2_sim.provenance import RUN_BLOCKS, without_run_blocks
 from rh2_sim.studies.executor import open_executor
-from rh2_sim.studies.mc_study import McStudy
-from rh2_sim.studies.montecarlo import run_montecarlo
+from rh2_sim.studies.robustness.montecarlo import run_montecarlo
+from rh2_sim.studies.robustness.study import McStudy
 
 JOINT_FAULTS = """
 [run]

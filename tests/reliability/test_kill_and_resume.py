@@ -126,9 +126,9 @@ def test_a_truncated_batch_file_is_computed_again_on_resume(tmp_path, capsys):
     --resume and computed again: the result equals an uninterrupted run's."""
     from concurrent.futures import ThreadPoolExecutor
 
-    from rh2_sim.studies.mc_study import McStudy
-    from rh2_sim.studies.montecarlo import run_montecarlo
-    from rh2_sim.studies.rundir import RunDir
+    from rh2_sim.studies.batch_store import BatchStore
+    from rh2_sim.studies.robustness.montecarlo import run_montecarlo
+    from rh2_sim.studies.robustness.study import McStudy
 
     study = McStudy(samples=4, batch_size=1, pre_roll_s=0.02, duration_s=0.05)
     whole, broken = tmp_path / "whole", tmp_path / "broken"
@@ -143,7 +143,7 @@ def test_a_truncated_batch_file_is_computed_again_on_resume(tmp_path, capsys):
             run_montecarlo(study, broken, ex, on_batch=stop_after_three, max_in_flight=1)
         except _Stop:
             pass
-        bad = RunDir(broken).batch_path(1)
+        bad = BatchStore(broken).batch_path(1)
         bad.write_bytes(bad.read_bytes()[:100])
         capsys.readouterr()
         run_montecarlo(study, broken, ex, resume=True)

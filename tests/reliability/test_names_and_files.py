@@ -1,5 +1,5 @@
 """Scenario names stay one directory under runs/; paths, name lists and text files are
-checked before any work (rh2_sim.user_inputs, rh2_sim.rundir.default_run_dir)."""
+checked before any work (rh2_sim.user_inputs, rh2_sim.run_directory.default_run_dir)."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import pytest
 from rh2_sim.errors import ConfigError, ParameterError
 from rh2_sim.planning import Scenario
 from rh2_sim.planning.scenario import RobotSpec
-from rh2_sim.rundir import default_run_dir
+from rh2_sim.run_directory import default_run_dir
 from rh2_sim.studies.scenario import JointScenario
 from rh2_sim.user_inputs import (
     check_name_list,

@@ -13,8 +13,8 @@ import pyarrow as pa
 import pytest
 
 from rh2_sim.errors import ConfigError
-from rh2_sim.rundir import atomic_run_dir, check_destination, partial_path, write_atomic
-from rh2_sim.studies.rundir import RunDir
+from rh2_sim.run_directory import atomic_run_dir, check_destination, partial_path, write_atomic
+from rh2_sim.studies.batch_store import BatchStore
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -101,7 +101,7 @@ def test_a_second_run_on_the_same_out_stops_at_once(tmp_path):
                                               rf"\(pid {holder.pid}\)"):
             check_destination(out)
         with pytest.raises(ConfigError, match="being written by another run"):
-            RunDir.open(out, {"study": 1})
+            BatchStore.open(out, {"study": 1})
         assert not out.exists() and not partial_path(out).exists()
     finally:
         holder.stdin.close()
@@ -144,7 +144,7 @@ def test_files_get_the_umask_mode(tmp_path):
         assert mode(tmp_path / "gains.toml") == 0o640
         with atomic_run_dir(tmp_path / "run") as tmp:
             (tmp / "summary.json").write_text("{}")
-        RunDir.open(tmp_path / "study", {"study": 1}).close()
+        BatchStore.open(tmp_path / "study", {"study": 1}).close()
     finally:
         os.umask(old)
     assert mode(tmp_path / "run") == 0o750
@@ -191,7 +191,7 @@ MANIFEST = {"samples": 4, "seed": 0}
 
 
 def _interrupted(out: Path, manifest=MANIFEST, batches=(0, 1)) -> None:
-    rd = RunDir.open(out, manifest)
+    rd = BatchStore.open(out, manifest)
     for k in batches:
         rd.write_batch(k, pa.table({"x": [float(k), 1.0]}))
     rd.close()
@@ -203,13 +203,13 @@ def test_a_leftover_partial_says_how_to_go_on(tmp_path):
     _interrupted(out)
     shown = repr(str(partial_path(out)))
     with pytest.raises(ConfigError) as exc:
-        RunDir.open(out, MANIFEST)
+        BatchStore.open(out, MANIFEST)
     assert "finish it with --resume" in str(exc.value) and f"delete {shown}" in str(exc.value)
     assert "2 batches done" in str(exc.value)
     with pytest.raises(ConfigError) as exc:
-        RunDir.open(out, {**MANIFEST, "seed": 1})
+        BatchStore.open(out, {**MANIFEST, "seed": 1})
     assert "differs in seed" in str(exc.value) and f"delete {shown}" in str(exc.value)
-    rd = RunDir.open(out, MANIFEST, resume=True)
+    rd = BatchStore.open(out, MANIFEST, resume=True)
     assert rd.done() == {0, 1}
     rd.close()
 
@@ -222,7 +222,7 @@ def test_a_partial_that_is_not_a_study_is_left_alone(tmp_path):
     (partial_path(out) / "precious.txt").write_text("mine")
     for resume in (False, True):
         with pytest.raises(ConfigError) as exc:
-            RunDir.open(out, MANIFEST, resume=resume)
+            BatchStore.open(out, MANIFEST, resume=resume)
         msg = str(exc.value)
         assert "no manifest.json" in msg and f"delete {str(partial_path(out))!r}" in msg
         assert "finish it with --resume" not in msg
@@ -233,9 +233,9 @@ def test_a_partial_that_is_not_a_study_is_left_alone(tmp_path):
 def test_a_truncated_batch_is_named_and_computed_again(tmp_path, capsys):
     out = tmp_path / "m"
     _interrupted(out, batches=(0, 1, 2))
-    bad = RunDir(out).batch_path(1)
+    bad = BatchStore(out).batch_path(1)
     bad.write_bytes(bad.read_bytes()[: bad.stat().st_size // 2])
-    rd = RunDir.open(out, MANIFEST, resume=True)
+    rd = BatchStore.open(out, MANIFEST, resume=True)
     assert rd.done(rows=lambda k: 2) == {0, 2}
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and repr(str(bad)) in err[0] and "computing batch 1 again" in err[0]

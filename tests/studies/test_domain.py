@@ -9,7 +9,7 @@ import rh2_sim.studies.domain as domain
 from rh2_sim.params import table2_row
 from rh2_sim.studies.domain import DomainSearch, search_domains
 from rh2_sim.studies.domain_report import domain_table
-from rh2_sim.studies.mc_case import make_case
+from rh2_sim.studies.joint_case import make_case
 
 TRUE_FACTORS = {"J_l": (0.3, 5.0), "C_t": (0.0, 40.0), "dC_t": (0.0, 3.0)}
 """Synthetic stable domains (factor of nominal); C_t and ΔC_t may reach 0."""

@@ -8,8 +8,8 @@ import pytest
 
 from rh2_sim.errors import ConfigError
 from rh2_sim.studies.executor import open_executor
-from rh2_sim.studies.mc_study import McStudy
-from rh2_sim.studies.montecarlo import run_montecarlo
+from rh2_sim.studies.robustness.montecarlo import run_montecarlo
+from rh2_sim.studies.robustness.study import McStudy
 
 UNREACHABLE_FAIL_S = 10.0
 """An unreachable scheduler must be reported within this wall time [s]."""

@@ -8,8 +8,13 @@ import numpy as np
 import pytest
 
 from rh2_sim.errors import ConfigError
-from rh2_sim.studies.mc_setup import controller_setup
-from rh2_sim.studies.mc_study import STUDY_INTEGRATOR, STUDY_PHYSICS_STEP_S, McStudy, run_batch
+from rh2_sim.studies.joint_case_setup import controller_setup
+from rh2_sim.studies.robustness.study import (
+    STUDY_INTEGRATOR,
+    STUDY_PHYSICS_STEP_S,
+    McStudy,
+    run_batch,
+)
 from rh2_sim.studies.scenario import load_scenario
 
 RUN = dict(samples=4, batch_size=4, pre_roll_s=0.5, duration_s=1.5)

@@ -5,8 +5,8 @@ import pytest
 from scipy.stats import truncnorm
 
 from rh2_sim.params import table2_row
-from rh2_sim.studies.mc_case import POSITIVE_FLOOR_FRACTION, make_case
-from rh2_sim.studies.sampling import PHYSICAL, McDistribution, _truncated_normal, draw_sample
+from rh2_sim.studies.joint_case import PHYSICAL, POSITIVE_FLOOR_FRACTION, make_case
+from rh2_sim.studies.robustness.sampling import McDistribution, _truncated_normal, draw_sample
 
 STAT_TOL = 2e-3
 """Relative tolerance of moments computed on a fine uniform grid of the inverse CDF."""

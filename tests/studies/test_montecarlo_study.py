@@ -10,10 +10,10 @@ from rh2_sim.control import DriveCommand
 from rh2_sim.errors import ConfigError
 from rh2_sim.provenance import without_run_blocks
 from rh2_sim.studies.executor import open_executor
-from rh2_sim.studies.mc_case import make_case
-from rh2_sim.studies.mc_rows import simulate_cases
-from rh2_sim.studies.mc_study import McStudy, run_batch
-from rh2_sim.studies.montecarlo import run_montecarlo
+from rh2_sim.studies.joint_case import make_case
+from rh2_sim.studies.joint_case_batch import simulate_cases
+from rh2_sim.studies.robustness.montecarlo import run_montecarlo
+from rh2_sim.studies.robustness.study import McStudy, run_batch
 
 SHORT = dict(pre_roll_s=0.05, duration_s=0.15)
 """Tests check bookkeeping, not control quality: 0.2 s of closed loop per sample."""

@@ -8,10 +8,11 @@ import json
 import numpy as np
 import pytest
 
+from rh2_sim.control import GroupedController
 from rh2_sim.control.base import Observation, Reference
 from rh2_sim.planning import load_scenario, plan_gait
 from rh2_sim.robot import JOINT_NAMES
-from rh2_sim.walk import GroupedController, PlanReference, WalkConfig, run_walk
+from rh2_sim.walk import PlanReference, WalkConfig, run_walk
 from rh2_sim.walk.metrics import summarize
 
 ANKLE_KNEE_MAX_DEG = 1.0

@@ -13,7 +13,7 @@ from rh2_sim.control import SecondOrderModel
 from rh2_sim.control.registry import uses_model
 from rh2_sim.errors import ConfigError
 from rh2_sim.studies.gains import MODEL_FILE, gains_path, load_gains, load_identified_model
-from rh2_sim.studies.mc_case import Case
+from rh2_sim.studies.joint_case import Case
 from rh2_sim.studies.scenario import JointScenario
 
 __all__ = ["controller_setup", "scenario_case"]

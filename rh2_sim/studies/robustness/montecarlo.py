@@ -2,11 +2,12 @@
 
 :func:`run_montecarlo` submits the study's missing batches to a ``concurrent.futures``
 executor (:func:`~rh2_sim.studies.executor.open_executor`: local processes or Dask), writes
-each finished batch to the run directory (:class:`~rh2_sim.studies.rundir.RunDir`), and when
-all are there writes ``results.parquet`` (batches in index order), ``summary.json`` and
-``fig6.png``, then renames the directory into place. Results are a function of the
-:class:`~rh2_sim.studies.mc_study.McStudy` alone: the executor, the number of workers, the
-order of completion and interruptions do not change them.
+each finished batch to the resumable batch store
+(:class:`~rh2_sim.studies.batch_store.BatchStore`), and when all are there writes
+``results.parquet`` (batches in index order), ``summary.json`` and ``fig6.png``, then
+renames the directory into place. Results are a function of the
+:class:`~rh2_sim.studies.robustness.study.McStudy` alone: the executor, the number of
+workers, the order of completion and interruptions do not change them.
 """
 
 from __future__ import annotations
@@ -21,9 +22,9 @@ import pyarrow.parquet as pq
 
 from rh2_sim.progress import progress_bar
 from rh2_sim.provenance import provenance as take_provenance
-from rh2_sim.studies.mc_report import RESULTS_UNITS, plot_fig6, summarize, with_units
-from rh2_sim.studies.mc_study import McStudy, run_batch
-from rh2_sim.studies.rundir import RunDir
+from rh2_sim.studies.batch_store import BatchStore
+from rh2_sim.studies.robustness.report import RESULTS_UNITS, plot_fig6, summarize, with_units
+from rh2_sim.studies.robustness.study import McStudy, run_batch
 
 __all__ = ["run_montecarlo"]
 
@@ -43,14 +44,14 @@ def run_montecarlo(study: McStudy, out: str | Path, executor: Executor, *,
     Returns the summary (also written to ``out/summary.json``).
     """
     provenance = take_provenance() if provenance is None else provenance
-    rd = RunDir.open(out, study.manifest(), resume=resume)
+    rd = BatchStore.open(out, study.manifest(), resume=resume)
     try:
         return _run(study, rd, executor, progress, on_batch, max_in_flight, provenance)
     finally:
         rd.close()
 
 
-def _run(study: McStudy, rd: RunDir, executor: Executor, progress: bool | None,
+def _run(study: McStudy, rd: BatchStore, executor: Executor, progress: bool | None,
          on_batch: Callable[[int], None] | None, max_in_flight: int | None,
          provenance: dict) -> dict:
     done = rd.done(rows=lambda k: len(study.batch_indices(k)) * len(study.controllers))

@@ -1,4 +1,4 @@
-"""The run directory of a walk, written atomically (:mod:`rh2_sim.rundir`)."""
+"""The run directory of a walk, written atomically (:mod:`rh2_sim.run_directory`)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import numpy as np
 from rh2_sim.npz_header import save_npz
 from rh2_sim.planning import scenario_to_toml
 from rh2_sim.provenance import provenance as take_provenance
-from rh2_sim.rundir import atomic_run_dir
+from rh2_sim.run_directory import atomic_run_dir
 from rh2_sim.walk.bodies import BODY_ARRAYS
 from rh2_sim.walk.figures import plot_fig8, plot_fig9
 from rh2_sim.walk.metrics import foot_reference_m
@@ -53,7 +53,7 @@ def write_run(result: WalkResult, summary: Mapping, out: Path, prefix: str = "",
 def write_run_dir(out: Path, results: Mapping[str, tuple[WalkResult, Mapping]],
                   comparison: Mapping | None = None, provenance: Mapping | None = None) -> Path:
     """Write every run (one → files at top level; several → ``<controller>_`` prefixes)
-    into ``out`` atomically (:func:`rh2_sim.rundir.atomic_run_dir`: a temporary sibling of
+    into ``out`` atomically (:func:`rh2_sim.run_directory.atomic_run_dir`: a temporary sibling of
     this run is filled, then renamed). ``provenance`` (default: taken now) goes into every
     summary and the comparison."""
     out = Path(out)

@@ -33,11 +33,9 @@ from scipy.special import ndtr, ndtri
 from rh2_sim.params import TABLE2, JointFixtureParams
 from rh2_sim.params.validation import check_positive, check_range
 from rh2_sim.studies.feasibility import feasible_amplitude_rad, voltage_budget
+from rh2_sim.studies.joint_case import PHYSICAL
 
-__all__ = ["PHYSICAL", "SignalRanges", "McDistribution", "draw_sample"]
-
-PHYSICAL = tuple(r.symbol for r in TABLE2[:12])
-"""The twelve physical parameters drawn from truncated normals."""
+__all__ = ["SignalRanges", "McDistribution", "draw_sample"]
 
 
 def _paper_bounds() -> dict[str, tuple[float, float]]:

@@ -22,15 +22,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rh2_sim.bus import BusTiming
+from rh2_sim.bus import BusTiming, PerRowNoise
 from rh2_sim.control import JointController, StackedController
 from rh2_sim.params import ActuatorParams
 from rh2_sim.plant import build_fixture
 from rh2_sim.plant.fixture import DEFAULT_PHYSICS_STEP_S
 from rh2_sim.simulation import Sinusoid, SinusoidalLoad, run_closed_loop
 from rh2_sim.studies.benchmark import window_metrics
-from rh2_sim.studies.mc_case import Case
-from rh2_sim.studies.mc_noise import PerRowNoise
+from rh2_sim.studies.joint_case import Case
 
 __all__ = ["RowMetrics", "simulate_cases"]
 

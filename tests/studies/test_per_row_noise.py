@@ -1,10 +1,11 @@
-"""Per-row encoder noise of the Monte Carlo study: one generator per seed, drawn in blocks."""
+"""Per-row encoder noise (:class:`rh2_sim.bus.PerRowNoise`, used by the robustness studies):
+one generator per seed, drawn in blocks."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from rh2_sim.studies.mc_noise import PerRowNoise
+from rh2_sim.bus import PerRowNoise
 
 
 def test_blocks_give_the_values_of_one_draw_per_tick_from_each_rows_generator():

@@ -2,7 +2,7 @@
 
 A study claims ``<out>`` (:mod:`rh2_sim.claims`: a second study on the same ``--out`` stops
 at once), writes into the stable ``<out>.partial/`` (so that ``--resume`` finds it) and
-renames it to ``<out>`` only when complete (:mod:`rh2_sim.rundir`), so ``<out>`` either does
+renames it to ``<out>`` only when complete (:mod:`rh2_sim.run_directory`), so ``<out>`` either does
 not exist or holds a finished study. Inside the partial directory:
 
 - ``manifest.json``: the study definition; a resume must present the same one. The partial
@@ -12,8 +12,8 @@ not exist or holds a finished study. Inside the partial directory:
   name and renamed, so a file that exists is complete. A batch file that cannot be read
   back (truncated, corrupted) is reported on one line naming it and computed again.
 
-After an interrupt, :meth:`RunDir.open` with ``resume=True`` reopens the partial directory
-and :meth:`RunDir.done` tells which batches need not run again. Every refusal says how to
+After an interrupt, :meth:`BatchStore.open` with ``resume=True`` reopens the partial directory
+and :meth:`BatchStore.done` tells which batches need not run again. Every refusal says how to
 go on: ``--resume``, or which directory to delete.
 """
 
@@ -32,7 +32,7 @@ import pyarrow.parquet as pq
 
 from rh2_sim.claims import release
 from rh2_sim.errors import ConfigError
-from rh2_sim.rundir import (
+from rh2_sim.run_directory import (
     check_destination,
     commit,
     fsync_tree,
@@ -42,7 +42,7 @@ from rh2_sim.rundir import (
     write_atomic,
 )
 
-__all__ = ["RunDir"]
+__all__ = ["BatchStore"]
 
 _BATCH = re.compile(r"batch_(\d{5})\.parquet")
 
@@ -51,7 +51,7 @@ def _canonical(manifest: dict) -> dict:
     return json.loads(json.dumps(manifest))
 
 
-class RunDir:
+class BatchStore:
     """The partial directory of one study run (see module docstring)."""
 
     def __init__(self, out: Path):
@@ -60,7 +60,7 @@ class RunDir:
         self.batches = self.partial / "batches"
 
     @classmethod
-    def open(cls, out: str | Path, manifest: dict, *, resume: bool = False) -> RunDir:
+    def open(cls, out: str | Path, manifest: dict, *, resume: bool = False) -> BatchStore:
         """Claim ``out`` and create (or, with ``resume``, reopen) its partial directory.
         The claim is held until :meth:`finish` or :meth:`close`."""
         rd = cls(check_destination(out))

@@ -2,8 +2,8 @@
 
 Samples are split into fixed batches of ``batch_size`` consecutive indices; batch k is one
 MuJoCo model holding samples ``[k b, (k + 1) b)`` × every controller
-(:func:`~rh2_sim.studies.mc_rows.simulate_cases`). Each sample's values and noise seed come
-from :func:`~rh2_sim.studies.sampling.draw_sample` by its index alone.
+(:func:`~rh2_sim.studies.joint_case_batch.simulate_cases`). Each sample's values and noise seed come
+from :func:`~rh2_sim.studies.robustness.sampling.draw_sample` by its index alone.
 """
 
 from __future__ import annotations
@@ -23,9 +23,9 @@ from rh2_sim.physics_steps import MC_PHYSICS_STEP_S
 from rh2_sim.plant.fixture import INTEGRATORS
 from rh2_sim.studies.benchmark import check_names
 from rh2_sim.studies.gains import build_controllers
-from rh2_sim.studies.mc_case import SYMBOLS, Case, make_case
-from rh2_sim.studies.mc_rows import simulate_cases
-from rh2_sim.studies.sampling import McDistribution, draw_sample
+from rh2_sim.studies.joint_case import SYMBOLS, Case, make_case
+from rh2_sim.studies.joint_case_batch import simulate_cases
+from rh2_sim.studies.robustness.sampling import McDistribution, draw_sample
 
 __all__ = ["McStudy", "run_batch", "STUDY_PHYSICS_STEP_S", "STUDY_INTEGRATOR"]
 

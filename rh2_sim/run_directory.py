@@ -53,7 +53,7 @@ __all__ = [
 
 def partial_path(out: str | Path) -> Path:
     """The stable partial directory of a resumable study of ``out``: ``<out>.partial``
-    (:mod:`rh2_sim.studies.rundir`; ``--resume`` finds it there)."""
+    (:mod:`rh2_sim.studies.batch_store`; ``--resume`` finds it there)."""
     out = Path(out)
     return out.with_name(out.name + ".partial")
 

@@ -23,7 +23,8 @@ from rh2_sim.errors import ConfigError
 from rh2_sim.params import TABLE2, BusParams, JointFixtureParams, table2_row
 from rh2_sim.plant.fixture import DEFAULT_PHYSICS_STEP_S
 
-__all__ = ["Case", "make_case", "POSITIVE_FLOOR_FRACTION", "STRICTLY_POSITIVE", "SYMBOLS"]
+__all__ = ["Case", "make_case", "PHYSICAL", "POSITIVE_FLOOR_FRACTION", "STRICTLY_POSITIVE",
+           "SYMBOLS"]
 
 POSITIVE_FLOOR_FRACTION = 1e-3
 """Parameters that must stay > 0 are floored at this fraction of their nominal value."""
@@ -31,6 +32,9 @@ STRICTLY_POSITIVE = ("R_m", "L_m", "K_b", "K_t", "J_m", "c", "J_l")
 """Table 2 symbols the plant requires > 0 (the others may be 0)."""
 SYMBOLS = tuple(r.symbol for r in TABLE2)
 """All sixteen Table 2 symbols, in the paper's order."""
+PHYSICAL = SYMBOLS[:12]
+"""The twelve physical parameters (the plant's; the last four are the signals'), which a
+stability domain searches and a Monte Carlo sample draws."""
 
 
 @dataclass(frozen=True)
