@@ -21,6 +21,7 @@ from rh2_sim.robot.rh2 import LEG_JOINTS, SIDES
 
 __all__ = ["JointActuator", "load_actuators"]
 
+
 @dataclass(frozen=True)
 class JointActuator:
     """One leg joint's actuator and its ratings (joint side, SI units)."""
