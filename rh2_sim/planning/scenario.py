@@ -17,7 +17,9 @@ from rh2_sim.config import to_dict
 from rh2_sim.control import registry as controllers
 from rh2_sim.errors import ParameterError, did_you_mean
 from rh2_sim.params.bus import BusParams
+from rh2_sim.params.disturbances import PlantErrors, Push
 from rh2_sim.params.faults import BusFaults
+from rh2_sim.params.sensors import SensorNoise
 from rh2_sim.params.validation import (
     check_choice,
     check_nonnegative,
@@ -299,9 +301,18 @@ class Scenario:
     :class:`BusParams` as a joint scenario's ``[bus]``); its ``faults`` stay empty: a walk's
     faults are :attr:`faults` (joints by name, plan time)."""
     faults: FaultsSpec = field(default_factory=FaultsSpec)
+    disturbances: tuple[Push, ...] = ()
+    """Pushes on the simulated robot (``[[disturbances]]``; simulation time)."""
+    plant: PlantErrors = field(default_factory=PlantErrors)
+    """How the simulated robot differs from the planned one (``[plant]``)."""
+    sensors: SensorNoise = field(default_factory=SensorNoise)
+    """Noise of the IMU and ankle force/torque readings (``[sensors]``)."""
 
     def __post_init__(self) -> None:
         check_run_name("name", self.name)
+        if not isinstance(self.disturbances, tuple) or not all(
+                isinstance(p, Push) for p in self.disturbances):
+            raise ParameterError("disturbances", self.disturbances, "a tuple of Push")
         check_range("bus.cycle_s", self.bus.cycle_s, 1e-4, 0.1)
         check_range("bus.sensor_delay_s", self.bus.sensor_delay_s, 0.0, 1.0)
         check_range("bus.actuator_delay_s", self.bus.actuator_delay_s, 0.0, 1.0)
@@ -320,4 +331,6 @@ class Scenario:
         out["robot"]["urdf_path"] = recorded_path(self.robot.urdf_path)
         del out["timing"]["control_dt_s"]  # = bus.cycle_s
         del out["bus"]["faults"]  # always none; the walk's are [faults]
+        if not self.disturbances:  # written as [[disturbances]] tables when there are some
+            del out["disturbances"]
         return out

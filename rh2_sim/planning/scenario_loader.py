@@ -15,6 +15,7 @@ from pathlib import Path
 from rh2_sim.config import check_keys, check_schema, dump_toml, from_dict, load_toml, table_of
 from rh2_sim.errors import ConfigError, did_you_mean
 from rh2_sim.params import BusFaults, BusParams
+from rh2_sim.params.disturbances import Push
 from rh2_sim.planning.scenario import RobotSpec, Scenario, TimingSpec
 from rh2_sim.planning.urdf_check import validate_robot_urdf
 from rh2_sim.resources import GAITS_DIR, resolve_path
@@ -31,7 +32,8 @@ MOVED_KEYS = {
 }
 """Keys of older walk scenarios → where they are now (refused, naming the new place)."""
 
-_TABLES = ("step", "timing", "com", "robot", "closed_loop", "bus", "faults")
+_TABLES = ("step", "timing", "com", "robot", "closed_loop", "bus", "faults", "plant",
+           "sensors", "disturbances")
 
 
 def scenario_from_dict(data: dict, base_dir: Path | None = None) -> Scenario:
@@ -49,9 +51,19 @@ def scenario_from_dict(data: dict, base_dir: Path | None = None) -> Scenario:
     if "urdf_path" in robot:
         check_path_text("robot.urdf_path", robot["urdf_path"])
         robot["urdf_path"] = resolve_path(str(robot["urdf_path"]), base_dir, "robot.urdf_path")
-    rest = {k: v for k, v in data.items() if k not in ("bus", "timing", "robot")}
+    rest = {k: v for k, v in data.items()
+            if k not in ("bus", "timing", "robot", "disturbances")}
     return from_dict(Scenario, rest, "", moved=MOVED_KEYS, bus=bus, timing=timing,
-                     robot=from_dict(RobotSpec, robot, "robot"))
+                     robot=from_dict(RobotSpec, robot, "robot"),
+                     disturbances=_disturbances(data.get("disturbances", [])))
+
+
+def _disturbances(tables: object) -> tuple[Push, ...]:
+    """The ``[[disturbances]]`` array of tables, each a :class:`Push`."""
+    if not isinstance(tables, list) or not all(isinstance(t, dict) for t in tables):
+        raise ConfigError("disturbances must be an array of tables ([[disturbances]]), "
+                          f"got {tables!r}")
+    return tuple(from_dict(Push, t, "disturbances") for t in tables)
 
 
 def resolve_scenario_path(path: str | Path) -> Path:

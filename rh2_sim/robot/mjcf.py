@@ -10,7 +10,8 @@ nothing), ``sole`` (the contact boxes), ``frame`` (sites). Sensors (read-only, n
 the physics): a trunk IMU (``imu`` site at the root body's origin: ``framequat``, ``gyro``,
 ``accelerometer``) and a 6-axis force/torque sensor at each ankle (``<side>_ankle`` site at
 the origin of the sole's body, the ankle-roll joint: ``force`` and ``torque``, the
-interaction between the foot and the link above it, in the site frame).
+interaction between the foot and the link above it, in the site frame), delayed by the
+bus's T_sc like the encoders (MuJoCo sensor history).
 :data:`SENSORS` names them. ``floor=False`` leaves out floor and light (the robot file that
 a ``scene.xml`` includes, :func:`scene_mjcf`).
 
@@ -87,13 +88,21 @@ _SENSOR_TYPES = {"framequat": mujoco.mjtSensor.mjSENS_FRAMEQUAT,
 
 
 def _add_sensors(spec: mujoco.MjSpec, description: RobotDescription,
-                 bodies: dict[str, mujoco.MjsBody], frame: mujoco.MjsDefault) -> None:
+                 bodies: dict[str, mujoco.MjsBody], frame: mujoco.MjsDefault,
+                 bus: BusParams) -> None:
     bodies[description.root].add_site(frame, name=IMU_SITE, pos=[0.0, 0.0, 0.0])
     for sole in description.soles:
         bodies[sole.link].add_site(frame, name=_ankle_site(sole.name), pos=[0.0, 0.0, 0.0])
+    n_sc = round(bus.sensor_delay_s / spec.option.timestep)  # whole: checked by the drives
     for name, (kind, site) in robot_sensors(description).items():
-        spec.add_sensor(name=name, type=_SENSOR_TYPES[kind],
-                        objtype=mujoco.mjtObj.mjOBJ_SITE, objname=site)
+        sensor = spec.add_sensor(name=name, type=_SENSOR_TYPES[kind],
+                                 objtype=mujoco.mjtObj.mjOBJ_SITE, objname=site)
+        # the encoders' T_sc (rh2_sim.plant.add_joint_drive): after mj_step a sensor holds
+        # the value computed at the step's start, so a history delay of n_sc − 1 steps
+        # reads the value at t − T_sc at a tick t (T_sc <= one step: one step old)
+        if n_sc > 1:
+            sensor.nsample = n_sc - 1
+            sensor.delay = (n_sc - 1) * spec.option.timestep
 
 
 def _classes(spec: mujoco.MjSpec, robot: str,
@@ -226,7 +235,7 @@ def build_spec(
         for joint in description.joints:
             add_drive(spec, bodies[joint.parent], joint.name, drives[joint.name],
                       bus or BusParams(), pos=joint.origin_m, axis=joint.axis)
-    _add_sensors(spec, description, bodies, classes["frame"])
+    _add_sensors(spec, description, bodies, classes["frame"], bus or BusParams())
     return spec
 
 

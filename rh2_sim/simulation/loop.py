@@ -11,6 +11,7 @@ import numpy as np
 from rh2_sim.bus import BusTiming
 from rh2_sim.control.base import JointController
 from rh2_sim.plant.plant import Plant
+from rh2_sim.simulation.pushes import PushSchedule
 from rh2_sim.simulation.recorders import JointRecorder, Recorder
 from rh2_sim.simulation.recording import Recording
 from rh2_sim.simulation.signals import LoadSignal, ReferenceSignal
@@ -33,6 +34,7 @@ def run_closed_loop(
     initial_qpos: np.ndarray | None = None,
     fault_rng: np.random.Generator | None = None,
     recorders: Sequence[Recorder] = (),
+    pushes: PushSchedule | None = None,
 ) -> tuple[Recording, np.ndarray]:
     """Run ``duration_s`` of closed loop from rest at θ_d(0); return the joint recording and
     a boolean array (n_sim, n_joint) marking runaway drives.
@@ -46,10 +48,13 @@ def run_closed_loop(
     recorders have recorded, before the physics advances (progress, or raising
     :class:`DivergenceError` on a fall). ``initial_qpos`` sets the full configuration at
     reset (free-floating robots); the links then start at θ_d(0). Bus faults configured in
-    ``timing`` draw from ``fault_rng`` (default: a generator seeded with 0).
+    ``timing`` draw from ``fault_rng`` (default: a generator seeded with 0). ``pushes``
+    apply external forces at their exact physics steps
+    (:class:`~rh2_sim.simulation.pushes.PushSchedule`).
     """
     stepper = ClosedLoopStepper(plant, controller, reference, timing, noise, load=load,
-                                raise_on_divergence=raise_on_divergence, fault_rng=fault_rng)
+                                raise_on_divergence=raise_on_divergence, fault_rng=fault_rng,
+                                pushes=pushes)
     n_tick = stepper.ticks_in(duration_s)
     stepper.reset(initial_qpos)
     joints = JointRecorder()

@@ -22,6 +22,7 @@ from rh2_sim.bus import BusTiming, CommandBuffer, FaultInjector
 from rh2_sim.control.base import JointController, Observation
 from rh2_sim.errors import ConfigError, DivergenceError
 from rh2_sim.plant.plant import Plant
+from rh2_sim.simulation.pushes import PushSchedule
 from rh2_sim.simulation.signals import LoadSignal, ReferenceSignal
 
 __all__ = ["ClosedLoopStepper", "RUNAWAY_LINK_RAD", "RUNAWAY_LINK_RAD_S"]
@@ -106,13 +107,17 @@ class ClosedLoopStepper:
                  timing: BusTiming, noise: Callable[[np.ndarray], np.ndarray], *,
                  load: LoadSignal | None = None,
                  raise_on_divergence: bool = True,
-                 fault_rng: np.random.Generator | None = None):
+                 fault_rng: np.random.Generator | None = None,
+                 pushes: PushSchedule | None = None):
         if not plant.closed_loop:
             raise ConfigError("the closed loop needs a plant built with closed_loop=True")
         if abs(plant.model.opt.timestep - timing.physics_step_s) > 1e-15:
             raise ConfigError("bus timing and plant use different physics steps")
         self.plant, self.controller, self.reference = plant, controller, reference
         self.timing, self.noise, self.load = timing, noise, load
+        if pushes is not None and load is not None:
+            raise ConfigError("the closed loop applies a load signal or pushes, not both")
+        self.pushes = pushes
         self.raise_on_divergence = raise_on_divergence
         self._fault_rng = fault_rng
         self.shape = plant.shape
@@ -207,9 +212,14 @@ class ClosedLoopStepper:
 
     def advance(self) -> None:
         """Step the physics over the control period after the last :meth:`send` (with the
-        load signal's torque at every physics step, if any); flag a MuJoCo reset."""
+        load signal's torque at every physics step, if any, or the pushes' forces at their
+        exact physics steps, :class:`~rh2_sim.simulation.pushes.PushSchedule`); flag a
+        MuJoCo reset."""
         plant, cyc, step = self.plant, self.cycle_steps, self._step
-        if self.load is None:
+        pushes = self.pushes
+        if pushes is not None and pushes.touches(step, cyc):
+            pushes.step(plant, step, cyc)
+        elif self.load is None:
             plant.step(cyc)
         else:
             plant.step_with_load(self.load((step + np.arange(cyc)) * self.physics_step_s))

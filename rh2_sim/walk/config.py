@@ -71,6 +71,10 @@ class WalkConfig:
                                  f"names that include the {len(robot.joint_names)} leg joints "
                                  "the walk drives; missing: " + ", ".join(missing))
         object.__setattr__(self, "gains_path", Path(self.gains_path or robot.gains_path))
+        if self.scenario.disturbances or not self.scenario.plant.nominal:
+            from rh2_sim.walk.plant_errors import check_walk_plant  # builds the model
+
+            check_walk_plant(self)
 
     @property
     def robot(self) -> str:

@@ -3,19 +3,25 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
 
 from rh2_sim.params import BusParams
+from rh2_sim.params.disturbances import PlantErrors
 from rh2_sim.physics_steps import WALK_PHYSICS_STEP_S
 from rh2_sim.plant import DriveElements, Plant, add_joint_drive
 from rh2_sim.robot import ContactParams, build_spec, load_actuators
 from rh2_sim.robot.mjcf import ROOT_JOINT_NAME
 from rh2_sim.robot.registry import DEFAULT_ROBOT, robot_entry
 
-__all__ = ["LegPlant", "build_leg_plant"]
+__all__ = ["LegPlant", "build_leg_plant", "PAYLOAD_BODY", "PAYLOAD_RADIUS_M"]
+
+PAYLOAD_BODY = "payload"
+"""The body a ``[plant]`` payload adds to the simulated model (welded to the trunk)."""
+PAYLOAD_RADIUS_M = 0.05
+"""The payload's inertia is a solid sphere's of this radius [m] (2/5 m r²)."""
 
 
 @dataclass(frozen=True)
@@ -51,10 +57,17 @@ class LegPlant:
 
 
 def build_leg_plant(bus: BusParams, physics_step_s: float = WALK_PHYSICS_STEP_S,
-                    robot: str = DEFAULT_ROBOT) -> LegPlant:
+                    robot: str = DEFAULT_ROBOT,
+                    errors: PlantErrors | None = None) -> LegPlant:
     """Compile the registered ``robot`` standing on the floor with every joint's drive
     (``models/<robot>`` actuators), bus delays ``bus`` and physics step ``physics_step_s``
-    [s]."""
+    [s]. The trunk IMU and ankle force/torque sensors are delayed by the bus's T_sc like
+    the encoders (:func:`rh2_sim.robot.build_spec`).
+
+    ``errors`` (default: none) makes the simulated robot differ from the nominal one the
+    planner and the controllers know: a payload body welded to the trunk, the sole–floor
+    friction, every spring's stiffness and every drive's Coulomb and viscous friction
+    scaled. The returned ``stiffness_nm_per_rad``, ``peak_*`` stay the nominal ratings."""
     selected = robot_entry(robot)
     actuators = load_actuators(selected.actuators_path)
     elements: dict[str, DriveElements] = {}
@@ -68,8 +81,17 @@ def build_leg_plant(bus: BusParams, physics_step_s: float = WALK_PHYSICS_STEP_S,
                       drives={n: a.params for n, a in actuators.items()},
                       add_drive=record, bus=bus, timestep_s=physics_step_s,
                       root_height_m=selected.root_height_m())
+    errors = errors or PlantErrors()
+    if errors.payload_kg > 0.0:
+        mass = errors.payload_kg
+        spec.body(selected.description().root).add_body(
+            name=PAYLOAD_BODY, pos=list(errors.payload_offset_m), mass=mass,
+            inertia=[0.4 * mass * PAYLOAD_RADIUS_M ** 2] * 3, explicitinertial=True)
     model = spec.compile()
     names = selected.joint_names
+    if not errors.nominal:
+        soles = [model.geom(sole.name).id for sole in selected.description().soles]
+        elements = _scale_model(model, elements, errors, soles)
     ratio = np.array([[actuators[n].params.gear.ratio for n in names]])
     plant = Plant(model, [[elements[n] for n in names]], ratio)
     return LegPlant(
@@ -80,6 +102,19 @@ def build_leg_plant(bus: BusParams, physics_step_s: float = WALK_PHYSICS_STEP_S,
         peak_current_a=np.array([actuators[n].params.motor.current_limit_a for n in names]),
         peak_torque_nm=np.array([actuators[n].peak_torque_nm for n in names]),
     )
+
+
+def _scale_model(model: mujoco.MjModel, elements: dict[str, DriveElements],
+                 errors: PlantErrors, soles: list[int]) -> dict[str, DriveElements]:
+    """Apply ``errors``' floor friction and scales to the compiled ``model`` (in place);
+    return the drive elements with the Coulomb asymmetry scaled as well. ``soles``: the
+    sole geoms (their priority makes their friction the sole–floor contact's)."""
+    model.geom_friction[soles, 0] = errors.floor_friction
+    model.tendon_stiffness[:] *= errors.stiffness_scale  # the drives' springs
+    model.dof_frictionloss[:] *= errors.friction_scale
+    model.dof_damping[:] *= errors.friction_scale
+    return {n: replace(el, coulomb_asymmetry_nm=el.coulomb_asymmetry_nm * errors.friction_scale)
+            for n, el in elements.items()}
 
 
 DEFAULT_SINK_M = ContactParams().sink_m

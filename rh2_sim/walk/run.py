@@ -12,6 +12,7 @@ from rh2_sim.bus import BusTiming, EncoderNoise
 from rh2_sim.planning import GaitPlan, plan_gait
 from rh2_sim.robot.registry import robot_entry
 from rh2_sim.simulation import fault_generator, run_closed_loop
+from rh2_sim.simulation.pushes import PushSchedule
 from rh2_sim.simulation.recording import Recording
 from rh2_sim.walk.bodies import BodyRecorder, BodyRecording
 from rh2_sim.walk.config import WalkConfig
@@ -84,7 +85,7 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     bus = replace(sc.bus, faults=sc.faults.bus_faults(robot_entry(config.robot).joint_names,
                                                       config.settle_s))
     assert config.gains_path is not None  # WalkConfig.__post_init__ resolves it
-    legs = build_leg_plant(bus, config.physics_step_s, config.robot)
+    legs = build_leg_plant(bus, config.physics_step_s, config.robot, sc.plant)
     cols = [plan.joint_names.index(n) for n in legs.joint_names]
     reference = PlanReference(plan.time_s, plan.q_rad[:, cols], plan.qd_rad_per_s[:, cols],
                               plan.qdd_rad_per_s2[:, cols], time_offset_s=config.settle_s)
@@ -95,12 +96,15 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     qpos = legs.qpos_from_plan(plan.configuration[0], plan.q_rad[0, cols], DEFAULT_SINK_M)
     duration_s = config.duration_for_s(plan.gait.duration_s)  # the plan's, whatever its gait
     bodies = BodyRecorder()
+    pushes = (PushSchedule(sc.disturbances, legs.model, config.physics_step_s)
+              if sc.disturbances else None)
     start = time.perf_counter()
     joints, diverged = run_closed_loop(legs.plant, controller, reference, timing, noise,
                                        duration_s, recorders=(bodies,),
                                        on_tick=on_tick, initial_qpos=qpos,
                                        raise_on_divergence=False,
-                                       fault_rng=fault_generator(config.seed))
+                                       fault_rng=fault_generator(config.seed),
+                                       pushes=pushes)
     wall = time.perf_counter() - start
     index = np.clip(np.arange(joints.time_s.size) - config.settle_ticks, 0, plan.n_samples - 1)
     return WalkResult(config, plan, gains, legs, joints, bodies.result(), index, wall,

@@ -111,6 +111,9 @@ def test_sensors_exist_with_their_types(scene):
 
 def test_imu_reads_the_upright_trunk(scene):
     _, _, _, model = scene
+    model = mujoco.MjModel.from_xml_path(str(scene[2]))
+    assert model.sensor_delay[model.sensor("imu_orientation").id] > 0  # T_sc, as encoders
+    model.sensor_delay[:] = 0.0  # the value computed now, not the (empty) history's
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key(STAND_KEY).id)
     mujoco.mj_forward(model, data)

@@ -238,13 +238,13 @@
     <jointpos joint="right_ankle_pitch_rotor" name="right_ankle_pitch_motor_pos"/>
     <jointpos joint="right_ankle_roll" name="right_ankle_roll_link_pos" nsample="9" delay="0.0018000000000000002"/>
     <jointpos joint="right_ankle_roll_rotor" name="right_ankle_roll_motor_pos"/>
-    <framequat objtype="site" objname="imu" name="imu_orientation"/>
-    <gyro site="imu" name="imu_gyro"/>
-    <accelerometer site="imu" name="imu_accelerometer"/>
-    <force site="left_ankle" name="left_ankle_force"/>
-    <torque site="left_ankle" name="left_ankle_torque"/>
-    <force site="right_ankle" name="right_ankle_force"/>
-    <torque site="right_ankle" name="right_ankle_torque"/>
+    <framequat objtype="site" objname="imu" name="imu_orientation" nsample="9" delay="0.0018000000000000002"/>
+    <gyro site="imu" name="imu_gyro" nsample="9" delay="0.0018000000000000002"/>
+    <accelerometer site="imu" name="imu_accelerometer" nsample="9" delay="0.0018000000000000002"/>
+    <force site="left_ankle" name="left_ankle_force" nsample="9" delay="0.0018000000000000002"/>
+    <torque site="left_ankle" name="left_ankle_torque" nsample="9" delay="0.0018000000000000002"/>
+    <force site="right_ankle" name="right_ankle_force" nsample="9" delay="0.0018000000000000002"/>
+    <torque site="right_ankle" name="right_ankle_torque" nsample="9" delay="0.0018000000000000002"/>
   </sensor>
 
   <keyframe>
