@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from rh2_sim.config import to_dict
 from rh2_sim.simulation import RUNAWAY_LINK_RAD
 from rh2_sim.walk.falls import FallCriteria, detect_fall
 from rh2_sim.walk.phases import stance_masks, swing_foot
@@ -131,4 +132,20 @@ def summarize(result: WalkResult, criteria: FallCriteria | None = None) -> dict:
         "phases": phases,
         "timing": {"sim_time_s": result.sim_time_s, "wall_time_s": result.wall_time_s,
                    "realtime_factor": result.realtime_factor},
+        **_disturbances_and_zmp(result),
+    }
+
+
+def _disturbances_and_zmp(result: WalkResult) -> dict:
+    """The measured ZMP's ``zmp`` block, and the scenario's disturbances, plant errors and
+    sensor noise echoed (``disturbances``: each push with its impulse [N·s])."""
+    from rh2_sim.walk.zmp import zmp_summary  # zmp reads this module's foot references
+
+    sc = result.config.scenario
+    return {
+        "zmp": zmp_summary(result),
+        "disturbances": [{**to_dict(p), "stop_s": p.stop_s, "impulse_n_s": list(p.impulse_n_s)}
+                         for p in sc.disturbances],
+        "plant": {**to_dict(sc.plant), "nominal": sc.plant.nominal},
+        "sensors": to_dict(sc.sensors),
     }

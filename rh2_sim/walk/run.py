@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -13,6 +13,7 @@ from rh2_sim.planning import GaitPlan, plan_gait
 from rh2_sim.robot.registry import robot_entry
 from rh2_sim.simulation import fault_generator, run_closed_loop
 from rh2_sim.simulation.pushes import PushSchedule
+from rh2_sim.simulation.recorders import Recorder
 from rh2_sim.simulation.recording import Recording
 from rh2_sim.walk.bodies import BodyRecorder, BodyRecording
 from rh2_sim.walk.config import WalkConfig
@@ -20,6 +21,7 @@ from rh2_sim.walk.gains import LegGains, load_leg_gains
 from rh2_sim.walk.legs import DEFAULT_SINK_M, LegPlant, build_leg_plant
 from rh2_sim.walk.phases import phase_windows_s
 from rh2_sim.walk.reference import PlanReference
+from rh2_sim.walk.sensors import SensorRecorder, SensorRecording, sensor_generator
 
 __all__ = ["WalkResult", "run_walk", "walk_recording_bytes"]
 
@@ -35,6 +37,8 @@ class WalkResult:
     joints: Recording
     """Joint recording, (n_tick, 1, 12)."""
     bodies: BodyRecording
+    sensors: SensorRecording
+    """What the robot's IMU and ankle F/T read at each tick (through the bus)."""
     plan_index: np.ndarray
     """Plan sample of each tick (clipped to the plan), shape (n_tick,)."""
     wall_time_s: float
@@ -63,7 +67,7 @@ class WalkResult:
 def walk_recording_bytes(config: WalkConfig, n_runs: int = 1) -> float:
     """A lower bound of the memory ``n_runs`` walks of ``config`` (one shared plan) fill
     [bytes]: the plan (a configuration, its rates and the joint references per control
-    sample), per run the joint recording and the body recording (at least one body per
+    sample), per run the joint, sensor and body recordings (at least one body per
     joint, plus the trunk), all float64. Checked before planning, so an absurd duration is
     refused at once."""
     n_joint = len(robot_entry(config.robot).joint_names)
@@ -72,14 +76,17 @@ def walk_recording_bytes(config: WalkConfig, n_runs: int = 1) -> float:
     n_tick = config.duration_s / dt
     plan_floats = (n_joint + 7) + 2 * (n_joint + 6) + 3 * n_joint  # q, v, a; q, qd, qdd
     body_floats = 7 * (n_joint + 1) + 6 + 3 + 1 + 2 + 1  # pose per body, soles, CoM, ...
+    body_floats += 2 * (4 + 3 + 3 + 12) + 2 + 4  # sensors: raw and noisy, feet's Fz, CoP
     return 8 * n_plan * plan_floats + n_runs * (8 * n_tick * body_floats
                                                 + Recording.bytes_for(n_tick, n_joint))
 
 
 def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
-             on_tick: Callable[[int, float], None] | None = None) -> WalkResult:
+             on_tick: Callable[[int, float], None] | None = None,
+             recorders: Sequence[Recorder] = ()) -> WalkResult:
     """Simulate ``config``; ``plan`` (the scenario's) is computed when not given.
-    ``on_tick(k, t)`` is called at every control tick (progress)."""
+    ``on_tick(k, t)`` is called at every control tick (progress); ``recorders`` record
+    more channels (read their ``result()`` afterwards)."""
     sc = config.scenario
     plan = plan_gait(sc) if plan is None else plan
     bus = replace(sc.bus, faults=sc.faults.bus_faults(robot_entry(config.robot).joint_names,
@@ -96,16 +103,17 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     qpos = legs.qpos_from_plan(plan.configuration[0], plan.q_rad[0, cols], DEFAULT_SINK_M)
     duration_s = config.duration_for_s(plan.gait.duration_s)  # the plan's, whatever its gait
     bodies = BodyRecorder()
+    sensors = SensorRecorder(sc.sensors, sensor_generator(config.seed))
     pushes = (PushSchedule(sc.disturbances, legs.model, config.physics_step_s)
               if sc.disturbances else None)
     start = time.perf_counter()
     joints, diverged = run_closed_loop(legs.plant, controller, reference, timing, noise,
-                                       duration_s, recorders=(bodies,),
+                                       duration_s, recorders=(bodies, sensors, *recorders),
                                        on_tick=on_tick, initial_qpos=qpos,
                                        raise_on_divergence=False,
                                        fault_rng=fault_generator(config.seed),
                                        pushes=pushes)
     wall = time.perf_counter() - start
     index = np.clip(np.arange(joints.time_s.size) - config.settle_ticks, 0, plan.n_samples - 1)
-    return WalkResult(config, plan, gains, legs, joints, bodies.result(), index, wall,
-                      bool(diverged.any()))
+    return WalkResult(config, plan, gains, legs, joints, bodies.result(), sensors.result(),
+                      index, wall, bool(diverged.any()))

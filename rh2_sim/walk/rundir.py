@@ -16,6 +16,8 @@ from rh2_sim.walk.bodies import BODY_ARRAYS
 from rh2_sim.walk.figures import plot_fig8, plot_fig9
 from rh2_sim.walk.metrics import foot_reference_m
 from rh2_sim.walk.run import WalkResult
+from rh2_sim.walk.sensors import SENSOR_ARRAYS, SIDES
+from rh2_sim.walk.zmp import MEASURED_ZMP_ARRAY, measured_zmp_m
 
 __all__ = ["NO_WALK_LOAD", "write_run", "write_run_dir"]
 
@@ -43,6 +45,10 @@ def write_run(result: WalkResult, summary: Mapping, out: Path, prefix: str = "",
               "right_sole_reference_m": foot_reference_m(result, "right"),
               "com_reference_m": result.plan.com_m[result.plan_index], **bodies.arrays()},
              BODY_ARRAYS, {"body": bodies.body_names, "xyz": "xyz", "wxyz": "wxyz"})
+    save_npz(out / f"{prefix}sensors.npz",
+             {**result.sensors.arrays(), "zmp_m": measured_zmp_m(result)},
+             {**SENSOR_ARRAYS, "zmp_m": MEASURED_ZMP_ARRAY},
+             {"foot": list(SIDES), "xyz": "xyz", "wxyz": "wxyz", "xy": "xy"})
     summary = {**summary, "provenance": dict(provenance or take_provenance())}
     (out / f"{prefix}summary.json").write_text(json.dumps(summary, indent=2) + "\n",
                                                encoding="utf-8")

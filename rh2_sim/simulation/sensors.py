@@ -1,0 +1,144 @@
+"""The robot's own sensors read through the bus: the trunk IMU (orientation, gyro,
+accelerometer) and each ankle's 6-axis force/torque sensor, at the control tick.
+
+The sensors are MuJoCo sensors of the generated model (:func:`rh2_sim.robot.robot_sensors`)
+with the encoders' history delay: at a tick t they hold the value at t − T_sc, exactly
+(``T_sc`` a whole number of physics steps; T_sc ≤ one step reads the value one step old,
+MuJoCo computing sensors at a step's start). :meth:`RobotSensors.reset` fills the history
+with the reset state's values (as :meth:`rh2_sim.plant.Plant.reset` does for the encoders),
+so the first ticks read a robot that stood so forever. Additive white Gaussian noise
+(:class:`rh2_sim.params.SensorNoise`) comes from this object's own generator; the
+orientation's is a random rotation q ⊗ exp(δ/2), δ ~ N(0, σ² I₃). Nothing here reads
+MuJoCo's state: only ``sensordata``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from rh2_sim.params.sensors import SensorNoise
+from rh2_sim.robot.mjcf import IMU_SITE
+
+__all__ = ["RobotSensors", "SensorSample", "quaternion_multiply"]
+
+
+@dataclass(frozen=True)
+class SensorSample:
+    """One tick's readings (site frames: the IMU's is the trunk's, an ankle's its foot's)."""
+
+    orientation_wxyz: np.ndarray
+    """Trunk orientation in the world, unit quaternion (w, x, y, z), shape (4,)."""
+    gyro_rad_s: np.ndarray
+    """Trunk angular velocity [rad/s], IMU frame, shape (3,)."""
+    accelerometer_m_s2: np.ndarray
+    """Specific force (acceleration minus gravity) [m/s²], IMU frame, shape (3,)."""
+    ankle_force_n: np.ndarray
+    """Force the leg exerts on each foot [N], ankle site frame, shape (n_foot, 3)
+    (MuJoCo's ``force`` sensor: the interaction between the foot and its parent)."""
+    ankle_torque_nm: np.ndarray
+    """Torque about each ankle site [N·m], ankle site frame, shape (n_foot, 3)."""
+
+
+def quaternion_multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Hamilton product p ⊗ q of (…, 4) quaternions (w, x, y, z)."""
+    pw, px, py, pz = np.moveaxis(p, -1, 0)
+    qw, qx, qy, qz = np.moveaxis(q, -1, 0)
+    return np.stack([pw * qw - px * qx - py * qy - pz * qz,
+                     pw * qx + px * qw + py * qz - pz * qy,
+                     pw * qy - px * qz + py * qw + pz * qx,
+                     pw * qz + px * qy - py * qx + pz * qw], axis=-1)
+
+
+def _small_rotation(delta: np.ndarray) -> np.ndarray:
+    """Unit quaternion of the rotation vector ``delta`` (…, 3) [rad]."""
+    angle = np.linalg.norm(delta, axis=-1, keepdims=True)
+    half = 0.5 * angle
+    axis = np.divide(delta, angle, out=np.zeros_like(delta), where=angle > 0)
+    return np.concatenate([np.cos(half), np.sin(half) * axis], axis=-1)
+
+
+class RobotSensors:
+    """The IMU and the ankles' F/T of one walk model (:func:`rh2_sim.walk.build_leg_plant`),
+    read with noise ``noise`` drawn from ``rng`` (its own: nothing else may draw from it).
+    ``ankles``: the ankle sites' names (``left_ankle``, ``right_ankle``)."""
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, noise: SensorNoise,
+                 rng: np.random.Generator, ankles: Sequence[str] = ("left_ankle", "right_ankle")):
+        self.model, self.data, self.noise, self.rng = model, data, noise, rng
+        self.ankles = tuple(ankles)
+        names = [f"{IMU_SITE}_orientation", f"{IMU_SITE}_gyro", f"{IMU_SITE}_accelerometer"]
+        names += [f"{a}_{kind}" for a in self.ankles for kind in ("force", "torque")]
+        self.sensor_ids = np.array([model.sensor(n).id for n in names])
+        adr = [np.arange(model.sensor_adr[s], model.sensor_adr[s] + model.sensor_dim[s])
+               for s in self.sensor_ids]
+        self._gather = np.concatenate(adr)
+        """``sensordata`` indices of one tick's raw values: quaternion (4), gyro (3),
+        accelerometer (3), then per ankle force (3) and torque (3)."""
+        n = noise
+        self._sigma = np.concatenate([[n.orientation_noise_rad] * 3, [n.gyro_noise_rad_s] * 3,
+                                      [n.accelerometer_noise_m_s2] * 3,
+                                      np.tile([n.force_noise_n] * 3 + [n.torque_noise_nm] * 3,
+                                              len(self.ankles))])
+        self._noisy = bool(self._sigma.any())
+
+    @property
+    def n_values(self) -> int:
+        """Raw values per tick (:meth:`raw`)."""
+        return int(self._gather.size)
+
+    def reset(self) -> None:
+        """Fill the sensors' history with the values of the data's current state (call after
+        the plant's reset): computed on a scratch copy, the data itself is not touched."""
+        m, d = self.model, self.data
+        scratch = mujoco.MjData(m)
+        mujoco.mj_copyData(scratch, m, d)
+        delays = m.sensor_delay[self.sensor_ids].copy()
+        try:
+            m.sensor_delay[self.sensor_ids] = 0.0  # the value computed now
+            mujoco.mj_forward(m, scratch)
+        finally:
+            m.sensor_delay[self.sensor_ids] = delays
+        for sid in self.sensor_ids:
+            n = m.sensor_history[sid, 0]
+            if n > 0:
+                adr, dim = m.sensor_adr[sid], m.sensor_dim[sid]
+                values = np.tile(scratch.sensordata[adr:adr + dim], (n, 1))
+                mujoco.mj_initSensorHistory(m, d, int(sid), None,
+                                            np.ascontiguousarray(values), 0.0)
+            # what the last forward would have read from this history (read-only output)
+            adr, dim = m.sensor_adr[sid], m.sensor_dim[sid]
+            d.sensordata[adr:adr + dim] = scratch.sensordata[adr:adr + dim]
+
+    def raw(self, out: np.ndarray | None = None) -> np.ndarray:
+        """The tick's T_sc-delayed sensor values, no noise, shape (:attr:`n_values`,)
+        (into ``out`` if given)."""
+        if out is None:
+            return self.data.sensordata[self._gather]
+        np.take(self.data.sensordata, self._gather, out=out)
+        return out
+
+    def with_noise(self, raw: np.ndarray) -> np.ndarray:
+        """``raw`` values (n_tick, :attr:`n_values`) plus noise: one row of standard normals
+        per tick drawn in order (the same numbers whether ticks come one at a time or all
+        together: numpy fills arrays in order)."""
+        raw = np.array(raw, dtype=float, ndmin=2)
+        if not self._noisy:
+            return raw
+        e = self.rng.standard_normal((raw.shape[0], self._sigma.size)) * self._sigma
+        out = raw.copy()
+        out[:, :4] = quaternion_multiply(raw[:, :4], _small_rotation(e[:, :3]))
+        out[:, 4:] += e[:, 3:]
+        return out
+
+    def sample(self, values: np.ndarray) -> SensorSample:
+        """One tick's values (:attr:`n_values`,) as a :class:`SensorSample`."""
+        ft = values[10:].reshape(len(self.ankles), 6)
+        return SensorSample(values[:4], values[4:7], values[7:10], ft[:, :3], ft[:, 3:])
+
+    def read(self) -> SensorSample:
+        """The tick's readings: the T_sc-delayed sensor values plus noise."""
+        return self.sample(self.with_noise(self.raw())[0])

@@ -1,0 +1,167 @@
+"""The walk's sensor channel: what the robot's IMU and ankle force/torque sensors read at
+each tick through the bus (:class:`rh2_sim.simulation.sensors.RobotSensors`), and the
+centre of pressure each foot's F/T gives — measured quantities only.
+
+Centre of pressure of a foot from its ankle F/T (Kajita et al., *Introduction to Humanoid
+Robotics*, Sec. 3.2): the sensor gives the wrench (f, τ) the leg exerts on the foot about
+the ankle site, in the site frame (the foot body's). With the foot static and flat (its
+frame upright, when it carries load) the floor's wrench on it is f_c = −f − m_f g,
+τ_c = −τ − c × m_f g (foot mass m_f, its centre of mass c in the site frame, g = (0, 0,
+−9.81) m/s²: the foot's nominal parameters), and on the sole plane z = −h (h the site's
+height above the sole's bottom face) the CoP is
+
+    p_x = (−τ_c,y − h f_c,x) / f_c,z,        p_y = (τ_c,x − h f_c,y) / f_c,z.
+
+Reported in the sole frame (the foot's ``<side>_sole`` site, x forward), NaN where the
+normal force is below :data:`MIN_NORMAL_FORCE_N` (the foot off the floor).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from rh2_sim.npz_header import ArraySpec
+from rh2_sim.params.sensors import SensorNoise
+from rh2_sim.robot.contact import STANDARD_GRAVITY_M_S2
+from rh2_sim.simulation.sensors import RobotSensors
+from rh2_sim.simulation.stepper import ClosedLoopStepper
+
+__all__ = ["SensorRecorder", "SensorRecording", "SENSOR_ARRAYS", "MIN_NORMAL_FORCE_N",
+           "SENSOR_SEED_STREAM", "sensor_generator", "FootGeometry"]
+
+MIN_NORMAL_FORCE_N = 10.0
+"""A foot whose measured normal force is below this [N] has no CoP (NaN): it is off the
+floor, or touching it too lightly for its CoP to mean anything."""
+SENSOR_SEED_STREAM = 13
+"""The sensor noise's generator is ``numpy.random.default_rng([seed, 13])``: its own
+stream, so the encoder noise (``default_rng(seed)``) and the physics do not change."""
+SIDES = ("left", "right")
+
+SENSOR_ARRAYS: dict[str, ArraySpec] = {
+    "imu_orientation_wxyz": ArraySpec("1", ("tick", "wxyz"),
+                                      "measured trunk orientation in the world (IMU), "
+                                      "delayed by T_sc, with noise"),
+    "imu_gyro_rad_s": ArraySpec("rad/s", ("tick", "xyz"), "measured trunk angular velocity, "
+                                                          "IMU frame"),
+    "imu_accelerometer_m_s2": ArraySpec("m/s^2", ("tick", "xyz"),
+                                        "measured specific force, IMU frame"),
+    "ankle_force_n": ArraySpec("N", ("tick", "foot", "xyz"),
+                               "measured force of the leg on the foot, ankle site frame"),
+    "ankle_torque_nm": ArraySpec("N*m", ("tick", "foot", "xyz"),
+                                 "measured torque of the leg on the foot about the ankle "
+                                 "site, ankle site frame"),
+    "foot_normal_force_n": ArraySpec("N", ("tick", "foot"),
+                                     "floor normal force on the foot from its F/T"),
+    "foot_cop_m": ArraySpec("m", ("tick", "foot", "xy"),
+                            "centre of pressure from the foot's F/T, sole frame; NaN when "
+                            "the foot carries < 10 N"),
+}
+"""Unit, axes and meaning of every array of a walk's ``sensors.npz``."""
+
+
+def sensor_generator(seed: int) -> np.random.Generator:
+    """The sensor noise's generator of noise seed ``seed`` (:data:`SENSOR_SEED_STREAM`)."""
+    return np.random.default_rng([seed, SENSOR_SEED_STREAM])
+
+
+@dataclass(frozen=True)
+class FootGeometry:
+    """The nominal foot parameters the CoP needs, per foot (left, right), ankle site frame."""
+
+    mass_kg: np.ndarray
+    """Foot body mass [kg], shape (2,)."""
+    com_m: np.ndarray
+    """Foot centre of mass [m], shape (2, 3)."""
+    sole_height_m: np.ndarray
+    """Height of the ankle site above the sole's bottom face h [m], shape (2,)."""
+    sole_frame_m: np.ndarray
+    """Sole frame origin [m], shape (2, 3)."""
+
+    @classmethod
+    def of(cls, model) -> FootGeometry:
+        """From the walk's model parameters (the feet are the nominal robot's)."""
+        mass, com, height, frame = [], [], [], []
+        for side in SIDES:
+            site = model.site(f"{side}_ankle")
+            body = int(site.bodyid[0])
+            geom = model.geom(f"{side}_sole")
+            if np.any(site.pos != 0) or np.any(site.quat != [1, 0, 0, 0]):
+                raise ValueError(f"{side}_ankle site is not the foot body's frame")
+            mass.append(float(model.body_mass[body]))
+            com.append(model.body_ipos[body].copy())  # body frame = site frame
+            height.append(float(geom.size[2] - geom.pos[2]))
+            frame.append(model.site(f"{side}_sole").pos.copy())
+        return cls(np.array(mass), np.array(com), np.array(height), np.array(frame))
+
+
+def foot_cop(force_n: np.ndarray, torque_nm: np.ndarray,
+             feet: FootGeometry) -> tuple[np.ndarray, np.ndarray]:
+    """Normal force [N] (…, 2) and CoP [m] (…, 2, 2) in each sole frame from ankle F/T
+    readings (…, 2, 3) (module docstring)."""
+    weight = feet.mass_kg[:, None] * np.array([0.0, 0.0, -STANDARD_GRAVITY_M_S2])
+    fc = -force_n - weight
+    tc = -torque_nm - np.cross(feet.com_m, weight)
+    fz = fc[..., 2]
+    h = feet.sole_height_m
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = (-tc[..., 1] - h * fc[..., 0]) / fz
+        y = (tc[..., 0] - h * fc[..., 1]) / fz
+    cop = np.stack([x, y], axis=-1) - feet.sole_frame_m[:, :2]
+    cop[fz < MIN_NORMAL_FORCE_N] = np.nan
+    return fz, cop
+
+
+@dataclass(frozen=True)
+class SensorRecording:
+    """Measured arrays per control tick (n_tick first); units in :data:`SENSOR_ARRAYS`."""
+
+    imu_orientation_wxyz: np.ndarray
+    imu_gyro_rad_s: np.ndarray
+    imu_accelerometer_m_s2: np.ndarray
+    ankle_force_n: np.ndarray
+    ankle_torque_nm: np.ndarray
+    foot_normal_force_n: np.ndarray
+    foot_cop_m: np.ndarray
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            getattr(self, f.name).setflags(write=False)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+
+class SensorRecorder:
+    """Records :class:`RobotSensors`' readings at every tick (a closed-loop recorder: one
+    gather of the delayed values per tick); noise and the per-foot CoP are added at the
+    end. ``noise``: the sensors' noise,
+    ``rng``: its generator (:func:`sensor_generator`)."""
+
+    def __init__(self, noise: SensorNoise, rng: np.random.Generator):
+        self.noise, self.rng = noise, rng
+
+    def start(self, n_tick: int, stepper: ClosedLoopStepper) -> None:
+        model, data = stepper.plant.model, stepper.plant.data
+        self.sensors = RobotSensors(model, data, self.noise, self.rng,
+                                    tuple(f"{s}_ankle" for s in SIDES))
+        self.sensors.reset()  # the stepper has reset the plant: history = rest values
+        self.feet = FootGeometry.of(model)
+        self.raw = np.empty((n_tick, self.sensors.n_values))
+        self.n = 0
+
+    def record(self, k: int, stepper: ClosedLoopStepper) -> None:
+        self.sensors.raw(out=self.raw[k])
+        self.n = k + 1
+
+    def result(self) -> SensorRecording:
+        """The readings with their noise (drawn here for every tick at once: the same
+        numbers as tick by tick, :meth:`RobotSensors.with_noise`) and the feet's CoP."""
+        n = self.n
+        v = self.sensors.with_noise(self.raw[:n])
+        ft = v[:, 10:].reshape(n, 2, 6)
+        force, torque = ft[..., :3].copy(), ft[..., 3:].copy()
+        fz, cop = foot_cop(force, torque, self.feet)
+        return SensorRecording(v[:, :4].copy(), v[:, 4:7].copy(), v[:, 7:10].copy(),
+                               force, torque, fz, cop)
