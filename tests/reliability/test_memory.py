@@ -59,6 +59,7 @@ def test_walk_estimate_is_a_lower_bound_of_what_a_walk_fills():
     result = run_walk(config)
     joints = sum(getattr(result.joints, f.name).nbytes for f in fields(result.joints))
     bodies = sum(a.nbytes for a in result.bodies.arrays().values())
+    bodies += sum(a.nbytes for a in result.sensors.arrays().values())  # IMU, F/T, CoP
     plan = result.plan.configuration.nbytes + 3 * result.plan.q_rad.nbytes
     estimate = walk_recording_bytes(config)
     assert 0.5 * (joints + bodies + plan) <= estimate <= joints + bodies + plan
