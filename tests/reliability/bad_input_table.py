@@ -96,6 +96,19 @@ FILES: dict[str, str | bytes] = {
     "walk_robot_unknown": "[robot]\nname = \"rh3\"\n",
     "walk_robot_other_urdf": "[robot]\nname = \"rh2\"\n"
                              "urdf_path = \"package:models/talos/talos.urdf\"\n",
+    # -- disturbances and plant errors (issue 13) --
+    "walk_push_body": "[[disturbances]]\nbody = \"head\"\nstart_s = 1.0\n",
+    "walk_push_duration": "[[disturbances]]\nduration_s = -0.1\n",
+    "walk_push_force_nan": "[[disturbances]]\nforce_n = [0.0, nan, 0.0]\n",
+    "walk_push_grid": "[[disturbances]]\nstart_s = 1.00005\n",
+    "walk_push_typo": "[[disturbances]]\nforce = [0.0, 60.0, 0.0]\n",
+    "walk_push_kind": "[[disturbances]]\nkind = \"shove\"\n",
+    "walk_disturbances_table": "[disturbances]\nbody = \"trunk\"\n",
+    "walk_payload_heavy": "[plant]\npayload_kg = 150.0\n",
+    "walk_plant_typo": "[plant]\npayload_kgs = 5.0\n",
+    "walk_plant_stiffness": "[plant]\nstiffness_scale = nan\n",
+    "walk_plant_friction": "[plant]\nfloor_friction = -0.5\n",
+    "walk_sensor_noise": "[sensors]\ngyro_noise_rad_s = -1.0\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -428,6 +441,33 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      "robot.name = 'rh3' is invalid; allowed: a registered robot: rh2, talos", 2),
     ("walk: URDF of another robot than robot.name", ["walk", "{walk_robot_other_urdf}"],
      "robot 'rh2''s generated URDF", 2),
+    # -- disturbances and plant errors (issue 13) --
+    ("walk: push on a body the robot lacks", ["walk", "{walk_push_body}"],
+     "disturbances.body = 'head' is invalid; allowed: a body of the simulated model: trunk, "
+     "left_hip_yaw_link", 2),
+    ("walk: negative push duration", ["walk", "{walk_push_duration}"],
+     "disturbances.duration_s = -0.1 is invalid; allowed: a finite number > 0", 2),
+    ("walk: NaN push force", ["walk", "{walk_push_force_nan}"],
+     "disturbances.force_n[1] = nan is invalid; allowed: a finite real number", 2),
+    ("walk: push start off the physics-step grid", ["walk", "{walk_push_grid}"],
+     "disturbances.start_s = 1.00005 is invalid; allowed: a multiple of the physics step", 2),
+    ("walk: misspelt push key", ["walk", "{walk_push_typo}"],
+     "unknown key 'force' in [disturbances]", 2),
+    ("walk: unknown disturbance kind", ["walk", "{walk_push_kind}"],
+     "disturbances.kind = 'shove' is invalid; allowed: one of push", 2),
+    ("walk: [disturbances] not an array of tables", ["walk", "{walk_disturbances_table}"],
+     "disturbances must be an array of tables ([[disturbances]])", 2),
+    ("walk: payload beyond the actuators at stance", ["walk", "{walk_payload_heavy}"],
+     "plant.payload_kg = 150.0 is invalid; allowed: a payload the actuators hold at stance: "
+     "at single support on the left foot joint left_hip_roll needs", 2),
+    ("walk: misspelt [plant] key", ["walk", "{walk_plant_typo}"],
+     "unknown key 'payload_kgs' in [plant]", 2),
+    ("walk: NaN stiffness scale", ["walk", "{walk_plant_stiffness}"],
+     "plant.stiffness_scale = nan is invalid; allowed: a finite real number", 2),
+    ("walk: negative floor friction", ["walk", "{walk_plant_friction}"],
+     "plant.floor_friction = -0.5 is invalid; allowed: a number in [0, 5]", 2),
+    ("walk: negative sensor noise", ["walk", "{walk_sensor_noise}"],
+     "sensors.gyro_noise_rad_s = -1.0 is invalid; allowed: a finite number >= 0", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
