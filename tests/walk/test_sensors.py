@@ -146,3 +146,31 @@ def test_noise_drawn_tick_by_tick_equals_noise_drawn_at_once():
     b = RobotSensors(legs.model, legs.plant.data, SensorNoise(), np.random.default_rng(4))
     at_once = [_flat(b.sample(row)) for row in b.with_noise(np.array(raws))]
     np.testing.assert_array_equal(at_once, one_by_one)
+
+
+class _NoSensors:
+    """Stands in for the sensor recorder: records nothing, touches nothing."""
+
+    def __init__(self, noise, rng):
+        self.noise = noise
+
+    def start(self, n_tick, stepper):
+        pass
+
+    def record(self, k, stepper):
+        pass
+
+    def result(self):
+        return None
+
+
+def test_recording_the_sensors_does_not_change_the_physics(standing, monkeypatch):
+    import rh2_sim.walk.run as run
+
+    monkeypatch.setattr(run, "SensorRecorder", _NoSensors)
+    bare = run.run_walk(WalkConfig(scenario=Scenario()))
+    recorded = standing["noisy"][0]
+    for name in ("link_rad", "error_rad", "current_a", "spring_torque_nm"):
+        np.testing.assert_array_equal(getattr(bare.joints, name),
+                                      getattr(recorded.joints, name), err_msg=name)
+    np.testing.assert_array_equal(bare.bodies.body_position_m, recorded.bodies.body_position_m)
