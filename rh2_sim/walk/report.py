@@ -40,6 +40,18 @@ def print_walk(summary: Mapping) -> None:
     slip = fall["max_stance_slip_m"]
     c.print(f"fall: {fall['message']}; max trunk tilt {fall['max_trunk_tilt_deg']:.2f} deg, "
             f"stance slip left {1e3 * slip['left']:.2f} mm, right {1e3 * slip['right']:.2f} mm")
+    zmp = summary.get("zmp", {})
+    if zmp.get("single_support_inside_fraction") is not None:
+        c.print(f"measured ZMP (ankle F/T): inside the stance sole "
+                f"{100 * zmp['single_support_inside_fraction']:.1f} % of single support, "
+                f"min margin {1e3 * zmp['min_margin_m']:.1f} mm")
+    for push in summary.get("disturbances", []):
+        force = ", ".join(f"{f:g}" for f in push["force_n"])
+        c.print(escape(f"push on {push['body']}: [{force}] N (world) from t = "
+                       f"{push['start_s']:.3f} s for {push['duration_s']:.3f} s"))
+    if not summary.get("plant", {}).get("nominal", True):
+        plant = {k: v for k, v in summary["plant"].items() if k != "nominal"}
+        c.print(escape(f"model errors [plant]: {plant}"))
     for name, ph in summary["phases"].items():
         if name == "maneuver":
             continue
