@@ -55,7 +55,9 @@ class ContactSchedule:
                                        end_m=np.asarray(step.position_m, dtype=float),
                                        lift_height_m=step.lift_height_m,
                                        t_start_s=step.lift_off_s,
-                                       duration_s=step.swing_duration_s))
+                                       duration_s=step.swing_duration_s,
+                                       start_yaw_rad=start.yaw_rad,
+                                       end_yaw_rad=step.yaw_rad))
         return tuple(out)
 
     def _zmp_knots(self) -> tuple[list[float], list[np.ndarray]]:
@@ -110,6 +112,28 @@ class ContactSchedule:
                 sel = which == i
                 pos[sel], vel[sel], acc[sel] = swings[k].evaluate(t[sel])
             out[foot] = (pos, vel, acc)
+        return out
+
+    def sole_yaws(self, t_s: np.ndarray) -> dict:
+        """``{foot: (yaw, rate, acc)}`` of each sole at ``t_s``, each array (n,)
+        [rad, rad/s, rad/s²]: its foothold's yaw at rest, interpolated during a swing."""
+        t = np.atleast_1d(np.asarray(t_s, dtype=float))
+        swings = self.swings()
+        out = {}
+        for foot in FEET:
+            mine = [k for k, s in enumerate(self.gait.footsteps) if s.foot == foot]
+            if not mine:
+                zeros = np.zeros(t.size)
+                out[foot] = (np.full(t.size, self.gait.initial_foothold(foot).yaw_rad), zeros,
+                             zeros.copy())
+                continue
+            lift_off = np.array([self.gait.footsteps[k].lift_off_s for k in mine])
+            which = np.clip(np.searchsorted(lift_off, t, side="right") - 1, 0, len(mine) - 1)
+            yaw, rate, acc = (np.empty(t.size) for _ in range(3))
+            for i, k in enumerate(mine):
+                sel = which == i
+                yaw[sel], rate[sel], acc[sel] = swings[k].evaluate_yaw(t[sel])
+            out[foot] = (yaw, rate, acc)
         return out
 
     def is_double_support(self, phase: int) -> bool:

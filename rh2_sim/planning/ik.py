@@ -19,7 +19,8 @@ import placo
 from rh2_sim.planning.infeasible import InfeasiblePlanError
 from rh2_sim.planning.robot import HumanoidModel
 
-__all__ = ["WholeBodyIK", "IKTargets", "POSITION_TOL_M", "ANGLE_TOL_RAD", "STEP_TOL"]
+__all__ = ["WholeBodyIK", "IKTargets", "yaw_rotation", "POSITION_TOL_M", "ANGLE_TOL_RAD",
+           "STEP_TOL"]
 
 POSITION_TOL_M = 1e-9
 ANGLE_TOL_RAD = 1e-9
@@ -31,15 +32,22 @@ TRUNK_WEIGHT = 1.0
 
 @dataclass(frozen=True)
 class IKTargets:
-    """Targets of one sample: sole positions [m] (3,), CoM [m] (3,), trunk rotation (3, 3).
-
-    Soles are flat with zero yaw (identity rotation).
-    """
+    """Targets of one sample: sole positions [m] (3,), CoM [m] (3,), trunk rotation (3, 3),
+    sole yaws about the vertical [rad] (soles flat: rotation ``R_z(yaw)``)."""
 
     left_sole_m: np.ndarray
     right_sole_m: np.ndarray
     com_m: np.ndarray
     trunk_rotation: np.ndarray
+    left_yaw_rad: float = 0.0
+    right_yaw_rad: float = 0.0
+
+
+def yaw_rotation(yaw_rad: float) -> np.ndarray:
+    """Rotation (3, 3) by ``yaw_rad`` [rad] about the world's z axis (exactly the identity
+    at 0)."""
+    c, s = np.cos(yaw_rad), np.sin(yaw_rad)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 class WholeBodyIK:
@@ -73,13 +81,15 @@ class WholeBodyIK:
         com = pin.centerOfMass(m, d, q)
         pos = [np.linalg.norm(com - targets.com_m)]
         ang = []
-        for frame, p in (
-            (spec.left_sole_frame, targets.left_sole_m),
-            (spec.right_sole_frame, targets.right_sole_m),
+        for frame, p, yaw in (
+            (spec.left_sole_frame, targets.left_sole_m, targets.left_yaw_rad),
+            (spec.right_sole_frame, targets.right_sole_m, targets.right_yaw_rad),
         ):
             placement = d.oMf[fid[frame]]
             pos.append(np.linalg.norm(placement.translation - p))
-            ang.append(np.linalg.norm(pin.log3(placement.rotation)))
+            rotation = placement.rotation if yaw == 0.0 else \
+                yaw_rotation(yaw).T @ placement.rotation
+            ang.append(np.linalg.norm(pin.log3(rotation)))
         trunk = d.oMf[fid[spec.trunk_frame]].rotation
         ang.append(np.linalg.norm(pin.log3(targets.trunk_rotation.T @ trunk)))
         return float(max(pos)), float(max(ang))
@@ -88,6 +98,10 @@ class WholeBodyIK:
         """Configuration q (nq,) reaching ``targets``; raises if it cannot."""
         left, right = np.eye(4), np.eye(4)
         left[:3, 3], right[:3, 3] = targets.left_sole_m, targets.right_sole_m
+        if targets.left_yaw_rad != 0.0:
+            left[:3, :3] = yaw_rotation(targets.left_yaw_rad)
+        if targets.right_yaw_rad != 0.0:
+            right[:3, :3] = yaw_rotation(targets.right_yaw_rad)
         self._left.T_world_frame = left
         self._right.T_world_frame = right
         self._com.target_world = np.asarray(targets.com_m, dtype=float)

@@ -17,13 +17,13 @@ from rh2_sim.errors import ParameterError
 from rh2_sim.planning.contact_schedule import ContactSchedule
 from rh2_sim.planning.gait import Gait
 from rh2_sim.planning.gait_plan import GaitPlan
-from rh2_sim.planning.ik import IKTargets, WholeBodyIK
+from rh2_sim.planning.ik import IKTargets, WholeBodyIK, yaw_rotation
 from rh2_sim.planning.infeasible import InfeasiblePlanError
 from rh2_sim.planning.multibody_zmp import multibody_zmp_m
 from rh2_sim.planning.robot import HumanoidModel
 from rh2_sim.planning.scenario import Scenario
-from rh2_sim.planning.step_gait import step_gait
 from rh2_sim.planning.task_rates import TaskRates
+from rh2_sim.planning.walk_gait import scenario_gait
 from rh2_sim.planning.zmp_planner import ComPlan, plan_com
 from rh2_sim.resources import recorded_path
 
@@ -41,15 +41,8 @@ def control_times_s(scenario: Scenario) -> np.ndarray:
 
 
 def _check_plannable(gait: Gait, planning_dt_s: float) -> None:
-    """Refuse, before any work, a turned foothold (the IK keeps the soles axis-aligned) and
-    a moving span that is not a whole number of planning steps (the CoM's jerk grid)."""
-    holds = [(f"gait.initial_footholds[{k}].yaw_rad", h.yaw_rad)
-             for k, h in enumerate(gait.initial_footholds)]
-    holds += [(f"footsteps[{k}].yaw_rad", s.yaw_rad) for k, s in enumerate(gait.footsteps)]
-    for name, yaw in holds:
-        if yaw != 0.0:
-            raise ParameterError(name, yaw, "0 (the planner keeps the soles axis-aligned; "
-                                 "turning footsteps are not planned yet)")
+    """Refuse, before any work, a moving span that is not a whole number of planning steps
+    (the CoM's jerk grid)."""
     t0, t1 = gait.moving_span_s
     steps = (t1 - t0) / planning_dt_s
     if t1 <= t0 or abs(steps - round(steps)) > 1e-6:
@@ -63,7 +56,7 @@ def schedule_and_com(scenario: Scenario, robot: HumanoidModel,
                      gait: Gait | None = None) -> tuple[ContactSchedule, ComPlan, np.ndarray]:
     """The contact schedule of ``gait`` (default: the scenario's ``[step]`` from the robot's
     neutral soles), its CoM plan and the control-clock samples [s] covering it."""
-    gait = gait if gait is not None else step_gait(scenario, robot.neutral_soles_m())
+    gait = gait if gait is not None else scenario_gait(scenario, robot.neutral_soles_m())
     _check_plannable(gait, scenario.timing.planning_dt_s)
     schedule = ContactSchedule(gait, scenario.robot.sole_length_m, scenario.robot.sole_width_m)
     t = _control_times_s(gait.duration_s, scenario.timing.control_dt_s)
@@ -107,7 +100,7 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
     the ZMP margin, the IK cannot reach a target or a joint would exceed its limits.
     """
     robot = robot or HumanoidModel(scenario.robot)
-    own_step = gait is None
+    own_step = gait is None and scenario.kind == "step"
     schedule, com_plan, t = schedule_and_com(scenario, robot, gait)
     gait = schedule.gait
     com, com_vel, com_acc = com_plan.evaluate(t)
@@ -117,18 +110,26 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
     margin = np.array([polygons[k].margin_m(p) for k, p in zip(phase, zmp, strict=True)])
     soles = schedule.sole_states(t)
     left, right = soles["left"], soles["right"]
-    zeros3 = np.zeros(3)
+    yaws = schedule.sole_yaws(t)
+    (yl, wl, al), (yr, wr, ar) = yaws["left"], yaws["right"]
+    zeros2 = np.zeros(2)
     ik, rates = WholeBodyIK(robot), TaskRates(robot)
     nq, nv = robot.model.nq, robot.model.nv
     q_all, v_all, a_all = np.empty((t.size, nq)), np.empty((t.size, nv)), np.empty((t.size, nv))
     pos_err = ang_err = 0.0
     for k, tk in enumerate(t):
-        targets = IKTargets(left[0][k], right[0][k], com[k], np.eye(3))
+        # the trunk heads midway between the soles (each hip yaws half their difference)
+        trunk_yaw, trunk_rate, trunk_acc = (0.5 * (yl[k] + yr[k]), 0.5 * (wl[k] + wr[k]),
+                                            0.5 * (al[k] + ar[k]))
+        targets = IKTargets(left[0][k], right[0][k], com[k], yaw_rotation(trunk_yaw),
+                            float(yl[k]), float(yr[k]))
         q = ik.solve(targets, float(tk))
         e_pos, e_ang = ik.residuals(q, targets)
         pos_err, ang_err = max(pos_err, e_pos), max(ang_err, e_ang)
-        task_vel = np.concatenate([left[1][k], zeros3, right[1][k], zeros3, com_vel[k], zeros3])
-        task_acc = np.concatenate([left[2][k], zeros3, right[2][k], zeros3, com_acc[k], zeros3])
+        task_vel = np.concatenate([left[1][k], zeros2, [wl[k]], right[1][k], zeros2, [wr[k]],
+                                   com_vel[k], zeros2, [trunk_rate]])
+        task_acc = np.concatenate([left[2][k], zeros2, [al[k]], right[2][k], zeros2, [ar[k]],
+                                   com_acc[k], zeros2, [trunk_acc]])
         q_all[k] = q
         v_all[k], a_all[k] = rates.solve(q, task_vel, task_acc)
     qd = v_all[:, robot.v_index]

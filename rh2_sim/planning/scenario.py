@@ -30,6 +30,8 @@ from rh2_sim.user_inputs import check_name_list, check_path_text, check_run_name
 
 __all__ = [
     "StepSpec",
+    "WalkSpec",
+    "FootstepSpec",
     "TimingSpec",
     "ComSpec",
     "RobotSpec",
@@ -65,6 +67,78 @@ class StepSpec:
     def stance_leg(self) -> str:
         """The leg that stays on the ground during single support."""
         return "right" if self.swing_leg == "left" else "left"
+
+
+def _check_optional_duration(field: str, value: object) -> None:
+    if value is not None:
+        check_positive(field, value)
+
+
+@dataclass(frozen=True)
+class WalkSpec:
+    """A generated walk (``[walk]``): ``steps`` single supports, each foothold
+    ``step_length_m`` ahead of, ``step_width_m`` beside and ``turn_deg_per_step`` turned
+    from the previous one's walking frame (:mod:`rh2_sim.planning.walk_gait`)."""
+
+    steps: int = 10
+    """Number of footsteps (each a single support) [-], 1 to 200; the last one closes the
+    stance (lands beside the other foot, same heading) when ``steps >= 2``."""
+    step_length_m: float = 0.15
+    """Forward displacement between successive footholds [m] (in the walking frame)."""
+    step_width_m: float = 0.0
+    """Lateral drift of the walking frame per step [m] (+ left)."""
+    turn_deg_per_step: float = 0.0
+    """Heading change per step [deg] (+ left, about the vertical)."""
+    first_swing_leg: str = "left"
+    """The foot of the first footstep (``"left"`` or ``"right"``); the feet alternate."""
+    lift_height_m: float = 0.04
+    """Swing apex above the straight line between footholds [m]."""
+    single_support_s: float | None = None
+    """Swing duration of every step [s]; ``None``: ``[timing] single_support_s``."""
+    double_support_s: float | None = None
+    """Double support between successive steps [s]; ``None``: ``[timing]
+    double_support_s`` (the first weight shift is always ``[timing]``'s)."""
+
+    def __post_init__(self) -> None:
+        if isinstance(self.steps, bool) or not isinstance(self.steps, int) \
+                or not 1 <= self.steps <= 200:
+            raise ParameterError("walk.steps", self.steps, "an integer in [1, 200]")
+        check_range("walk.step_length_m", self.step_length_m, -1.0, 1.0)
+        check_range("walk.step_width_m", self.step_width_m, -1.0, 1.0)
+        check_range("walk.turn_deg_per_step", self.turn_deg_per_step, -90.0, 90.0)
+        check_choice("walk.first_swing_leg", self.first_swing_leg, LEGS)
+        check_range("walk.lift_height_m", self.lift_height_m, 0.0, 0.3)
+        _check_optional_duration("walk.single_support_s", self.single_support_s)
+        _check_optional_duration("walk.double_support_s", self.double_support_s)
+
+
+@dataclass(frozen=True)
+class FootstepSpec:
+    """One explicit footstep (``[[footsteps]]``): ``foot`` lands with its sole frame at
+    (``x_m``, ``y_m``) [m] on the ground, turned ``yaw_deg`` [deg] (+ left), in the start
+    frame (origin on the ground midway between the initial soles, x forward)."""
+
+    foot: str
+    x_m: float
+    y_m: float
+    yaw_deg: float = 0.0
+    single_support_s: float | None = None
+    """This step's swing [s]; ``None``: ``[timing] single_support_s``."""
+    double_support_s: float | None = None
+    """The double support before this step's lift-off [s]; ``None``: ``[timing]
+    double_support_s``."""
+    lift_height_m: float | None = None
+    """Swing apex [m]; ``None``: 0.04 m (``[walk]``'s default)."""
+
+    def __post_init__(self) -> None:
+        check_choice("footsteps.foot", self.foot, LEGS)
+        check_range("footsteps.x_m", self.x_m, -100.0, 100.0)
+        check_range("footsteps.y_m", self.y_m, -100.0, 100.0)
+        check_range("footsteps.yaw_deg", self.yaw_deg, -360.0, 360.0)
+        _check_optional_duration("footsteps.single_support_s", self.single_support_s)
+        _check_optional_duration("footsteps.double_support_s", self.double_support_s)
+        if self.lift_height_m is not None:
+            check_range("footsteps.lift_height_m", self.lift_height_m, 0.0, 0.3)
 
 
 @dataclass(frozen=True)
@@ -290,6 +364,12 @@ class Scenario:
     A-Z a-z 0-9 . _ -, not starting with '.' (:data:`rh2_sim.user_inputs.NAME_RULE`)."""
     description: str = ""
     step: StepSpec = field(default_factory=StepSpec)
+    """The one step of a ``[step]`` scenario (ignored when :attr:`walk` or
+    :attr:`footsteps` is given)."""
+    walk: WalkSpec | None = None
+    """A generated walk (``[walk]``), or ``None``."""
+    footsteps: tuple[FootstepSpec, ...] = ()
+    """An explicit footstep list (``[[footsteps]]``), or empty."""
     timing: TimingSpec = field(default_factory=TimingSpec)
     com: ComSpec = field(default_factory=ComSpec)
     robot: RobotSpec = field(default_factory=RobotSpec)
@@ -308,9 +388,35 @@ class Scenario:
         if self.bus.faults != BusFaults():
             raise ParameterError("bus.faults", self.bus.faults,
                                  "none: a walk's faults are its [faults] table (FaultsSpec)")
+        if self.walk is not None and self.footsteps:
+            raise ParameterError("footsteps", f"{len(self.footsteps)} footsteps",
+                                 "none when [walk] is given (exactly one of [step], [walk], "
+                                 "[[footsteps]])")
+        object.__setattr__(self, "footsteps", tuple(self.footsteps))
+        self._check_step_durations()
         if self.timing.control_dt_s != self.bus.cycle_s:  # the control clock is the bus's
             object.__setattr__(self, "timing",
                                replace(self.timing, control_dt_s=self.bus.cycle_s))
+
+    @property
+    def kind(self) -> str:
+        """``"step"``, ``"walk"`` or ``"footsteps"``: which gait section the scenario has."""
+        return "walk" if self.walk is not None else "footsteps" if self.footsteps else "step"
+
+    def _check_step_durations(self) -> None:
+        """Every walk or footstep duration a whole multiple of ``timing.planning_dt_s``."""
+        rows = []
+        if self.walk is not None:
+            rows = [(f"walk.{n}", getattr(self.walk, n))
+                    for n in ("single_support_s", "double_support_s")]
+        for k, s in enumerate(self.footsteps):
+            rows += [(f"footsteps[{k}].{n}", getattr(s, n))
+                     for n in ("single_support_s", "double_support_s")]
+        dt = self.timing.planning_dt_s
+        for name, value in rows:
+            if value is not None and abs(value / dt - round(value / dt)) > 1e-6:
+                raise ParameterError(name, value,
+                                     f"a whole multiple of timing.planning_dt_s = {dt:g} s")
 
     def to_dict(self) -> dict:
         """Plain nested dict of the scenario file's keys, e.g. for a resolved TOML/JSON
@@ -320,4 +426,8 @@ class Scenario:
         out["robot"]["urdf_path"] = recorded_path(self.robot.urdf_path)
         del out["timing"]["control_dt_s"]  # = bus.cycle_s
         del out["bus"]["faults"]  # always none; the walk's are [faults]
+        if self.kind != "step":  # exactly one gait section
+            del out["step"]
+        if not self.footsteps:
+            del out["footsteps"]
         return out

@@ -13,9 +13,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from rh2_sim.config import check_keys, check_schema, dump_toml, from_dict, load_toml, table_of
-from rh2_sim.errors import ConfigError, did_you_mean
+from rh2_sim.errors import ConfigError, ParameterError, did_you_mean
 from rh2_sim.params import BusFaults, BusParams
-from rh2_sim.planning.scenario import RobotSpec, Scenario, TimingSpec
+from rh2_sim.planning.scenario import FootstepSpec, RobotSpec, Scenario, TimingSpec, WalkSpec
 from rh2_sim.planning.urdf_check import validate_robot_urdf
 from rh2_sim.resources import GAITS_DIR, resolve_path
 from rh2_sim.user_inputs import check_path_text
@@ -31,7 +31,32 @@ MOVED_KEYS = {
 }
 """Keys of older walk scenarios → where they are now (refused, naming the new place)."""
 
-_TABLES = ("step", "timing", "com", "robot", "closed_loop", "bus", "faults")
+_TABLES = ("step", "walk", "footsteps", "timing", "com", "robot", "closed_loop", "bus",
+           "faults")
+GAIT_SECTIONS = ("step", "walk", "footsteps")
+"""A scenario has exactly one of these (none: the default ``[step]``)."""
+
+
+def _gait_sections(data: dict) -> tuple[WalkSpec | None, tuple[FootstepSpec, ...]]:
+    """``[walk]`` and ``[[footsteps]]`` of ``data``, refusing more than one gait section."""
+    given = [k for k in GAIT_SECTIONS if k in data]
+    if len(given) > 1:
+        raise ConfigError(f"the scenario has {' and '.join(f'[{k}]' for k in given)}; give "
+                          "exactly one of [step], [walk], [[footsteps]]")
+    walk = from_dict(WalkSpec, table_of(data, "walk"), "walk") if "walk" in data else None
+    rows = data.get("footsteps", [])
+    if not isinstance(rows, list) or ("footsteps" in data and not rows):
+        raise ConfigError(f"footsteps must be a non-empty array of tables ([[footsteps]]), "
+                          f"got {rows!r}")
+    steps = []
+    for k, row in enumerate(rows):
+        where = f"footsteps[{k}]"
+        try:
+            steps.append(from_dict(FootstepSpec, row, where))
+        except ParameterError as exc:  # name the footstep: footsteps[k].key
+            raise ParameterError(exc.field.replace("footsteps.", f"{where}.", 1), exc.value,
+                                 exc.allowed) from None
+    return walk, tuple(steps)
 
 
 def scenario_from_dict(data: dict, base_dir: Path | None = None) -> Scenario:
@@ -49,9 +74,12 @@ def scenario_from_dict(data: dict, base_dir: Path | None = None) -> Scenario:
     if "urdf_path" in robot:
         check_path_text("robot.urdf_path", robot["urdf_path"])
         robot["urdf_path"] = resolve_path(str(robot["urdf_path"]), base_dir, "robot.urdf_path")
-    rest = {k: v for k, v in data.items() if k not in ("bus", "timing", "robot")}
+    walk, footsteps = _gait_sections(data)
+    rest = {k: v for k, v in data.items()
+            if k not in ("bus", "timing", "robot", "walk", "footsteps")}
     return from_dict(Scenario, rest, "", moved=MOVED_KEYS, bus=bus, timing=timing,
-                     robot=from_dict(RobotSpec, robot, "robot"))
+                     robot=from_dict(RobotSpec, robot, "robot"), walk=walk,
+                     footsteps=footsteps)
 
 
 def resolve_scenario_path(path: str | Path) -> Path:
@@ -83,6 +111,10 @@ def load_scenario(path: str | Path) -> Scenario:
     data.setdefault("name", path.stem)
     scenario = scenario_from_dict(data, base_dir=path.parent.resolve())
     validate_robot_urdf(scenario.robot)  # before any planning
+    if scenario.kind != "step":
+        from rh2_sim.planning.footstep_limits import check_footsteps
+
+        check_footsteps(scenario)  # reach, crossing, hip yaw: before any planning
     return scenario
 
 

@@ -6,6 +6,8 @@ import numpy as np
 import pinocchio as pin
 
 from rh2_sim.planning import GaitPlan, HumanoidModel, Scenario, SupportPolygon, multibody_zmp_m
+from rh2_sim.planning.contact_schedule import ContactSchedule
+from rh2_sim.planning.ik import yaw_rotation
 
 FK_POSITION_TOL_M = 1e-6
 FK_ANGLE_TOL_RAD = 1e-6
@@ -23,19 +25,23 @@ def check_forward_kinematics(scenario: Scenario, robot: HumanoidModel, plan: Gai
         for n in ("left_sole_frame", "right_sole_frame", "trunk_frame")
     }
     q_index = [model.joints[model.getJointId(j)].idx_q for j in plan.joint_names]
+    yaws = ContactSchedule(plan.gait, scenario.robot.sole_length_m,
+                           scenario.robot.sole_width_m).sole_yaws(plan.time_s)
     for k in range(plan.n_samples):
         q = plan.configuration[k].copy()
         np.testing.assert_array_equal(q[q_index], plan.q_rad[k])
         pin.framesForwardKinematics(model, data, q)
-        for frame, target in (
-            ("left_sole_frame", plan.left_sole_m[k]),
-            ("right_sole_frame", plan.right_sole_m[k]),
-        ):
+        for frame, target, yaw in (
+            ("left_sole_frame", plan.left_sole_m[k], yaws["left"][0][k]),
+            ("right_sole_frame", plan.right_sole_m[k], yaws["right"][0][k]),
+        ):  # soles flat, turned by their (interpolated) yaw
             placement = data.oMf[ids[frame]]
             assert np.linalg.norm(placement.translation - target) < FK_POSITION_TOL_M
-            assert np.linalg.norm(pin.log3(placement.rotation)) < FK_ANGLE_TOL_RAD
-        trunk = data.oMf[ids["trunk_frame"]].rotation
-        assert np.linalg.norm(pin.log3(trunk)) < FK_ANGLE_TOL_RAD
+            rotation = yaw_rotation(yaw).T @ placement.rotation
+            assert np.linalg.norm(pin.log3(rotation)) < FK_ANGLE_TOL_RAD
+        trunk = data.oMf[ids["trunk_frame"]].rotation  # upright, heading midway
+        trunk_yaw = 0.5 * (yaws["left"][0][k] + yaws["right"][0][k])
+        assert np.linalg.norm(pin.log3(yaw_rotation(trunk_yaw).T @ trunk)) < FK_ANGLE_TOL_RAD
         com = pin.centerOfMass(model, data, q)
         assert np.linalg.norm(com - plan.com_m[k]) < FK_POSITION_TOL_M
 

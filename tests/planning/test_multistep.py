@@ -112,12 +112,19 @@ def test_plan_npz_keeps_the_gait_and_refuses_a_plan_without_one(walked, tmp_path
         GaitPlan.load(tmp_path / "old.npz")
 
 
-def test_a_turned_footstep_is_refused_before_planning(walked):
+def test_a_turned_footstep_is_planned_with_its_yaw(walked):
+    """The planner no longer refuses turned footsteps: the first step lands turned 0.3 rad
+    and the IK reaches it (the FK check compares every sole with its yaw)."""
     scenario, robot, plan = walked
     step = dataclasses.replace(plan.gait.footsteps[0], yaw_rad=0.3)
     gait = dataclasses.replace(plan.gait, footsteps=(step, *plan.gait.footsteps[1:]))
-    with pytest.raises(ConfigError, match=r"footsteps\[0\].yaw_rad.*axis-aligned"):
-        plan_gait(scenario, robot, gait)
+    turned = plan_gait(scenario, robot, gait)
+    plan_checks.check_forward_kinematics(scenario, robot, turned)
+    model, data = robot.model, robot.data
+    landed = int(np.searchsorted(turned.time_s, step.touchdown_s + 0.05))  # resting turned
+    pin.framesForwardKinematics(model, data, turned.configuration[landed])
+    left = data.oMf[robot.frame_id[scenario.robot.left_sole_frame]].rotation
+    assert np.arctan2(left[1, 0], left[0, 0]) == pytest.approx(0.3, abs=1e-9)
 
 
 def test_a_moving_span_off_the_planning_grid_is_refused_before_planning(walked):
