@@ -78,14 +78,18 @@ def _supports(schedule: ContactSchedule, phase: np.ndarray) -> tuple[np.ndarray,
     return padded[phase], counts[phase]
 
 
-def _check_velocity_limits(robot: HumanoidModel, t: np.ndarray, qd: np.ndarray) -> float:
+def _check_velocity_limits(robot: HumanoidModel, t: np.ndarray, qd: np.ndarray,
+                           gait: Gait) -> float:
+    """The largest |θ̇| / limit of the plan; refuse a plan above 1, naming the joint, the time
+    and the gait's phase then, and the limit."""
     limit = robot.velocity_limit_rad_per_s
     ratio = np.abs(qd) / np.where(limit > 0.0, limit, np.inf)
     k, j = np.unravel_index(np.argmax(ratio), ratio.shape)
     if ratio[k, j] > 1.0:
         raise InfeasiblePlanError(
-            f"{robot.spec.joint_names[j]} needs {abs(qd[k, j]):.3g} rad/s at t = {t[k]:.4f} s, "
-            f"above its URDF velocity limit {limit[j]:.3g} rad/s; slow the step down"
+            f"{robot.spec.joint_names[j]} needs {abs(qd[k, j]):.3g} rad/s at t = {t[k]:.4f} s "
+            f"({gait.phases[int(gait.phase_index(t[k])[0])].name}), "
+            f"above its URDF velocity limit {limit[j]:.3g} rad/s; slow the gait down"
         )
     return float(ratio[k, j])
 
@@ -133,7 +137,7 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
         q_all[k] = q
         v_all[k], a_all[k] = rates.solve(q, task_vel, task_acc)
     qd = v_all[:, robot.v_index]
-    velocity_ratio = _check_velocity_limits(robot, t, qd)
+    velocity_ratio = _check_velocity_limits(robot, t, qd, gait)
     vertices, counts = _supports(schedule, phase)
     whole_body_zmp = multibody_zmp_m(robot.model, q_all, v_all, a_all)
     whole_body_margin = np.array(

@@ -4,6 +4,7 @@ and a short turning walk planned on the test biped with the soles reaching their
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pinocchio as pin
@@ -15,6 +16,7 @@ from rh2_sim.config import loads_toml
 from rh2_sim.errors import ConfigError
 from rh2_sim.planning import HumanoidModel, plan_gait
 from rh2_sim.planning.footstep_limits import check_footsteps, step_limits
+from rh2_sim.planning.infeasible import InfeasiblePlanError
 from rh2_sim.planning.scenario_loader import scenario_from_dict, scenario_to_toml
 from rh2_sim.planning.walk_gait import scenario_gait
 
@@ -156,3 +158,12 @@ def test_a_turning_three_step_walk_reaches_its_yawed_footholds(biped):
         yaw = math.atan2(placement.rotation[1, 0], placement.rotation[0, 0])
         assert yaw == pytest.approx(math.radians(30.0), abs=1e-6)
         np.testing.assert_allclose(placement.translation, step.position_m, atol=1e-6)
+
+
+def test_a_walk_too_fast_for_the_joints_is_refused_naming_joint_time_and_limit(biped):
+    sc = walk_scenario({"steps": 3, "step_length_m": 0.25, "single_support_s": 0.1})
+    with pytest.raises(InfeasiblePlanError) as exc:
+        plan_gait(sc, biped)
+    message = str(exc.value)
+    assert re.fullmatch(r"\w+ needs [\d.]+ rad/s at t = [\d.]+ s \(single_support(_\d)?\), "
+                        r"above its URDF velocity limit 8 rad/s; slow the gait down", message)
