@@ -86,7 +86,7 @@ def check_gait_reach(gait: Gait, limits: StepLimits) -> None:
         stance = gait.foothold(other_foot(step.foot), step.lift_off_s)
         c, s = math.cos(stance.yaw_rad), math.sin(stance.yaw_rad)
         d = np.asarray(step.position_m[:2]) - np.asarray(stance.position_m[:2])
-        dx, dy = c * d[0] + s * d[1], -s * d[0] + c * d[1]
+        dx, dy = float(c * d[0] + s * d[1]), float(-s * d[0] + c * d[1])
         side = dy if step.foot == "left" else -dy
         where = f"footsteps[{k}] ({step.foot}, from the {stance.foot} foot's frame)"
         if side < limits.min_width_m - 1e-9:

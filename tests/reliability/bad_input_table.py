@@ -96,6 +96,18 @@ FILES: dict[str, str | bytes] = {
     "walk_robot_unknown": "[robot]\nname = \"rh3\"\n",
     "walk_robot_other_urdf": "[robot]\nname = \"rh2\"\n"
                              "urdf_path = \"package:models/talos/talos.urdf\"\n",
+    # -- walking (issue 13) --
+    "gait_walk_key": "[walk]\nstep_lenght_m = 0.1\n",
+    "gait_footstep_key": "[[footsteps]]\nfoot = \"left\"\nx_m = 0.1\ny_m = 0.145\nyaw_dg = 5.0\n",
+    "gait_two_sections": "[step]\nstride_m = 0.2\n[walk]\nsteps = 3\n",
+    "gait_cross": "[[footsteps]]\nfoot = \"left\"\nx_m = 0.1\ny_m = -0.1\n",
+    "gait_reach_length": "[walk]\nsteps = 4\nstep_length_m = 0.5\n",
+    "gait_reach_width": "[walk]\nsteps = 4\nstep_width_m = 0.3\n",
+    "gait_turn": "[walk]\nsteps = 4\nturn_deg_per_step = 60.0\n",
+    "gait_negative_duration": "[walk]\nsteps = 4\nsingle_support_s = -0.5\n",
+    "gait_nan_duration": "[[footsteps]]\nfoot = \"left\"\nx_m = 0.1\ny_m = 0.145\n"
+                         "double_support_s = nan\n",
+    "gait_off_grid": "[walk]\nsteps = 4\ndouble_support_s = 0.405\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -428,6 +440,32 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      "robot.name = 'rh3' is invalid; allowed: a registered robot: rh2, talos", 2),
     ("walk: URDF of another robot than robot.name", ["walk", "{walk_robot_other_urdf}"],
      "robot 'rh2''s generated URDF", 2),
+    # -- walking (issue 13) --
+    ("plan: unknown [walk] key", ["plan", "{gait_walk_key}"],
+     "unknown key 'step_lenght_m' in [walk]; valid keys: steps, step_length_m", 2),
+    ("plan: unknown [[footsteps]] key", ["plan", "{gait_footstep_key}"],
+     "unknown key 'yaw_dg' in [footsteps[0]]", 2),
+    ("plan: [step] and [walk] together", ["plan", "{gait_two_sections}"],
+     "the scenario has [step] and [walk]; give exactly one of [step], [walk], [[footsteps]]",
+     2),
+    ("plan: footsteps that cross the feet", ["plan", "{gait_cross}"],
+     "footsteps[0] (left, from the right foot's frame) lateral distance = 0.045 is invalid; "
+     "allowed: >= 0.12 m (robot.sole_width_m) to the left of the stance foot: the feet "
+     "would cross", 2),
+    ("walk: a step beyond the legs' reach", ["walk", "{gait_reach_length}"],
+     "step length = 0.5 is invalid; allowed: |x| <= 0.3 m (0.4 x leg length 0.75 m", 2),
+    ("plan: a step too wide for the legs", ["plan", "{gait_reach_width}"],
+     "lateral distance = 0.59 is invalid; allowed: <= 0.478 m", 2),
+    ("plan: a turn beyond the hip-yaw range", ["plan", "{gait_turn}"],
+     "turn = '60 deg' is invalid; allowed: |turn| <= 45.84 deg (the hip-yaw joints' URDF "
+     "range)", 2),
+    ("plan: a negative single support", ["plan", "{gait_negative_duration}"],
+     "walk.single_support_s = -0.5 is invalid; allowed: a finite number > 0", 2),
+    ("plan: a NaN double support", ["plan", "{gait_nan_duration}"],
+     "footsteps[0].double_support_s = nan is invalid", 2),
+    ("plan: a double support off the planning grid", ["plan", "{gait_off_grid}"],
+     "walk.double_support_s = 0.405 is invalid; allowed: a whole multiple of "
+     "timing.planning_dt_s = 0.01 s", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
