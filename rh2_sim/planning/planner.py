@@ -37,7 +37,7 @@ def _control_times_s(duration_s: float, control_dt_s: float) -> np.ndarray:
 
 def control_times_s(scenario: Scenario) -> np.ndarray:
     """Samples ``k · control_dt_s`` covering the scenario's duration [s], shape (n_t,)."""
-    return _control_times_s(scenario.timing.duration_s, scenario.timing.control_dt_s)
+    return _control_times_s(scenario.plan_duration_s, scenario.timing.control_dt_s)
 
 
 def _check_plannable(gait: Gait, planning_dt_s: float) -> None:

@@ -403,6 +403,32 @@ class Scenario:
         """``"step"``, ``"walk"`` or ``"footsteps"``: which gait section the scenario has."""
         return "walk" if self.walk is not None else "footsteps" if self.footsteps else "step"
 
+    def footstep_durations_s(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """(single supports, double supports before each lift-off) [s] of a ``[walk]`` or
+        ``[[footsteps]]`` scenario, one per footstep: the walk's or step's own, else
+        ``[timing]``'s (the first weight shift always ``[timing] double_support_s`` for a
+        generated walk)."""
+        t = self.timing
+        if self.walk is not None:
+            n, w = self.walk.steps, self.walk
+            single = (w.single_support_s or t.single_support_s,) * n
+            double = (t.double_support_s,) + (w.double_support_s or t.double_support_s,) * (n - 1)
+            return single, double
+        return (tuple(s.single_support_s or t.single_support_s for s in self.footsteps),
+                tuple(s.double_support_s or t.double_support_s for s in self.footsteps))
+
+    @property
+    def plan_duration_s(self) -> float:
+        """Duration of the scenario's plan [s]: ``[timing]``'s for a ``[step]``, else
+        pre-roll + every footstep's double and single support + final double support +
+        post-roll."""
+        if self.kind == "step":
+            return self.timing.duration_s
+        single, double = self.footstep_durations_s()
+        t = self.timing
+        return math.fsum((t.pre_roll_s, *single, *double, t.final_double_support_s,
+                          t.post_roll_s))
+
     def _check_step_durations(self) -> None:
         """Every walk or footstep duration a whole multiple of ``timing.planning_dt_s``."""
         rows = []

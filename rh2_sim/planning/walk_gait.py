@@ -66,17 +66,12 @@ def scenario_gait(scenario: Scenario, initial_soles_m: Mapping[str, np.ndarray])
     left = np.asarray(initial_soles_m["left"], dtype=float)
     right = np.asarray(initial_soles_m["right"], dtype=float)
     origin = 0.5 * (left + right)
+    single, double = scenario.footstep_durations_s()
     if scenario.walk is not None:
-        walk = scenario.walk
         holds = walk_footholds(scenario, 0.5 * float(left[1] - right[1]))
-        single = [walk.single_support_s or timing.single_support_s] * len(holds)
-        double = [timing.double_support_s] + [walk.double_support_s
-                                              or timing.double_support_s] * (len(holds) - 1)
-        lift = [walk.lift_height_m] * len(holds)
+        lift = [scenario.walk.lift_height_m] * len(holds)
     else:
         holds = [(s.foot, s.x_m, s.y_m, math.radians(s.yaw_deg)) for s in scenario.footsteps]
-        single = [s.single_support_s or timing.single_support_s for s in scenario.footsteps]
-        double = [s.double_support_s or timing.double_support_s for s in scenario.footsteps]
         lift = [DEFAULT_LIFT_HEIGHT_M if s.lift_height_m is None else s.lift_height_m
                 for s in scenario.footsteps]
     steps, t = [], timing.pre_roll_s

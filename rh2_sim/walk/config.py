@@ -91,7 +91,7 @@ class WalkConfig:
     @property
     def duration_s(self) -> float:
         """Simulated time [s] of the scenario's own plan (:meth:`duration_for_s`)."""
-        return self.duration_for_s(self.scenario.timing.duration_s)
+        return self.duration_for_s(self.scenario.plan_duration_s)
 
     def duration_for_s(self, plan_duration_s: float) -> float:
         """Simulated time [s] of a plan lasting ``plan_duration_s`` [s]: settle + the whole

@@ -67,7 +67,7 @@ def walk_recording_bytes(config: WalkConfig, n_runs: int = 1) -> float:
     refused at once."""
     n_joint = len(robot_entry(config.robot).joint_names)
     dt = config.scenario.timing.control_dt_s
-    n_plan = config.scenario.timing.duration_s / dt + 1
+    n_plan = config.scenario.plan_duration_s / dt + 1
     n_tick = config.duration_s / dt
     plan_floats = (n_joint + 7) + 2 * (n_joint + 6) + 3 * n_joint  # q, v, a; q, qd, qdd
     body_floats = 7 * (n_joint + 1) + 6 + 3 + 1 + 2 + 1  # pose per body, soles, CoM, ...

@@ -10,7 +10,7 @@ import numpy as np
 import pinocchio as pin
 import plan_checks
 import pytest
-from conftest import TEST_URDF
+from conftest import RH2_URDF, TEST_URDF
 
 from rh2_sim.config import loads_toml
 from rh2_sim.errors import ConfigError
@@ -167,3 +167,21 @@ def test_a_walk_too_fast_for_the_joints_is_refused_naming_joint_time_and_limit(b
     message = str(exc.value)
     assert re.fullmatch(r"\w+ needs [\d.]+ rad/s at t = [\d.]+ s \(single_support(_\d)?\), "
                         r"above its URDF velocity limit 8 rad/s; slow the gait down", message)
+
+
+def test_the_scenario_knows_its_walks_duration():
+    """The walk's simulated time and memory check use the walk's duration, not [timing]'s
+    one-step duration (the original WalkConfig.duration_s gave 2.1 s + settle for any
+    walk)."""
+    from rh2_sim.walk.config import WalkConfig
+
+    for sc in (walk_scenario({"steps": 5, "double_support_s": 0.2}, urdf=RH2_URDF),
+               walk_scenario(footsteps=[{"foot": "left", "x_m": 0.1, "y_m": 0.15,
+                                         "single_support_s": 0.7}], urdf=RH2_URDF)):
+        gait = scenario_gait(sc, SOLES)
+        assert sc.plan_duration_s == pytest.approx(gait.duration_s, abs=1e-12)
+        config = WalkConfig(scenario=sc)
+        assert config.duration_s == pytest.approx(
+            config.settle_s + gait.duration_s + sc.timing.control_dt_s)
+    step = walk_scenario()
+    assert step.plan_duration_s == step.timing.duration_s
