@@ -9,6 +9,7 @@ initial_configuration`), the torques are the inverse dynamics of each shipped ga
 from __future__ import annotations
 
 import dataclasses
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -66,9 +67,18 @@ def walk_stance(robot: str, urdf_path: Path | None = None):
 def planned_gait_torques(path: Path):
     """:class:`~rh2_sim.robot.sizing.GaitTorques` of the gait file ``path``: its plan
     (:func:`~rh2_sim.planning.plan_gait`) by inverse dynamics on its URDF, contacts from the
-    plan's gait."""
+    plan's gait. Kept per process for the same scenario and URDF bytes (a walk's plan takes
+    tens of seconds; the result is immutable)."""
+    scenario = load_scenario(path)
+    urdf = Path(scenario.robot.urdf_path)
+    return _gait_torques(Path(path).resolve(), Path(path).read_bytes(), urdf.read_bytes())
+
+
+@functools.lru_cache(maxsize=32)
+def _gait_torques(path: Path, scenario_bytes: bytes, urdf_bytes: bytes):
     from rh2_sim.robot.sizing import gait_torques
 
+    del scenario_bytes, urdf_bytes  # the cache key: the files as they are now
     scenario = load_scenario(path)
     plan = plan_gait(scenario)
     model = pin.buildModelFromUrdf(str(scenario.robot.urdf_path), pin.JointModelFreeFlyer())

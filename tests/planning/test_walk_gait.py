@@ -185,3 +185,20 @@ def test_the_scenario_knows_its_walks_duration():
             config.settle_s + gait.duration_s + sc.timing.control_dt_s)
     step = walk_scenario()
     assert step.plan_duration_s == step.timing.duration_s
+
+
+def test_gait_torques_are_planned_once_per_file_content(tmp_path, monkeypatch):
+    """`model --check` and the sizing tests plan every shipped gait, walks included: the
+    torques are kept per process for the same file bytes, and a changed file plans again."""
+    from rh2_sim.planning import robot_gaits
+
+    calls = []
+    real = robot_gaits.plan_gait
+    monkeypatch.setattr(robot_gaits, "plan_gait", lambda sc: calls.append(sc.name) or real(sc))
+    path = tmp_path / "g.toml"
+    path.write_text(f'[robot]\nurdf_path = "{TEST_URDF}"\n[walk]\nsteps = 1\n'
+                    'step_length_m = 0.05\n', encoding="utf-8")
+    first = robot_gaits.planned_gait_torques(path)
+    assert robot_gaits.planned_gait_torques(path) is first and calls == ["g"]
+    path.write_text(path.read_text(encoding="utf-8").replace("0.05", "0.06"), encoding="utf-8")
+    assert robot_gaits.planned_gait_torques(path) != first and calls == ["g", "g"]

@@ -157,4 +157,7 @@ def test_the_sized_gait_is_the_walks_default():
     from rh2_sim.commands.walk import DEFAULT_SCENARIO
 
     assert robot_entry("rh2").walk_gait == DEFAULT_SCENARIO.stem
-    assert [p.stem for p in shipped_gaits("talos")] == [robot_entry("talos").walk_gait]
+    # Talos's shipped gaits: its step (the walk's default, whose stance the sizing uses)
+    # and its walk (sized too)
+    assert robot_entry("talos").walk_gait == "talos_step"
+    assert [p.stem for p in shipped_gaits("talos")] == ["talos_step", "talos_walk"]
