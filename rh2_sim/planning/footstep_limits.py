@@ -97,7 +97,7 @@ def check_gait_reach(gait: Gait, limits: StepLimits) -> None:
         if side > limits.max_width_m + 1e-9:
             raise ParameterError(
                 f"{where} lateral distance", round(side, 4),
-                f"<= {limits.max_width_m:.3g} m (stance width + {STEP_WIDTH_FRACTION:g} x leg "
+                f"<= {limits.max_width_m:.4g} m (stance width + {STEP_WIDTH_FRACTION:g} x leg "
                 f"length {limits.leg_length_m:.3g} m): beyond the legs' reach")
         if abs(dx) > limits.max_length_m + 1e-9:
             raise ParameterError(

@@ -58,8 +58,9 @@ class GaitPlan:
 
     ``n_t`` samples, ``n_j`` joints in the order of ``joint_names``. Arrays are read-only.
     ``gait`` holds the footsteps and phases the plan was made for (what the walk's metrics,
-    figures and the sizing read). Soles are flat with zero yaw and the trunk upright
-    (identity rotation) throughout.
+    figures and the sizing read). Soles are flat, turned by their yaw (the gait's
+    footholds, interpolated in a swing; not stored as arrays), and the trunk upright,
+    heading midway between the soles.
     """
 
     time_s: np.ndarray

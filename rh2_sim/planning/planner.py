@@ -1,8 +1,9 @@
 """From a scenario to a :class:`~rh2_sim.planning.gait_plan.GaitPlan`.
 
 1. Soles start where the robot's neutral pose puts them (flat on z = 0, centred on x = 0);
-   the scenario's ``[step]`` is a :class:`~rh2_sim.planning.gait.Gait` from there
-   (:func:`~rh2_sim.planning.step_gait.step_gait`), or any gait passed in.
+   the scenario's ``[step]``, ``[walk]`` or ``[[footsteps]]`` is a
+   :class:`~rh2_sim.planning.gait.Gait` from there
+   (:func:`~rh2_sim.planning.walk_gait.scenario_gait`), or any gait passed in.
 2. The contact schedule gives support polygons, the swing-foot polynomials and ZMP targets.
 3. The CoM is planned with the cart-table ZMP QP (:mod:`rh2_sim.planning.zmp_planner`).
 4. Every control-clock sample is solved by the whole-body IK (placo), and the joint

@@ -455,7 +455,7 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("walk: a step beyond the legs' reach", ["walk", "{gait_reach_length}"],
      "step length = 0.5 is invalid; allowed: |x| <= 0.3 m (0.4 x leg length 0.75 m", 2),
     ("plan: a step too wide for the legs", ["plan", "{gait_reach_width}"],
-     "lateral distance = 0.59 is invalid; allowed: <= 0.478 m", 2),
+     "lateral distance = 0.59 is invalid; allowed: <= 0.4775 m", 2),
     ("plan: a turn beyond the hip-yaw range", ["plan", "{gait_turn}"],
      "turn = '60 deg' is invalid; allowed: |turn| <= 45.84 deg (the hip-yaw joints' URDF "
      "range)", 2),
