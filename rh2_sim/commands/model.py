@@ -29,6 +29,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "or a model file is stale")
     parser.add_argument("--robot", choices=ROBOT_NAMES, default="rh2",
                         help="which robot (default: rh2)")
+    parser.add_argument("--gaits", default="all", metavar="NAMES",
+                        help="the shipped gaits to size, comma-separated names of gaits/*.toml "
+                             "that name the robot; planning a 10-step walk takes tens of "
+                             "seconds (default: all)")
     parser.add_argument("--actuators", type=Path, default=None,
                         help="actuator data file (default: models/<robot>/actuators.toml)")
 
@@ -120,7 +124,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"{robot.label}: mass {description.total_mass_kg:.2f} kg; walk stance "
           f"({robot.walk_gait}, knees {knee:.1f}°): CoM height {com[2]:.3f} m, trunk at "
           f"{stance.base_position_m[2]:.3f} m")
-    gaits = tuple(planned_gait_torques(p) for p in shipped_gaits(robot.name))
+    names = None if args.gaits == "all" else [n.strip() for n in args.gaits.split(",")]
+    gaits = tuple(planned_gait_torques(p) for p in shipped_gaits(robot.name, names))
     sizing = size_actuators(actuators, stance, model=model, gaits=gaits)
     _print_joint_table(robot, description, actuators, stance, sizing)
     if gaits:

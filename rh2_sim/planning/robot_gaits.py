@@ -10,11 +10,13 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
+from rh2_sim.errors import ConfigError, did_you_mean
 from rh2_sim.planning.initial_stance import initial_configuration
 from rh2_sim.planning.planner import plan_gait
 from rh2_sim.planning.robot import HumanoidModel
@@ -24,13 +26,22 @@ from rh2_sim.planning.scenario_loader import GAITS_DIR, load_scenario
 __all__ = ["shipped_gaits", "walk_scenario", "walk_stance", "planned_gait_torques"]
 
 
-def shipped_gaits(robot: str) -> tuple[Path, ...]:
-    """The shipped ``gaits/*.toml`` files that name ``robot`` (``[robot] name``), by name."""
+def shipped_gaits(robot: str, names: Sequence[str] | None = None) -> tuple[Path, ...]:
+    """The shipped ``gaits/*.toml`` files that name ``robot`` (``[robot] name``), by name;
+    ``names``: only those (each must be one of them; :class:`ConfigError` otherwise)."""
     from rh2_sim.robot.registry import robot_entry
 
     robot_entry(robot)  # validates the name
-    return tuple(p for p in sorted(GAITS_DIR.glob("*.toml"))
-                 if load_scenario(p).robot.name == robot)
+    own = tuple(p for p in sorted(GAITS_DIR.glob("*.toml"))
+                if load_scenario(p).robot.name == robot)
+    if names is None:
+        return own
+    stems = [p.stem for p in own]
+    for name in names:
+        if name not in stems:
+            raise ConfigError(f"--gaits: {name!r} is not a shipped gait of {robot}"
+                              f"{did_you_mean(name, stems)}; choose from: {', '.join(stems)}")
+    return tuple(p for p in own if p.stem in names)
 
 
 def walk_scenario(robot: str, urdf_path: Path | None = None) -> Scenario:

@@ -9,6 +9,7 @@ import pytest
 
 from rh2_sim.cli import main
 from rh2_sim.commands.model import _findings
+from rh2_sim.errors import ConfigError
 from rh2_sim.planning import plan_gait
 from rh2_sim.planning.initial_stance import initial_configuration
 from rh2_sim.planning.robot_gaits import (
@@ -26,6 +27,21 @@ WITHIN_CONTINUOUS = {"rh2": False, "talos": True}
 rating (RH-2's knees and left hip pitch are above it, reported as warnings)."""
 
 
+STEP_GAITS = {"rh2": ("acyclic_step", "high_step_left", "short_step_right"),
+              "talos": ("talos_step",)}
+"""The one-step gaits sized here (``--gaits``); the multi-step walks take tens of seconds to
+plan each (``rh2-sim model --check`` sizes them all by default)."""
+
+
+def test_model_check_sizes_every_shipped_gait_by_default():
+    assert {p.stem for p in shipped_gaits("rh2")} == {
+        *STEP_GAITS["rh2"], "walk_forward", "turn_left", "walk_lateral"}
+    assert {p.stem for p in shipped_gaits("talos")} == {*STEP_GAITS["talos"], "talos_walk"}
+    with pytest.raises(ConfigError, match="'walk_forwrd' is not a shipped gait of rh2 "
+                                          r"\(did you mean 'walk_forward'\?\)"):
+        shipped_gaits("rh2", ["walk_forwrd"])
+
+
 @pytest.fixture(scope="module")
 def check(robot):
     """(robot name, exit code, printed lines, the walk's plan) of
@@ -35,7 +51,8 @@ def check(robot):
 
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
-        code = main(["model", "--robot", robot.name, "--check"])
+        code = main(["model", "--robot", robot.name, "--check", "--gaits",
+                     ",".join(STEP_GAITS[robot.name])])
     return robot.name, code, out.getvalue().splitlines(), plan_gait(walk_scenario(robot.name))
 
 
@@ -82,7 +99,7 @@ def test_the_sized_stance_is_the_walks_initial_stance(check):
 
 def test_rms_and_peak_per_joint_per_gait(check):
     robot, code, lines, _ = check
-    gaits = [planned_gait_torques(p) for p in shipped_gaits(robot)]
+    gaits = [planned_gait_torques(p) for p in shipped_gaits(robot, STEP_GAITS[robot])]
     names = robot_entry(robot).joint_names
     assert gaits and all(g.joint_names == names for g in gaits)
     header = next(k for k, line in enumerate(lines) if line.startswith("joint torque per gait"))
