@@ -7,6 +7,7 @@ import numpy as np
 from rh2_sim.config import to_dict
 from rh2_sim.simulation import RUNAWAY_LINK_RAD
 from rh2_sim.walk.falls import FallCriteria, detect_fall
+from rh2_sim.walk.landings import base_summary, step_landings
 from rh2_sim.walk.phases import stance_masks, swing_foot
 from rh2_sim.walk.run import WalkResult
 
@@ -101,7 +102,9 @@ def fault_record(result: WalkResult) -> dict:
 def summarize(result: WalkResult, criteria: FallCriteria | None = None) -> dict:
     """The run's ``summary.json`` content. Top level: the maneuver (step start to t_f);
     ``phases.<name>`` repeats joints and foot for every window of non-zero length. Phases,
-    contacts and the reported (first stepping) foot come from the plan's gait."""
+    contacts and the reported (first stepping) foot come from the plan's gait. ``steps``
+    and ``base``: where each footstep landed and where the trunk ended
+    (:mod:`rh2_sim.walk.landings`)."""
     cfg = result.config
     gait = result.plan.gait
     windows = result.phase_windows_s
@@ -133,6 +136,8 @@ def summarize(result: WalkResult, criteria: FallCriteria | None = None) -> dict:
         "timing": {"sim_time_s": result.sim_time_s, "wall_time_s": result.wall_time_s,
                    "realtime_factor": result.realtime_factor},
         **_disturbances_and_zmp(result),
+        "steps": step_landings(result),
+        "base": base_summary(result),
     }
 
 

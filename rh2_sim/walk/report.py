@@ -45,6 +45,12 @@ def print_walk(summary: Mapping) -> None:
         c.print(f"measured ZMP (ankle F/T): inside the stance sole "
                 f"{100 * zmp['single_support_inside_fraction']:.1f} % of single support, "
                 f"min margin {1e3 * zmp['min_margin_m']:.1f} mm")
+    _print_steps(c, summary.get("steps", []))
+    base = summary.get("base")
+    if base is not None:
+        x, y, z = base["final_position_m"]
+        c.print(f"trunk at the end: x {x:.3f} m, y {y:.3f} m, z {z:.3f} m, "
+                f"yaw {base['final_yaw_deg']:.2f} deg")
     for push in summary.get("disturbances", []):
         force = ", ".join(f"{f:g}" for f in push["force_n"])
         c.print(escape(f"push on {push['body']}: [{force}] N (world) from t = "
@@ -61,6 +67,42 @@ def print_walk(summary: Mapping) -> None:
     tm = summary["timing"]
     c.print(f"simulated {tm['sim_time_s']:.3f} s in {tm['wall_time_s']:.3f} s wall: "
             f"real-time factor {tm['realtime_factor']:.2f}")
+
+
+def _landing(step: Mapping) -> tuple[str, str]:
+    """Landing error [mm] and yaw error [deg] of a ``steps`` row, or "not measured"."""
+    if step["landing_error_m"] is None:
+        return "not measured", "—"
+    return f"{1e3 * step['landing_error_m']:.2f}", f"{step['landing_yaw_error_deg']:.2f}"
+
+
+def _print_steps(c, steps: list) -> None:
+    """The summary's ``steps``: one line for a single footstep, else a table."""
+    from rich.markup import escape
+    from rich.table import Table
+
+    from rh2_sim.walk.landings import LANDING_SETTLE_S
+
+    if len(steps) == 1:
+        s = steps[0]
+        err, yaw = _landing(s)
+        c.print(f"footstep ({s['foot']}): touchdown t = {s['touchdown_s']:.3f} s, landing "
+                f"error {err} mm, yaw error {yaw} deg")
+        return
+    if not steps:
+        return
+    tab = Table(title=f"Footsteps (landed: {LANDING_SETTLE_S:g} s after touchdown)")
+    for col in ("#", "foot", "lift-off [s]", "touchdown [s]", "planned x, y [m]",
+                "landed x, y [m]", "error [mm]", "yaw error [deg]"):
+        tab.add_column(escape(col), justify="left" if col == "foot" else "right")
+    for k, s in enumerate(steps):
+        err, yaw = _landing(s)
+        px, py = s["planned_position_m"]
+        landed = ("—" if s["landed_position_m"] is None
+                  else "{:.3f}, {:.3f}".format(*s["landed_position_m"]))
+        tab.add_row(str(k), s["foot"], f"{s['lift_off_s']:.3f}", f"{s['touchdown_s']:.3f}",
+                    f"{px:.3f}, {py:.3f}", landed, err, yaw)
+    c.print(tab)
 
 
 def print_comparison(summaries: Mapping[str, Mapping]) -> None:

@@ -106,3 +106,78 @@ def test_grouped_controller_routes_columns():
     ref = Reference(*(np.zeros((1, 3)),) * 3)
     out = g.step(Observation(0.0, np.array([[1.0, 2.0, 3.0]]), np.ones((1, 3), bool), ref, ref))
     np.testing.assert_array_equal(out.position_rad, [[11.0, 22.0, 13.0]])
+
+
+def test_steps_block_measures_the_one_footstep_where_the_plan_put_it(default_walk):
+    result, s = default_walk
+    (step,) = result.plan.gait.footsteps
+    (row,) = s["steps"]
+    settle = result.config.settle_s
+    assert row["foot"] == step.foot == "left"
+    assert row["lift_off_s"] == pytest.approx(step.lift_off_s + settle, abs=1e-12)
+    assert row["touchdown_s"] == pytest.approx(step.touchdown_s + settle, abs=1e-12)
+    assert row["planned_position_m"] == pytest.approx(list(step.position_m[:2]), abs=1e-12)
+    assert row["planned_yaw_deg"] == pytest.approx(np.degrees(step.yaw_rad), abs=1e-12)
+    # the landed foothold is the recorded sole 0.1 s after touchdown, and it is close
+    k = int(np.searchsorted(result.time_s, row["touchdown_s"] + 0.1 - 1e-9))
+    landed = result.bodies.left_sole_m[k, :2]
+    assert row["landed_position_m"] == pytest.approx(list(landed), abs=1e-12)
+    assert row["landing_error_m"] == pytest.approx(
+        float(np.hypot(*(landed - step.position_m[:2]))), abs=1e-12)
+    assert row["landing_error_m"] < FOOT_MAX_M
+    assert abs(row["landing_yaw_error_deg"]) < 1.0
+    assert row["landing_yaw_error_deg"] == pytest.approx(
+        row["landed_yaw_deg"] - row["planned_yaw_deg"], abs=1e-12)
+
+
+def test_base_block_is_the_trunk_at_the_last_tick(default_walk):
+    result, s = default_walk
+    trunk = result.bodies.body_names.index("trunk")
+    final = result.bodies.body_position_m[-1, trunk]
+    assert s["base"]["final_position_m"] == pytest.approx(list(final), abs=1e-12)
+    assert final[2] > 0.5  # standing, not on the floor
+    # a half step forward: the trunk moved forward, kept its heading
+    assert final[0] > result.bodies.body_position_m[0, trunk, 0]
+    assert abs(s["base"]["final_yaw_deg"]) < 1.0
+
+
+def test_yaw_of_a_quaternion_is_its_heading():
+    from rh2_sim.walk.landings import yaw_rad
+
+    for yaw in (-3.0, -0.5, 0.0, 0.7, 2.9):
+        q = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+        assert yaw_rad(np.array(q)) == pytest.approx(yaw, abs=1e-12)
+    # a tilt about x does not change the heading
+    tilt, yaw = 0.3, 1.2
+    qz = np.array([np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)])
+    qx = np.array([np.cos(tilt / 2), np.sin(tilt / 2), 0.0, 0.0])
+    w1, x1, y1, z1 = qz
+    w2, x2, y2, z2 = qx
+    q = np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                  w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+    assert yaw_rad(q) == pytest.approx(yaw, abs=1e-12)
+
+
+def test_console_report_prints_the_footstep_line(default_walk, capsys):
+    from rh2_sim.walk.report import print_walk
+
+    _, s = default_walk
+    print_walk(s)
+    out = capsys.readouterr().out
+    assert f"landing error {1e3 * s['steps'][0]['landing_error_m']:.2f} mm" in out
+    assert "trunk at the end" in out
+
+
+def test_a_landing_after_the_recording_ends_is_null_not_made_up(default_walk, monkeypatch,
+                                                                capsys):
+    from rh2_sim.walk import landings
+    from rh2_sim.walk.report import print_walk
+
+    result, s = default_walk
+    monkeypatch.setattr(landings, "LANDING_SETTLE_S", result.time_s[-1] + 1.0)
+    (row,) = landings.step_landings(result)
+    assert row["touchdown_s"] == s["steps"][0]["touchdown_s"]
+    assert row["landed_position_m"] is None and row["landing_error_m"] is None
+    assert row["landed_yaw_deg"] is None and row["landing_yaw_error_deg"] is None
+    print_walk({**s, "steps": [row]})
+    assert "landing error not measured" in capsys.readouterr().out

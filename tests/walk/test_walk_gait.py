@@ -46,3 +46,19 @@ def test_two_steps_walk_without_falling(two_steps):
         for joint in ("knee", "ankle_pitch", "ankle_roll"):
             assert s["joints"][f"{side}_{joint}"]["max_abs_error_deg"] < ANKLE_KNEE_MAX_DEG
     assert s["foot"]["side"] == "left"
+
+
+def test_every_footstep_is_measured_and_reported(two_steps, capsys):
+    from rh2_sim.walk.report import print_walk
+
+    result, s = two_steps
+    gait = result.plan.gait
+    assert [r["foot"] for r in s["steps"]] == ["left", "right"]
+    for row, step in zip(s["steps"], gait.footsteps, strict=True):
+        assert row["touchdown_s"] == pytest.approx(result.config.settle_s + step.touchdown_s)
+        assert row["planned_position_m"] == pytest.approx(list(step.position_m[:2]))
+        assert row["landing_error_m"] < FOOT_MAX_M
+        assert abs(row["landing_yaw_error_deg"]) < 1.0
+    print_walk(s)
+    out = capsys.readouterr().out
+    assert "Footsteps" in out and out.count("not measured") == 0
