@@ -92,6 +92,17 @@ class ContactSchedule:
         knots = np.array(values)
         return np.column_stack([np.interp(t, times, knots[:, i]) for i in range(2)])
 
+    def _footstep_at(self, foot: str, t: np.ndarray) -> tuple[list[int], np.ndarray]:
+        """The indices of ``foot``'s footsteps, and for each time of ``t`` which of them
+        (position in that list) the foot is on: its last lift-off at or before t, else its
+        first (empty list, empty array: the foot never steps)."""
+        mine = [k for k, s in enumerate(self.gait.footsteps) if s.foot == foot]
+        if not mine:
+            return mine, np.zeros(0, dtype=int)
+        lift_off = np.array([self.gait.footsteps[k].lift_off_s for k in mine])
+        which = np.clip(np.searchsorted(lift_off, t, side="right") - 1, 0, len(mine) - 1)
+        return mine, which
+
     def sole_states(self, t_s: np.ndarray) -> dict:
         """``{foot: (pos, vel, acc)}`` of each sole at ``t_s``, each array (n, 3)
         [m, m/s, m/s²]: resting on its foothold, or on the swing of its current step."""
@@ -99,14 +110,12 @@ class ContactSchedule:
         swings = self.swings()
         out = {}
         for foot in FEET:
-            mine = [k for k, s in enumerate(self.gait.footsteps) if s.foot == foot]
+            mine, which = self._footstep_at(foot, t)
             if not mine:
                 zeros = np.zeros((t.size, 3))
                 rest = np.asarray(self.gait.initial_foothold(foot).position_m, dtype=float)
                 out[foot] = (np.tile(rest, (t.size, 1)), zeros, zeros.copy())
                 continue
-            lift_off = np.array([self.gait.footsteps[k].lift_off_s for k in mine])
-            which = np.clip(np.searchsorted(lift_off, t, side="right") - 1, 0, len(mine) - 1)
             pos, vel, acc = (np.empty((t.size, 3)) for _ in range(3))
             for i, k in enumerate(mine):
                 sel = which == i
@@ -121,14 +130,12 @@ class ContactSchedule:
         swings = self.swings()
         out = {}
         for foot in FEET:
-            mine = [k for k, s in enumerate(self.gait.footsteps) if s.foot == foot]
+            mine, which = self._footstep_at(foot, t)
             if not mine:
                 zeros = np.zeros(t.size)
                 out[foot] = (np.full(t.size, self.gait.initial_foothold(foot).yaw_rad), zeros,
                              zeros.copy())
                 continue
-            lift_off = np.array([self.gait.footsteps[k].lift_off_s for k in mine])
-            which = np.clip(np.searchsorted(lift_off, t, side="right") - 1, 0, len(mine) - 1)
             yaw, rate, acc = (np.empty(t.size) for _ in range(3))
             for i, k in enumerate(mine):
                 sel = which == i

@@ -2,7 +2,7 @@
 
 ``biped_test.urdf`` (beside this file) has RH-2's names and proportions (thigh 0.33 m,
 shank 0.30 m, ankle-to-sole 0.12 m, hip spacing 0.29 m, 56 kg) so the tests stay hermetic;
-``test_rh2_smoke.py`` runs the same checks on ``models/rh2/rh2.urdf`` when it exists.
+``tests/robot/test_plan.py`` runs the same checks on every registered robot (RH-2, Talos).
 """
 
 from __future__ import annotations
