@@ -92,8 +92,10 @@ def _findings(gaits, sizing) -> tuple[list[str], list[str]]:
             if s.rms_margin(k) < 0:
                 warnings.append(f"WARNING {s.joint}: RMS {rms:.1f} N·m over {g.gait} "
                                 f"({g.duration_s:.2f} s) is above its continuous "
-                                f"{s.continuous_nm:.1f} N·m: reported, not an error, for one "
-                                "short step; walking on at this RMS would exceed the rating")
+                                f"{s.continuous_nm:.1f} N·m: reported, not an error (the "
+                                "continuous rating is a thermal limit over minutes of load); "
+                                "walking on "
+                                "at this RMS for longer would exceed it")
             if peak > s.peak_nm:
                 failures.append(f"FAILS {s.joint}: peak {peak:.1f} N·m in {g.gait} is above "
                                 f"its peak rating {s.peak_nm:.1f} N·m")
