@@ -20,6 +20,9 @@ from rh2_sim.walk.zmp import measured_zmp_m
 NOISE_FREE = SensorNoise(0.0, 0.0, 0.0, 0.0, 0.0)
 STANDING_S = (0.7, 0.9)
 """Standing still: the settle's oscillation has decayed, the plan's pre-roll not ended."""
+STOP_S = 1.6
+"""The walks here end at this simulation time: standing, the weight shift, the lift-off
+(1.3 s) and part of the single support — contacts made and broken, in a third less time."""
 
 
 def _readings(sensors: RobotSensors) -> np.ndarray:
@@ -97,7 +100,8 @@ def standing():
             ("aligned", Scenario(sensors=NOISE_FREE, bus=BusParams(sensor_delay_s=0.0026))),
             ("noisy", Scenario())):
         truth = _ContactTruth()
-        out[name] = (run_walk(WalkConfig(scenario=scenario), recorders=(truth,)), truth)
+        out[name] = (run_walk(WalkConfig(scenario=scenario), recorders=(truth,),
+                              stop_s=STOP_S), truth)
     return out
 
 
@@ -121,7 +125,7 @@ def test_standing_still_the_measured_zmp_is_the_com_projection(standing):
 
 def test_noise_has_the_configured_size_and_leaves_the_physics_alone(standing):
     noisy, aligned = standing["noisy"][0], standing["aligned"][0]
-    default = run_walk(WalkConfig(scenario=Scenario(sensors=NOISE_FREE)))
+    default = run_walk(WalkConfig(scenario=Scenario(sensors=NOISE_FREE)), stop_s=STOP_S)
     np.testing.assert_array_equal(noisy.joints.link_rad, default.joints.link_rad)
     np.testing.assert_array_equal(noisy.bodies.com_m, default.bodies.com_m)
     e = noisy.sensors.imu_gyro_rad_s - default.sensors.imu_gyro_rad_s
@@ -168,7 +172,7 @@ def test_recording_the_sensors_does_not_change_the_physics(standing, monkeypatch
     import rh2_sim.walk.run as run
 
     monkeypatch.setattr(run, "SensorRecorder", _NoSensors)
-    bare = run.run_walk(WalkConfig(scenario=Scenario()))
+    bare = run.run_walk(WalkConfig(scenario=Scenario()), stop_s=STOP_S)
     recorded = standing["noisy"][0]
     for name in ("link_rad", "error_rad", "current_a", "spring_torque_nm"):
         np.testing.assert_array_equal(getattr(bare.joints, name),

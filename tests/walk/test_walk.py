@@ -181,3 +181,18 @@ def test_a_landing_after_the_recording_ends_is_null_not_made_up(default_walk, mo
     assert row["landed_yaw_deg"] is None and row["landing_yaw_error_deg"] is None
     print_walk({**s, "steps": [row]})
     assert "landing error not measured" in capsys.readouterr().out
+
+
+def test_a_walk_stopped_early_is_the_first_part_of_the_whole_walk(default_walk):
+    """``run_walk(stop_s=)`` (the tests' short walks) simulates the same ticks as the whole
+    walk up to its stop, bit for bit, and no further; a stop <= 0 is refused."""
+    whole, _ = default_walk
+    part = run_walk(whole.config, whole.plan, stop_s=1.0)
+    n = part.time_s.size
+    assert n == round(1.0 / whole.config.scenario.timing.control_dt_s)
+    for name in ("link_rad", "error_rad", "current_a", "spring_torque_nm"):
+        np.testing.assert_array_equal(getattr(part.joints, name),
+                                      getattr(whole.joints, name)[:n], err_msg=name)
+    np.testing.assert_array_equal(part.bodies.body_position_m, whole.bodies.body_position_m[:n])
+    with pytest.raises(ValueError, match="stop_s"):
+        run_walk(whole.config, whole.plan, stop_s=0.0)
