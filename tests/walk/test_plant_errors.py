@@ -111,7 +111,7 @@ def test_a_walk_echoes_its_push_and_plant_errors_and_reports_the_measured_zmp():
     assert 0.0 <= zmp["single_support_inside_fraction"] <= 1.0
     assert np.isfinite(zmp["min_margin_m"])
     # the push moved the robot sideways (+y) compared with the same plant unpushed
-    still = run_walk(WalkConfig(scenario=Scenario(plant=errors)))
+    still = run_walk(WalkConfig(scenario=Scenario(plant=errors)), stop_s=1.75)
     k = np.searchsorted(result.time_s, 1.7)
     assert result.bodies.com_m[k, 1] > still.bodies.com_m[k, 1] + 1e-4
     np.testing.assert_array_equal(result.bodies.com_m[:k - 100], still.bodies.com_m[:k - 100])
