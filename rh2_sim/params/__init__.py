@@ -3,6 +3,7 @@
 from rh2_sim.params.actuator import ActuatorParams, JointFixtureParams
 from rh2_sim.params.bus import BusParams
 from rh2_sim.params.drive import DriveParams
+from rh2_sim.params.encoder import EncoderParams
 from rh2_sim.params.faults import BusFaults
 from rh2_sim.params.friction import FrictionBiasWarning, FrictionParams, friction_bias_on_purpose
 from rh2_sim.params.gear import GearParams
@@ -14,6 +15,7 @@ __all__ = [
     "BusFaults",
     "BusParams",
     "DriveParams",
+    "EncoderParams",
     "FrictionParams",
     "FrictionBiasWarning",
     "friction_bias_on_purpose",

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 from rh2_sim.errors import ParameterError
 from rh2_sim.params.drive import DriveParams
+from rh2_sim.params.encoder import EncoderParams
 from rh2_sim.params.friction import FrictionParams
 from rh2_sim.params.gear import GearParams
 from rh2_sim.params.motor import MotorParams
@@ -29,10 +30,13 @@ class ActuatorParams:
     """Joint stiffness c [N·m/rad] between transmission output and link (Eq. 7)."""
     torque_limit_nm: float = 0.0
     """Joint-side peak torque limit of the transmission [N·m]; 0 disables it."""
+    encoder: EncoderParams = field(default_factory=EncoderParams)
+    """Counts per revolution of the link and motor encoders (default: ideal encoders)."""
 
     def __post_init__(self) -> None:
         for name, cls in (("motor", MotorParams), ("gear", GearParams),
-                          ("friction", FrictionParams), ("drive", DriveParams)):
+                          ("friction", FrictionParams), ("drive", DriveParams),
+                          ("encoder", EncoderParams)):
             if not isinstance(getattr(self, name), cls):
                 raise ParameterError(name, getattr(self, name), f"a {cls.__name__}")
         check_positive("stiffness_nm_per_rad", self.stiffness_nm_per_rad)

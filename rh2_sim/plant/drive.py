@@ -13,6 +13,10 @@ For a joint named ``j`` whose link hinge ``j`` already exists, :func:`add_joint_
   or a raw ``voltage`` input for open-loop use; its controls are delayed by T_ca;
 - sensors ``j_link_pos`` (absolute encoder, delayed by T_sc) and ``j_motor_pos``.
 
+Encoder quantisation (``params.encoder``, :mod:`rh2_sim.params.encoder`) is applied by the
+:class:`~rh2_sim.plant.plant.Plant` when it reads the encoders; a quantised motor encoder
+moves the control delay T_ca from MuJoCo's actuator history into the plant's stepping.
+
 The constant ΔC_t of Eq. 6 is not an element: :class:`~rh2_sim.plant.plant.Plant` applies
 it as a generalized force on the rotor (``qfrc_applied``), which costs nothing per step where
 a constant-bias actuator cost ≈ 15 % of the fixture's step (measured, docs/plant.md).
@@ -67,6 +71,13 @@ class DriveElements:
     coulomb_asymmetry_nm: float
     """ΔC_t [N·m, motor side]: the rotor feels the constant torque −ΔC_t (Eq. 6), applied by
     :class:`~rh2_sim.plant.plant.Plant`."""
+    link_encoder_step_rad: float = 0.0
+    """Δ_l = 2π / counts of the absolute link encoder [rad]; 0: ideal
+    (:mod:`rh2_sim.params.encoder`)."""
+    motor_encoder_step_rad: float = 0.0
+    """Δ_m of the motor encoder the driver's position loop reads [rad, motor side]; 0:
+    ideal. When > 0 the actuator carries no MuJoCo control delay: the plant feeds the
+    driver the command in effect at every physics step itself (:meth:`Plant.step`)."""
 
 
 def delay_steps(field: str, delay_s: float, timestep_s: float) -> int:
@@ -169,7 +180,7 @@ def add_joint_drive(
         controller=controller,
         ctrlspec=ctrlspec,
     )
-    if n_ca > 0:
+    if n_ca > 0 and not params.encoder.motor_counts_per_rev:
         act.nsample = n_ca
         act.delay = n_ca * dt
 
@@ -206,4 +217,6 @@ def add_joint_drive(
         motor_map=mmap,
         sensor_delay_steps=n_sc,
         coulomb_asymmetry_nm=fr.coulomb_asymmetry_nm,
+        link_encoder_step_rad=params.encoder.link_resolution_rad,
+        motor_encoder_step_rad=params.encoder.motor_resolution_rad,
     )

@@ -13,6 +13,8 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
+from rh2_sim.errors import ConfigError
+from rh2_sim.params.encoder import quantise_rad
 from rh2_sim.plant.drive import DriveElements
 
 __all__ = ["Plant"]
@@ -106,6 +108,21 @@ class Plant:
         self.coulomb_asymmetry_nm = np.vectorize(lambda el: el.coulomb_asymmetry_nm,
                                                  otypes=[float])(grid)
         self._load_index = _as_slice(self.link_dof)
+        # encoder quantisation (0: ideal; then nothing below runs and readings are unchanged)
+        step_of = np.vectorize(lambda el, attr: getattr(el, attr), otypes=[float])
+        self.link_encoder_step_rad = step_of(grid, "link_encoder_step_rad")
+        self.motor_encoder_step_rad = step_of(grid, "motor_encoder_step_rad")
+        self._link_quantised = bool(self.link_encoder_step_rad.any())
+        self._motor_quantised = self.motor_encoder_step_rad > 0
+        self._any_motor_quantised = bool(self._motor_quantised.any())
+        if self._any_motor_quantised:
+            mask = self._motor_quantised
+            self._mq_rotor_qpos = self.rotor_qpos[mask]
+            self._mq_step = self.motor_encoder_step_rad[mask]
+            self._mq_triplet_adr = self._triplet_adr[:, mask]
+        self.driver_commands = None
+        """With a quantised motor encoder: the bus's :class:`~rh2_sim.bus.CommandBuffer`
+        (attached by the closed loop), which says the command in effect at each step."""
         self._apply_constant_forces()
 
     # -- state -----------------------------------------------------------------------------
@@ -154,7 +171,38 @@ class Plant:
 
     def step(self, n_steps: int = 1) -> None:
         """Advance the physics by ``n_steps`` steps."""
-        mujoco.mj_step(self.model, self.data, n_steps)
+        if not self._any_motor_quantised:
+            mujoco.mj_step(self.model, self.data, n_steps)
+            return
+        for _ in range(n_steps):
+            self._one_quantised_step()
+
+    def _one_quantised_step(self) -> None:
+        """One physics step with the quantised motor encoder in the drivers' loop.
+
+        MuJoCo's on-board controller computes e = pos − θ_m from the true rotor angle. For
+        the drives whose motor encoder is quantised (Δ_m > 0) the control is written here
+        before every step as the command in effect at that step (the T_ca delay of the bus,
+        :class:`~rh2_sim.bus.CommandBuffer`) with ``pos = r − (q(θ_m) − θ_m)``, so that the
+        controller's error, and the integrator's input, is exactly r − q(θ_m). The velocity
+        and feedforward inputs are the command's (the velocity feedback uses the true motor
+        velocity). The controls last sent are restored afterwards.
+        """
+        commands = self.driver_commands
+        if commands is None:
+            raise ConfigError("a quantised motor encoder needs the closed loop's command "
+                              "buffer (Plant.driver_commands)")
+        m, d = self.model, self.data
+        adr = self._mq_triplet_adr
+        sent = d.ctrl[adr]
+        step = int(round(d.time / m.opt.timestep))
+        triplet = commands.in_effect(step)[:, self._motor_quantised]
+        theta = d.qpos[self._mq_rotor_qpos]
+        d.ctrl[adr[0]] = triplet[0] - (quantise_rad(theta, self._mq_step) - theta)
+        d.ctrl[adr[1]] = triplet[1]
+        d.ctrl[adr[2]] = triplet[2]
+        mujoco.mj_step(m, d)
+        d.ctrl[adr] = sent
 
     # -- commands ---------------------------------------------------------------------------
     def set_command(
@@ -186,9 +234,13 @@ class Plant:
         """One physics step per row of ``tau_nm`` (n_steps, n_sim, n_joint), each with its
         load torque [N·m] (:meth:`set_load` then :meth:`step`)."""
         m, d, qfrc, index = self.model, self.data, self.data.qfrc_applied, self._load_index
+        quantised = self._any_motor_quantised
         for force in -np.reshape(tau_nm, (len(tau_nm), -1)):
             qfrc[index] = force
-            mujoco.mj_step(m, d)
+            if quantised:
+                self._one_quantised_step()
+            else:
+                mujoco.mj_step(m, d)
 
     # -- readings ---------------------------------------------------------------------------
     @property
@@ -196,7 +248,15 @@ class Plant:
         return float(self.data.time)
 
     def encoder(self) -> np.ndarray:
-        """Absolute-encoder reading θ_l(t − T_sc) [rad], noise-free, shape (n_sim, n_joint)."""
+        """Absolute-encoder reading θ_l(t − T_sc) [rad], noise-free, shape (n_sim, n_joint),
+        quantised to the link encoder's counts (:mod:`rh2_sim.params.encoder`; ideal: the
+        angle itself)."""
+        if self._link_quantised:
+            return quantise_rad(self._raw_encoder(), self.link_encoder_step_rad)
+        return self._raw_encoder()
+
+    def _raw_encoder(self) -> np.ndarray:
+        """θ_l(t − T_sc) [rad], not quantised."""
         if self._encoder_source == "sensor":
             return self.data.sensordata[self.link_sensor_adr]
         if self._encoder_source == "state":
@@ -211,7 +271,7 @@ class Plant:
         after the wanted sample, so floating-point timestamps cannot round to the wrong one
         (``mj_readSensor`` itself subtracts the sensor's configured delay).
         """
-        out = np.array(self.encoder(), dtype=float)
+        out = np.array(self._raw_encoder(), dtype=float)
         m, d = self.model, self.data
         dt = m.opt.timestep
         result = np.zeros(1)
@@ -221,6 +281,8 @@ class Plant:
             when = d.time - (age - 0.5) * dt + m.sensor_delay[sid]
             value = mujoco.mj_readSensor(m, d, sid, when, result, 0)
             out[i, j] = (result if value is None else value)[0]
+        if self._link_quantised:
+            return quantise_rad(out, self.link_encoder_step_rad)
         return out
 
     def command_triplets(self) -> np.ndarray:
@@ -244,6 +306,13 @@ class Plant:
     def motor_position(self) -> np.ndarray:
         """θ_m [rad, motor side]."""
         return self.data.qpos[self.rotor_qpos]
+
+    def motor_encoder(self) -> np.ndarray:
+        """What the drivers' position loop reads: q(θ_m) [rad, motor side] (θ_m where the
+        motor encoder is ideal)."""
+        if not self._any_motor_quantised:
+            return self.motor_position()
+        return quantise_rad(self.motor_position(), self.motor_encoder_step_rad)
 
     def motor_velocity(self) -> np.ndarray:
         """dθ_m/dt [rad/s, motor side]."""
@@ -274,7 +343,7 @@ class Plant:
         voltage], shape (n_sim, n_joint); ``V' / voltage_limit`` is the demand relative to
         the clamp.
         """
-        th, w = self.motor_position(), self.motor_velocity()
+        th, w = self.motor_encoder(), self.motor_velocity()
         x_i = self.driver_integrator()
         tau = (self.kp * (controls[0] - th) + self.kd * (controls[1] - w) + self.ki * x_i
                + controls[2])

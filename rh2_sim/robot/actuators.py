@@ -14,7 +14,15 @@ from types import MappingProxyType
 
 from rh2_sim.config import check_keys, from_dict, load_toml, table_of
 from rh2_sim.errors import ConfigError, ParameterError
-from rh2_sim.params import ActuatorParams, DriveParams, FrictionParams, GearParams, MotorParams
+from rh2_sim.params import (
+    ActuatorParams,
+    DriveParams,
+    EncoderParams,
+    FrictionParams,
+    GearParams,
+    MotorParams,
+)
+from rh2_sim.params.encoder import check_counts
 from rh2_sim.params.validation import check_positive
 from rh2_sim.robot.paths import ACTUATORS_PATH
 from rh2_sim.robot.rh2 import LEG_JOINTS, SIDES
@@ -78,7 +86,7 @@ class _MotorTable:
 
 @dataclass(frozen=True)
 class _JointTable:
-    """One ``[joint.<joint type>]`` table (every key required)."""
+    """One ``[joint.<joint type>]`` table (every key required but the encoders')."""
 
     motor: str
     gear_ratio: float
@@ -89,6 +97,10 @@ class _JointTable:
     coulomb_asymmetry_nm: float
     gear_rated_torque_nm: float
     torque_limit_nm: float
+    link_encoder_counts_per_rev: int = 0
+    """Absolute link encoder counts per revolution (0 = ideal; optional key)."""
+    motor_encoder_counts_per_rev: int = 0
+    """Motor encoder counts per motor revolution (0 = ideal; optional key)."""
 
 
 def _table(cls, data: object, name: str, path: Path, **kw):
@@ -135,6 +147,8 @@ def load_actuators(path: str | Path = ACTUATORS_PATH) -> MappingProxyType:
             raise ConfigError(f"{where}: motor {j.motor!r} is not a [motor.*] table; "
                               f"choose one of: {', '.join(motors)}")
         mt = motors[j.motor]
+        for key in ("link_encoder_counts_per_rev", "motor_encoder_counts_per_rev"):
+            check_counts(f"{where} {key}", getattr(j, key))
         mwhere = f"{path} [motor.{j.motor}]"
         motor = _build(mwhere, MotorParams, current_limit_a=mt.peak_current_a,
                        resistance_ohm=mt.resistance_ohm, inductance_h=mt.inductance_h,
@@ -150,7 +164,10 @@ def load_actuators(path: str | Path = ACTUATORS_PATH) -> MappingProxyType:
                                         coulomb_nm=j.coulomb_nm,
                                         coulomb_asymmetry_nm=j.coulomb_asymmetry_nm),
                         drive=drive, stiffness_nm_per_rad=j.stiffness_nm_per_rad,
-                        torque_limit_nm=j.torque_limit_nm)
+                        torque_limit_nm=j.torque_limit_nm,
+                        encoder=_build(where, EncoderParams,
+                                       link_counts_per_rev=j.link_encoder_counts_per_rev,
+                                       motor_counts_per_rev=j.motor_encoder_counts_per_rev))
         for side in SIDES:
             name = f"{side}_{jtype}"
             out[name] = _build(where, JointActuator, joint=name, motor_name=j.motor,

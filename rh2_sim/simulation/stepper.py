@@ -139,6 +139,7 @@ class ClosedLoopStepper:
         plant.reset(self.reference(zeros).position_rad, qpos=initial_qpos)
         self.controller.reset(shape, timing.cycle_s)
         self.commands = CommandBuffer(timing, plant.command_triplets())
+        plant.driver_commands = self.commands  # read only with a quantised motor encoder
         self.faults = None
         if timing.has_faults:
             rng = np.random.default_rng(0) if self._fault_rng is None else self._fault_rng

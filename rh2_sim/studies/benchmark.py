@@ -72,6 +72,8 @@ def simulate_rows_with_demand(scenario: JointScenario, controllers: Sequence[Joi
 
 def _simulate(scenario, controllers, rows, params, on_tick, with_demand):
     stack = StackedController(controllers, rows)
+    if not scenario.encoder.ideal:  # the scenario's encoder counts on the fixture's joint
+        params = replace(params, actuator=replace(params.actuator, encoder=scenario.encoder))
     plant = build_fixture(params, scenario.bus, n_sim=stack.n_rows)
     timing = BusTiming.build(scenario.bus, plant.shape, plant.model.opt.timestep)
     noise = EncoderNoise(scenario.bus.encoder_noise_rad, np.random.default_rng(scenario.seed))

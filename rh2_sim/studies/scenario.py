@@ -18,6 +18,9 @@ version::
     encoder_noise_rad = 5e-5
     [faults]                      # BusFaults fields (optional; none by default)
     sensor_frame_loss = 0.05
+    [encoder]                     # EncoderParams fields (optional; 0 = ideal, the default)
+    link_counts_per_rev = 131072  # 17-bit absolute link encoder
+    motor_counts_per_rev = 2000   # 500-line quadrature ×4
     [run]
     duration_s = 10.0             # measured window, after the pre-roll
     pre_roll_s = 1.0              # simulated, recorded and reported, not in the Table 1 window
@@ -43,7 +46,7 @@ from rh2_sim.config import (
     to_dict,
 )
 from rh2_sim.errors import ConfigError, did_you_mean
-from rh2_sim.params import BusFaults, BusParams
+from rh2_sim.params import BusFaults, BusParams, EncoderParams
 from rh2_sim.params.validation import check_nonnegative, check_positive
 from rh2_sim.user_inputs import check_run_name
 
@@ -78,6 +81,8 @@ class JointScenario:
     """Settling period before the window [s]: simulated, recorded and reported separately."""
     seed: int = 0
     """Seed of the encoder-noise generator."""
+    encoder: EncoderParams = field(default_factory=EncoderParams)
+    """Encoder counts of the fixture's joint (``[encoder]``; default: ideal encoders)."""
 
     def __post_init__(self) -> None:
         check_run_name("name", self.name)
@@ -101,7 +106,7 @@ _TOP = ("name", "description", "gains")
 
 def _from_dict(raw: dict, default_name: str) -> JointScenario:
     """The scenario of a parsed file (strict: :mod:`rh2_sim.config`)."""
-    check_keys(raw, (*_TOP, *_SECTIONS, "bus", "faults"), "")
+    check_keys(raw, (*_TOP, *_SECTIONS, "bus", "faults", "encoder"), "")
     kw = {k: check_value(JointScenario, k, raw[k], k) for k in _TOP if k in raw}
     kw.setdefault("name", default_name)
     for section, (prefix, keys) in _SECTIONS.items():
@@ -111,7 +116,8 @@ def _from_dict(raw: dict, default_name: str) -> JointScenario:
                    for k, v in table.items()})
     faults = from_dict(BusFaults, table_of(raw, "faults"), "faults", encoder_outage_joints=())
     bus = from_dict(BusParams, table_of(raw, "bus"), "bus", faults=faults)
-    return JointScenario(bus=bus, **kw)
+    encoder = from_dict(EncoderParams, table_of(raw, "encoder"), "encoder")
+    return JointScenario(bus=bus, encoder=encoder, **kw)
 
 
 def load_scenario(name_or_path: str | Path) -> JointScenario:
@@ -135,4 +141,6 @@ def scenario_to_toml(s: JointScenario) -> str:
     data["bus"] = {k: v for k, v in to_dict(s.bus).items() if k != "faults"}
     data["faults"] = {k: v for k, v in to_dict(s.bus.faults).items()
                       if k != "encoder_outage_joints"}
+    if not s.encoder.ideal:  # ideal encoders: the file as before the option existed
+        data["encoder"] = to_dict(s.encoder)
     return dump_toml(data)

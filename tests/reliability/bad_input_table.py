@@ -121,6 +121,10 @@ FILES: dict[str, str | bytes] = {
     "gait_nan_duration": "[[footsteps]]\nfoot = \"left\"\nx_m = 0.1\ny_m = 0.145\n"
                          "double_support_s = nan\n",
     "gait_off_grid": "[walk]\nsteps = 4\ndouble_support_s = 0.405\n",
+    # -- encoder quantisation (issue 17) --
+    "joint_encoder_negative": "[encoder]\nlink_counts_per_rev = -1\n",
+    "joint_encoder_nan": "[encoder]\nmotor_counts_per_rev = nan\n",
+    "joint_encoder_fraction": "[encoder]\nlink_counts_per_rev = 1.5\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -506,6 +510,14 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("plan: a double support off the planning grid", ["plan", "{gait_off_grid}"],
      "walk.double_support_s = 0.405 is invalid; allowed: a whole multiple of "
      "timing.planning_dt_s = 0.01 s", 2),
+    # -- encoder quantisation (issue 17) --
+    ("joint: negative encoder counts", ["joint", "--scenario", "{joint_encoder_negative}"],
+     "encoder.link_counts_per_rev = -1 is invalid; allowed: a whole number of counts per "
+     "revolution >= 0 (0 = no quantisation)", 2),
+    ("joint: NaN encoder counts", ["joint", "--scenario", "{joint_encoder_nan}"],
+     "encoder.motor_counts_per_rev = nan is invalid; allowed: an integer", 2),
+    ("joint: fractional encoder counts", ["joint", "--scenario", "{joint_encoder_fraction}"],
+     "encoder.link_counts_per_rev = 1.5 is invalid; allowed: an integer", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
