@@ -94,6 +94,7 @@ def _add_sensors(spec: mujoco.MjSpec, description: RobotDescription,
     for sole in description.soles:
         bodies[sole.link].add_site(frame, name=_ankle_site(sole.name), pos=[0.0, 0.0, 0.0])
     n_sc = round(bus.sensor_delay_s / spec.option.timestep)  # whole: checked by the drives
+    n_jitter = round(bus.faults.sensor_jitter_s / spec.option.timestep)  # (the same)
     for name, (kind, site) in robot_sensors(description).items():
         sensor = spec.add_sensor(name=name, type=_SENSOR_TYPES[kind],
                                  objtype=mujoco.mjtObj.mjOBJ_SITE, objname=site)
@@ -103,6 +104,8 @@ def _add_sensors(spec: mujoco.MjSpec, description: RobotDescription,
         if n_sc > 1:
             sensor.nsample = n_sc - 1
             sensor.delay = (n_sc - 1) * spec.option.timestep
+        if n_jitter > 0:  # jitter reads up to n_jitter older samples from the history
+            sensor.nsample = max(n_sc, 1) + n_jitter
 
 
 def _classes(spec: mujoco.MjSpec, robot: str,

@@ -10,6 +10,13 @@ so the first ticks read a robot that stood so forever. Additive white Gaussian n
 (:class:`rh2_sim.params.SensorNoise`) comes from this object's own generator; the
 orientation's is a random rotation q ⊗ exp(δ/2), δ ~ N(0, σ² I₃). Nothing here reads
 MuJoCo's state: only ``sensordata``.
+
+Bus faults (:class:`rh2_sim.params.BusFaults`' ``sensor_frame_loss`` and
+``sensor_jitter_s``, as for the encoders: :mod:`rh2_sim.bus`) hit the sensors' frames — the
+IMU's one frame (orientation, gyro, accelerometer) and each ankle F/T's one frame — drawn
+per tick and frame by :class:`SensorFrameFaults` from its own generator: jitter reads the
+frame that many physics steps older (:meth:`RobotSensors.raw`), a lost frame holds the
+previous reading (:func:`hold_lost_frames`) and is flagged.
 """
 
 from __future__ import annotations
@@ -20,10 +27,12 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from rh2_sim.params.faults import BusFaults
 from rh2_sim.params.sensors import SensorNoise
 from rh2_sim.robot.mjcf import IMU_SITE
 
-__all__ = ["RobotSensors", "SensorSample", "quaternion_multiply"]
+__all__ = ["RobotSensors", "SensorFrameFaults", "SensorSample", "hold_lost_frames",
+           "quaternion_multiply"]
 
 
 @dataclass(frozen=True)
@@ -84,6 +93,19 @@ class RobotSensors:
                                       np.tile([n.force_noise_n] * 3 + [n.torque_noise_nm] * 3,
                                               len(self.ankles))])
         self._noisy = bool(self._sigma.any())
+        sizes = [4 + 3 + 3] + [6] * len(self.ankles)
+        self.frame_of_value = np.repeat(np.arange(len(sizes)), sizes)
+        """Frame of each raw value: 0 the IMU, 1 + i ankle i's F/T."""
+        self._frame_sensors = [self.sensor_ids[:3]] + [self.sensor_ids[3 + 2 * i: 5 + 2 * i]
+                                                       for i in range(len(self.ankles))]
+        self._sensor_delay_steps = max(1, round(
+            float(model.sensor_delay[self.sensor_ids[0]]) / model.opt.timestep) + 1)
+        """Age of a tick's reading in physics steps (T_sc; at least one, module docstring)."""
+
+    @property
+    def n_frames(self) -> int:
+        """Bus frames per tick: the IMU's and one per ankle F/T."""
+        return 1 + len(self.ankles)
 
     @property
     def n_values(self) -> int:
@@ -113,13 +135,37 @@ class RobotSensors:
             adr, dim = m.sensor_adr[sid], m.sensor_dim[sid]
             d.sensordata[adr:adr + dim] = scratch.sensordata[adr:adr + dim]
 
-    def raw(self, out: np.ndarray | None = None) -> np.ndarray:
+    def raw(self, out: np.ndarray | None = None,
+            extra_steps: np.ndarray | None = None) -> np.ndarray:
         """The tick's T_sc-delayed sensor values, no noise, shape (:attr:`n_values`,)
-        (into ``out`` if given)."""
+        (into ``out`` if given). ``extra_steps`` (:attr:`n_frames`,): each frame read that
+        many physics steps older still (jitter; the model's sensor history must hold them,
+        :func:`rh2_sim.robot.build_spec` sizes it for the bus's ``sensor_jitter_s``)."""
         if out is None:
-            return self.data.sensordata[self._gather]
-        np.take(self.data.sensordata, self._gather, out=out)
+            out = self.data.sensordata[self._gather]
+        else:
+            np.take(self.data.sensordata, self._gather, out=out)
+        if extra_steps is not None and np.any(extra_steps):
+            self._read_older(out, extra_steps)
         return out
+
+    def _read_older(self, out: np.ndarray, extra_steps: np.ndarray) -> None:
+        """Overwrite the frames with extra delay by the history's older samples (read at
+        the half step after the wanted sample, as the encoders: rh2_sim.plant.Plant)."""
+        m, d = self.model, self.data
+        dt = m.opt.timestep
+        start = 0
+        for frame, sids in enumerate(self._frame_sensors):
+            extra = int(extra_steps[frame])
+            for sid in sids:
+                dim = int(m.sensor_dim[sid])
+                if extra > 0:
+                    age = self._sensor_delay_steps + extra
+                    when = d.time - (age - 0.5) * dt + m.sensor_delay[sid]
+                    buf = np.zeros(dim)
+                    value = mujoco.mj_readSensor(m, d, int(sid), when, buf, 0)
+                    out[start:start + dim] = buf if value is None else value
+                start += dim
 
     def with_noise(self, raw: np.ndarray) -> np.ndarray:
         """``raw`` values (n_tick, :attr:`n_values`) plus noise: one row of standard normals
@@ -142,3 +188,41 @@ class RobotSensors:
     def read(self) -> SensorSample:
         """The tick's readings: the T_sc-delayed sensor values plus noise."""
         return self.sample(self.with_noise(self.raw())[0])
+
+
+class SensorFrameFaults:
+    """Per tick and frame: the extra delay (whole physics steps, uniform in
+    [0, ``sensor_jitter_s``]) and whether the frame is lost (probability
+    ``sensor_frame_loss``), drawn in that order from ``rng`` (its own generator: the
+    encoders' fault draws and every noise stay as they are)."""
+
+    def __init__(self, faults: BusFaults, physics_step_s: float, n_frames: int,
+                 rng: np.random.Generator):
+        self.loss = float(faults.sensor_frame_loss)
+        self.jitter_steps = int(round(faults.sensor_jitter_s / physics_step_s))
+        self.n_frames, self.rng = n_frames, rng
+
+    @property
+    def any(self) -> bool:
+        return bool(self.loss or self.jitter_steps)
+
+    def draw(self) -> tuple[np.ndarray, np.ndarray]:
+        """(extra steps (n_frames,) int, lost (n_frames,) bool) of one tick."""
+        extra = (self.rng.integers(0, self.jitter_steps + 1, self.n_frames)
+                 if self.jitter_steps else np.zeros(self.n_frames, dtype=int))
+        lost = (self.rng.random(self.n_frames) < self.loss if self.loss
+                else np.zeros(self.n_frames, dtype=bool))
+        return extra, lost
+
+
+def hold_lost_frames(values: np.ndarray, frame_valid: np.ndarray,
+                     frame_of_value: np.ndarray) -> np.ndarray:
+    """``values`` (n_tick, n_values) with every lost frame's values replaced by the frame's
+    last delivered reading (``frame_valid`` (n_tick, n_frames); ``frame_of_value`` maps a
+    value to its frame). Before a frame's first delivery the robot's reading of tick 0 (the
+    standing robot's, whose history is its rest state) is held."""
+    valid = np.asarray(frame_valid, dtype=bool)
+    n_tick = valid.shape[0]
+    ticks = np.where(valid, np.arange(n_tick)[:, None], 0)
+    last = np.maximum.accumulate(ticks, axis=0)  # (n_tick, n_frames): last delivered tick
+    return values[last[:, frame_of_value], np.arange(values.shape[1])]

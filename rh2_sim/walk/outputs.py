@@ -16,7 +16,7 @@ from rh2_sim.walk.bodies import BODY_ARRAYS
 from rh2_sim.walk.figures import plot_fig8, plot_fig9
 from rh2_sim.walk.metrics import foot_reference_m
 from rh2_sim.walk.run import WalkResult
-from rh2_sim.walk.sensors import SENSOR_ARRAYS, SIDES
+from rh2_sim.walk.sensors import SENSOR_ARRAYS, SENSOR_FRAMES, SIDES
 from rh2_sim.walk.zmp import MEASURED_ZMP_ARRAY, measured_zmp_m
 
 __all__ = ["NO_WALK_LOAD", "write_run", "write_run_dir"]
@@ -48,7 +48,8 @@ def write_run(result: WalkResult, summary: Mapping, out: Path, prefix: str = "",
     save_npz(out / f"{prefix}sensors.npz",
              {**result.sensors.arrays(), "zmp_m": measured_zmp_m(result)},
              {**SENSOR_ARRAYS, "zmp_m": MEASURED_ZMP_ARRAY},
-             {"foot": list(SIDES), "xyz": "xyz", "wxyz": "wxyz", "xy": "xy"})
+             {"foot": list(SIDES), "xyz": "xyz", "wxyz": "wxyz", "xy": "xy",
+              "frame": list(SENSOR_FRAMES)})
     summary = {**summary, "provenance": dict(provenance or take_provenance())}
     (out / f"{prefix}summary.json").write_text(json.dumps(summary, indent=2) + "\n",
                                                encoding="utf-8")

@@ -21,7 +21,12 @@ from rh2_sim.walk.gains import LegGains, load_leg_gains
 from rh2_sim.walk.legs import DEFAULT_SINK_M, LegPlant, build_leg_plant
 from rh2_sim.walk.phases import phase_windows_s
 from rh2_sim.walk.reference import PlanReference
-from rh2_sim.walk.sensors import SensorRecorder, SensorRecording, sensor_generator
+from rh2_sim.walk.sensors import (
+    SensorRecorder,
+    SensorRecording,
+    sensor_fault_generator,
+    sensor_generator,
+)
 
 __all__ = ["WalkResult", "run_walk", "walk_recording_bytes"]
 
@@ -103,7 +108,11 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     qpos = legs.qpos_from_plan(plan.configuration[0], plan.q_rad[0, cols], DEFAULT_SINK_M)
     duration_s = config.duration_for_s(plan.gait.duration_s)  # the plan's, whatever its gait
     bodies = BodyRecorder()
-    sensors = SensorRecorder(sc.sensors, sensor_generator(config.seed))
+    # the bus's frame loss and jitter hit the sensors' frames too, drawn from their own
+    # generator (the encoders' draws and every noise unchanged)
+    frame_faults = ({"faults": bus.faults, "fault_rng": sensor_fault_generator(config.seed)}
+                    if bus.faults.sensor_frame_loss or bus.faults.sensor_jitter_s else {})
+    sensors = SensorRecorder(sc.sensors, sensor_generator(config.seed), **frame_faults)
     pushes = (PushSchedule(sc.disturbances, legs.model, config.physics_step_s)
               if sc.disturbances else None)
     start = time.perf_counter()

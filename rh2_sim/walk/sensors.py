@@ -23,13 +23,16 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from rh2_sim.npz_header import ArraySpec
+from rh2_sim.params.faults import BusFaults
 from rh2_sim.params.sensors import SensorNoise
 from rh2_sim.robot.contact import STANDARD_GRAVITY_M_S2
-from rh2_sim.simulation.sensors import RobotSensors
+from rh2_sim.simulation.fault_rng import FAULT_STREAM
+from rh2_sim.simulation.sensors import RobotSensors, SensorFrameFaults, hold_lost_frames
 from rh2_sim.simulation.stepper import ClosedLoopStepper
 
 __all__ = ["SensorRecorder", "SensorRecording", "SENSOR_ARRAYS", "MIN_NORMAL_FORCE_N",
-           "SENSOR_SEED_STREAM", "sensor_generator", "FootGeometry"]
+           "SENSOR_SEED_STREAM", "sensor_generator", "sensor_fault_generator", "FootGeometry",
+           "SENSOR_FRAMES"]
 
 MIN_NORMAL_FORCE_N = 10.0
 """A foot whose measured normal force is below this [N] has no CoP (NaN): it is off the
@@ -38,6 +41,8 @@ SENSOR_SEED_STREAM = 13
 """The sensor noise's generator is ``numpy.random.default_rng([seed, 13])``: its own
 stream, so the encoder noise (``default_rng(seed)``) and the physics do not change."""
 SIDES = ("left", "right")
+SENSOR_FRAMES = ("imu", "left_ankle", "right_ankle")
+"""The sensors' bus frames (axis ``frame`` of ``sensor_frame_valid``)."""
 
 SENSOR_ARRAYS: dict[str, ArraySpec] = {
     "imu_orientation_wxyz": ArraySpec("1", ("tick", "wxyz"),
@@ -57,6 +62,9 @@ SENSOR_ARRAYS: dict[str, ArraySpec] = {
     "foot_cop_m": ArraySpec("m", ("tick", "foot", "xy"),
                             "centre of pressure from the foot's F/T, sole frame; NaN when "
                             "the foot carries < 10 N"),
+    "sensor_frame_valid": ArraySpec("bool", ("tick", "frame"),
+                                    "false where the frame was lost on the bus ([faults] "
+                                    "sensor_frame_loss): its readings hold the last delivered"),
 }
 """Unit, axes and meaning of every array of a walk's ``sensors.npz``."""
 
@@ -64,6 +72,14 @@ SENSOR_ARRAYS: dict[str, ArraySpec] = {
 def sensor_generator(seed: int) -> np.random.Generator:
     """The sensor noise's generator of noise seed ``seed`` (:data:`SENSOR_SEED_STREAM`)."""
     return np.random.default_rng([seed, SENSOR_SEED_STREAM])
+
+
+def sensor_fault_generator(seed: int) -> np.random.Generator:
+    """The generator of the sensor frames' bus-fault draws of noise seed ``seed``
+    (``default_rng([seed, 13, 0xFA17])``): its own stream, so enabling the faults changes
+    neither the encoders' fault draws (:func:`rh2_sim.simulation.fault_generator`), nor any
+    noise, nor the physics."""
+    return np.random.default_rng([seed, SENSOR_SEED_STREAM, FAULT_STREAM])
 
 
 @dataclass(frozen=True)
@@ -124,6 +140,8 @@ class SensorRecording:
     ankle_torque_nm: np.ndarray
     foot_normal_force_n: np.ndarray
     foot_cop_m: np.ndarray
+    sensor_frame_valid: np.ndarray
+    """(tick, frame) bool: False where the frame (:data:`SENSOR_FRAMES`) was lost."""
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -137,10 +155,15 @@ class SensorRecorder:
     """Records :class:`RobotSensors`' readings at every tick (a closed-loop recorder: one
     gather of the delayed values per tick); noise and the per-foot CoP are added at the
     end. ``noise``: the sensors' noise,
-    ``rng``: its generator (:func:`sensor_generator`)."""
+    ``rng``: its generator (:func:`sensor_generator`). ``faults``: the bus's frame loss and
+    jitter, applied to the sensors' frames (:class:`SensorFrameFaults`) with draws from
+    ``fault_rng`` (:func:`sensor_fault_generator`); none by default."""
 
-    def __init__(self, noise: SensorNoise, rng: np.random.Generator):
+    def __init__(self, noise: SensorNoise, rng: np.random.Generator,
+                 faults: BusFaults | None = None, fault_rng: np.random.Generator | None = None):
         self.noise, self.rng = noise, rng
+        self.faults = BusFaults() if faults is None else faults
+        self.fault_rng = np.random.default_rng(0) if fault_rng is None else fault_rng
 
     def start(self, n_tick: int, stepper: ClosedLoopStepper) -> None:
         model, data = stepper.plant.model, stepper.plant.data
@@ -149,10 +172,19 @@ class SensorRecorder:
         self.sensors.reset()  # the stepper has reset the plant: history = rest values
         self.feet = FootGeometry.of(model)
         self.raw = np.empty((n_tick, self.sensors.n_values))
+        self.valid = np.ones((n_tick, self.sensors.n_frames), dtype=bool)
+        frame_faults = SensorFrameFaults(self.faults, model.opt.timestep,
+                                         self.sensors.n_frames, self.fault_rng)
+        self.frame_faults = frame_faults if frame_faults.any else None
         self.n = 0
 
     def record(self, k: int, stepper: ClosedLoopStepper) -> None:
-        self.sensors.raw(out=self.raw[k])
+        if self.frame_faults is None:
+            self.sensors.raw(out=self.raw[k])
+        else:
+            extra, lost = self.frame_faults.draw()
+            self.sensors.raw(out=self.raw[k], extra_steps=extra)
+            self.valid[k] = ~lost
         self.n = k + 1
 
     def result(self) -> SensorRecording:
@@ -160,8 +192,11 @@ class SensorRecorder:
         numbers as tick by tick, :meth:`RobotSensors.with_noise`) and the feet's CoP."""
         n = self.n
         v = self.sensors.with_noise(self.raw[:n])
+        valid = self.valid[:n].copy()
+        if not valid.all():  # a lost frame: the last delivered reading, noise and all
+            v = hold_lost_frames(v, valid, self.sensors.frame_of_value)
         ft = v[:, 10:].reshape(n, 2, 6)
         force, torque = ft[..., :3].copy(), ft[..., 3:].copy()
         fz, cop = foot_cop(force, torque, self.feet)
         return SensorRecording(v[:, :4].copy(), v[:, 4:7].copy(), v[:, 7:10].copy(),
-                               force, torque, fz, cop)
+                               force, torque, fz, cop, valid)
