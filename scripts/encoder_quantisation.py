@@ -41,10 +41,10 @@ CASES = {  # label → (link counts, motor counts)
 }
 
 
-def derivative_estimates(signal: np.ndarray) -> np.ndarray:
+def derivative_estimates(signal: np.ndarray, window_s: float) -> np.ndarray:
     """The i-PID's F̂ with v = 0 (a derivative estimate) over the samples ``signal``."""
     g = IpidGains()
-    est = UltraLocalEstimator(1, g.alpha, g.window_s, form=g.estimator)
+    est = UltraLocalEstimator(1, g.alpha, window_s, form=g.estimator)
     est.reset(CYCLE_S)
     zero = np.zeros(1)
     return np.array([est.update(np.array([y]), zero)[0] for y in signal])
@@ -56,20 +56,23 @@ def derivative_table() -> str:
                "ramp 0.01 rad/s": 0.3 + 0.01 * t}
     rng = np.random.default_rng(0)
     noise = SIGMA_RAD * rng.standard_normal(t.size)
-    rows = ["| signal | link encoder | Δ [rad] | RMS θ̂̇ error, no noise [rad/s] | "
+    rows = ["| window T | signal | link encoder | Δ [rad] | RMS θ̂̇ error, no noise [rad/s] | "
             "max, no noise [rad/s] | RMS θ̂̇ error, with σ = 5e-5 [rad/s] |",
-            "|---|---|---|---|---|---|"]
-    for name, y in signals.items():
-        exact = derivative_estimates(y)
-        skip = 10  # the estimator's start-up (window pre-filled at rest)
-        for counts in (0, 2**12, 2**14, 2**17, 2**19):
-            step = 2 * math.pi / counts if counts else 0.0
-            q = quantise_rad(y, step)
-            e_q = derivative_estimates(q)[skip:] - exact[skip:]
-            e_qn = derivative_estimates(q + noise)[skip:] - exact[skip:]
-            label = f"{int(math.log2(counts))}-bit" if counts else "ideal"
-            rows.append(f"| {name} | {label} | {step:.3g} | {np.sqrt(np.mean(e_q**2)):.3g} | "
-                        f"{np.abs(e_q).max():.3g} | {np.sqrt(np.mean(e_qn**2)):.3g} |")
+            "|---|---|---|---|---|---|---|"]
+    # the single-joint i-PID's window, and the legs' (models/rh2/gains.toml)
+    for window_s in (IpidGains().window_s, 0.036):
+        for name, y in signals.items():
+            exact = derivative_estimates(y, window_s)
+            skip = 20  # the estimator's start-up (window pre-filled at rest)
+            for counts in (0, 2**12, 2**14, 2**17, 2**19):
+                step = 2 * math.pi / counts if counts else 0.0
+                q = quantise_rad(y, step)
+                e_q = derivative_estimates(q, window_s)[skip:] - exact[skip:]
+                e_qn = derivative_estimates(q + noise, window_s)[skip:] - exact[skip:]
+                label = f"{int(math.log2(counts))}-bit" if counts else "ideal"
+                rows.append(f"| {1e3 * window_s:.0f} ms | {name} | {label} | {step:.3g} | "
+                            f"{np.sqrt(np.mean(e_q**2)):.3g} | {np.abs(e_q).max():.3g} | "
+                            f"{np.sqrt(np.mean(e_qn**2)):.3g} |")
     return "\n".join(rows)
 
 

@@ -24,6 +24,8 @@ class BusFaults:
     frozen or dropped-out encoder is flagged stale by its status bits). Where a sample is
     invalid the controller holds its last valid input; the recording marks every such tick.
     Draws come from their own seeded generator, so faults never change the encoder noise.
+    A walk's IMU and ankle F/T frames get the same frame loss and jitter, drawn per tick and
+    frame from another generator (:class:`rh2_sim.simulation.sensors.SensorFrameFaults`).
     """
 
     sensor_frame_loss: float = 0.0

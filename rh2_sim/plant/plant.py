@@ -117,9 +117,12 @@ class Plant:
         self._any_motor_quantised = bool(self._motor_quantised.any())
         if self._any_motor_quantised:
             mask = self._motor_quantised
-            self._mq_rotor_qpos = self.rotor_qpos[mask]
+            self._mq_flat = np.flatnonzero(mask)
+            self._mq_rotor_qpos = _as_slice(self.rotor_qpos[mask])
             self._mq_step = self.motor_encoder_step_rad[mask]
-            self._mq_triplet_adr = self._triplet_adr[:, mask]
+            adr = self._triplet_adr[:, mask]
+            self._mq_adr = tuple(_as_slice(a) for a in adr)
+            self._mq_all_adr = adr.reshape(-1)
         self.driver_commands = None
         """With a quantised motor encoder: the bus's :class:`~rh2_sim.bus.CommandBuffer`
         (attached by the closed loop), which says the command in effect at each step."""
@@ -174,11 +177,11 @@ class Plant:
         if not self._any_motor_quantised:
             mujoco.mj_step(self.model, self.data, n_steps)
             return
-        for _ in range(n_steps):
-            self._one_quantised_step()
+        self._quantised_steps(n_steps)
 
-    def _one_quantised_step(self) -> None:
-        """One physics step with the quantised motor encoder in the drivers' loop.
+    def _quantised_steps(self, n_steps: int, load_forces: np.ndarray | None = None) -> None:
+        """``n_steps`` physics steps with the quantised motor encoder in the drivers' loop
+        (with ``load_forces[k]`` in the links' generalized forces at step k, if given).
 
         MuJoCo's on-board controller computes e = pos − θ_m from the true rotor angle. For
         the drives whose motor encoder is quantised (Δ_m > 0) the control is written here
@@ -193,16 +196,30 @@ class Plant:
             raise ConfigError("a quantised motor encoder needs the closed loop's command "
                               "buffer (Plant.driver_commands)")
         m, d = self.model, self.data
-        adr = self._mq_triplet_adr
-        sent = d.ctrl[adr]
+        ctrl, qpos, qfrc, index = d.ctrl, d.qpos, d.qfrc_applied, self._load_index
+        pos_adr, vel_adr, ff_adr = self._mq_adr
+        rotor, step_rad = self._mq_rotor_qpos, self._mq_step
+        cols = self._mq_flat
+        cyc = commands.timing.cycle_steps
+        # a drive's command in effect changes only at steps s ≡ T_ca (mod cycle)
+        changes = set((commands.timing.actuator_delay_steps.reshape(-1)[cols] % cyc).tolist())
+        sent = ctrl[self._mq_all_adr]
         step = int(round(d.time / m.opt.timestep))
-        triplet = commands.in_effect(step)[:, self._motor_quantised]
-        theta = d.qpos[self._mq_rotor_qpos]
-        d.ctrl[adr[0]] = triplet[0] - (quantise_rad(theta, self._mq_step) - theta)
-        d.ctrl[adr[1]] = triplet[1]
-        d.ctrl[adr[2]] = triplet[2]
-        mujoco.mj_step(m, d)
-        d.ctrl[adr] = sent
+        r = None
+        for k in range(n_steps):
+            s = step + k
+            if r is None or s % cyc in changes:
+                triplet = commands.in_effect(s).reshape(3, -1)
+                r = triplet[0, cols]
+                ctrl[vel_adr] = triplet[1, cols]
+                ctrl[ff_adr] = triplet[2, cols]
+            theta = qpos[rotor]
+            # pos − θ_m = r − q(θ_m), q(θ) = Δ ⌊θ/Δ + ½⌋ (rh2_sim.params.encoder)
+            ctrl[pos_adr] = r + theta - step_rad * np.floor(theta / step_rad + 0.5)
+            if load_forces is not None:
+                qfrc[index] = load_forces[k]
+            mujoco.mj_step(m, d)
+        ctrl[self._mq_all_adr] = sent
 
     # -- commands ---------------------------------------------------------------------------
     def set_command(
@@ -234,13 +251,12 @@ class Plant:
         """One physics step per row of ``tau_nm`` (n_steps, n_sim, n_joint), each with its
         load torque [N·m] (:meth:`set_load` then :meth:`step`)."""
         m, d, qfrc, index = self.model, self.data, self.data.qfrc_applied, self._load_index
-        quantised = self._any_motor_quantised
+        if self._any_motor_quantised:
+            self._quantised_steps(len(tau_nm), -np.reshape(tau_nm, (len(tau_nm), -1)))
+            return
         for force in -np.reshape(tau_nm, (len(tau_nm), -1)):
             qfrc[index] = force
-            if quantised:
-                self._one_quantised_step()
-            else:
-                mujoco.mj_step(m, d)
+            mujoco.mj_step(m, d)
 
     # -- readings ---------------------------------------------------------------------------
     @property
