@@ -73,15 +73,34 @@ def test_rounding_convention_nearest_count_ties_up():
     assert np.array_equal(quantise_rad(y, np.array([0.0, d])), [y[0], quantise_rad(-2.0, d)])
 
 
-def test_quantisation_comes_before_noise():
-    """With noise the controller gets q(θ) + n: subtracting the stepper's own noise draw
-    leaves the staircase. (The stepper applies ``noise(plant.encoder())``.)"""
-    plant = _fixture(link=1000, sensor_delay_s=0.0, actuator_delay_s=0.0)
-    plant.reset(0.3)
-    reading = plant.encoder()
-    assert reading.item() == pytest.approx(round(0.3 / (2 * math.pi / 1000))
-                                           * 2 * math.pi / 1000, abs=1e-12)
-    assert reading.item() != plant.link_position().item()
+@pytest.mark.parametrize("jitter_steps", [0, 3])
+def test_the_controller_receives_the_count_plus_noise(jitter_steps):
+    """In the closed loop (bus delay, noise σ, with or without jitter) the controller's
+    input is q(θ_l(t − T_sc − jitter)) + n: the stepper's reading minus the same noise
+    draws is a whole number of counts, the reading itself is not."""
+    from rh2_sim.bus import EncoderNoise
+    from rh2_sim.params import BusFaults
+    from rh2_sim.simulation import Sinusoid, run_closed_loop
+    from tests.simulation.test_loop import _Reflect
+
+    counts, sigma = 4096, 5e-5
+    delta = 2 * math.pi / counts
+    bus = BusParams(encoder_noise_rad=sigma,
+                    faults=BusFaults(sensor_jitter_s=jitter_steps * DT))
+    enc = EncoderParams(link_counts_per_rev=counts)
+    plant = build_fixture(JointFixtureParams(actuator=ActuatorParams(encoder=enc)), bus,
+                          n_sim=2)
+    timing = BusTiming.build(bus, plant.shape, DT)
+    rec, _ = run_closed_loop(plant, _Reflect(), Sinusoid(0.05, 2.0), timing,
+                             EncoderNoise(sigma, np.random.default_rng(7)), 0.24,
+                             fault_rng=np.random.default_rng(3))
+    draws = EncoderNoise(sigma, np.random.default_rng(7))
+    noise = np.array([draws(np.zeros((2, 1))) for _ in range(rec.time_s.size)])
+    counts_read = (rec.encoder_rad - noise) / delta
+    np.testing.assert_allclose(counts_read, np.round(counts_read), rtol=0, atol=1e-6)
+    assert np.ptp(np.round(counts_read)) > 10  # it moved over many counts
+    raw = rec.encoder_rad / delta  # the noise comes after the count: not whole counts
+    assert np.mean(np.abs(raw - np.round(raw)) > 1e-3) > 0.9
 
 
 def test_ideal_encoders_are_todays_model():
