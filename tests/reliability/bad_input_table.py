@@ -144,7 +144,7 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("joint: malformed TOML", ["joint", "--scenario", "{malformed}"], "is not valid TOML", 2),
     ("joint: unknown key", ["joint", "--scenario", "{joint_unknown_key}"],
      "unknown key 'referense' in the top level; valid keys: name, description, gains, "
-     "reference, load, run, bus, faults (did you mean 'reference'?)", 2),
+     "reference, load, run, bus, faults, encoder (did you mean 'reference'?)", 2),
     ("joint: wrong type", ["joint", "--scenario", "{joint_wrong_type}"],
      "run.seed = 'x' is invalid; allowed: an integer", 2),
     ("joint: NaN", ["joint", "--scenario", "{joint_nan}"],
