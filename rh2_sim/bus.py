@@ -5,7 +5,8 @@ Exact semantics (all instants are physics-step boundaries; ``dt`` is the physics
 - **Clock.** The controller ticks at t_k = k · cycle (k = 0, 1, …); ``cycle`` must be a
   whole number of physics steps.
 - **Sensor → controller (T_sc).** At tick t_k the controller receives θ_l(t_k − T_sc), the
-  link angle at that earlier physics-step boundary, plus noise. T_sc must be a whole number
+  link angle at that earlier physics-step boundary (quantised to the link encoder's counts
+  if it has any: :mod:`rh2_sim.params.encoder`), plus noise. T_sc must be a whole number
   of steps. (Implemented by MuJoCo sensor history buffers; see
   :func:`rh2_sim.plant.add_joint_drive`.)
 - **Noise.** Additive, white, Gaussian N(0, σ²), drawn from an explicit seeded
