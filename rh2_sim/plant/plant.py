@@ -13,6 +13,8 @@ from collections.abc import Sequence
 import mujoco
 import numpy as np
 
+from rh2_sim.errors import ConfigError
+from rh2_sim.params.encoder import quantise_rad
 from rh2_sim.plant.drive import DriveElements
 
 __all__ = ["Plant"]
@@ -106,6 +108,24 @@ class Plant:
         self.coulomb_asymmetry_nm = np.vectorize(lambda el: el.coulomb_asymmetry_nm,
                                                  otypes=[float])(grid)
         self._load_index = _as_slice(self.link_dof)
+        # encoder quantisation (0: ideal; then nothing below runs and readings are unchanged)
+        step_of = np.vectorize(lambda el, attr: getattr(el, attr), otypes=[float])
+        self.link_encoder_step_rad = step_of(grid, "link_encoder_step_rad")
+        self.motor_encoder_step_rad = step_of(grid, "motor_encoder_step_rad")
+        self._link_quantised = bool(self.link_encoder_step_rad.any())
+        self._motor_quantised = self.motor_encoder_step_rad > 0
+        self._any_motor_quantised = bool(self._motor_quantised.any())
+        if self._any_motor_quantised:
+            mask = self._motor_quantised
+            self._mq_flat = np.flatnonzero(mask)
+            self._mq_rotor_qpos = _as_slice(self.rotor_qpos[mask])
+            self._mq_step = self.motor_encoder_step_rad[mask]
+            adr = self._triplet_adr[:, mask]
+            self._mq_adr = tuple(_as_slice(a) for a in adr)
+            self._mq_all_adr = adr.reshape(-1)
+        self.driver_commands = None
+        """With a quantised motor encoder: the bus's :class:`~rh2_sim.bus.CommandBuffer`
+        (attached by the closed loop), which says the command in effect at each step."""
         self._apply_constant_forces()
 
     # -- state -----------------------------------------------------------------------------
@@ -154,7 +174,52 @@ class Plant:
 
     def step(self, n_steps: int = 1) -> None:
         """Advance the physics by ``n_steps`` steps."""
-        mujoco.mj_step(self.model, self.data, n_steps)
+        if not self._any_motor_quantised:
+            mujoco.mj_step(self.model, self.data, n_steps)
+            return
+        self._quantised_steps(n_steps)
+
+    def _quantised_steps(self, n_steps: int, load_forces: np.ndarray | None = None) -> None:
+        """``n_steps`` physics steps with the quantised motor encoder in the drivers' loop
+        (with ``load_forces[k]`` in the links' generalized forces at step k, if given).
+
+        MuJoCo's on-board controller computes e = pos − θ_m from the true rotor angle. For
+        the drives whose motor encoder is quantised (Δ_m > 0) the control is written here
+        before every step as the command in effect at that step (the T_ca delay of the bus,
+        :class:`~rh2_sim.bus.CommandBuffer`) with ``pos = r − (q(θ_m) − θ_m)``, so that the
+        controller's error, and the integrator's input, is exactly r − q(θ_m). The velocity
+        and feedforward inputs are the command's (the velocity feedback uses the true motor
+        velocity). The controls last sent are restored afterwards.
+        """
+        commands = self.driver_commands
+        if commands is None:
+            raise ConfigError("a quantised motor encoder needs the closed loop's command "
+                              "buffer (Plant.driver_commands)")
+        m, d = self.model, self.data
+        ctrl, qpos, qfrc, index = d.ctrl, d.qpos, d.qfrc_applied, self._load_index
+        pos_adr, vel_adr, ff_adr = self._mq_adr
+        rotor, step_rad = self._mq_rotor_qpos, self._mq_step
+        cols = self._mq_flat
+        cyc = commands.timing.cycle_steps
+        # a drive's command in effect changes only at steps s ≡ T_ca (mod cycle)
+        changes = set((commands.timing.actuator_delay_steps.reshape(-1)[cols] % cyc).tolist())
+        sent = ctrl[self._mq_all_adr]
+        step = int(round(d.time / m.opt.timestep))
+        r = None
+        for k in range(n_steps):
+            s = step + k
+            if r is None or s % cyc in changes:
+                triplet = commands.in_effect(s).reshape(3, -1)
+                r = triplet[0, cols]
+                ctrl[vel_adr] = triplet[1, cols]
+                ctrl[ff_adr] = triplet[2, cols]
+            theta = qpos[rotor]
+            # pos − θ_m = r − q(θ_m), q(θ) = Δ ⌊θ/Δ + ½⌋ (rh2_sim.params.encoder)
+            ctrl[pos_adr] = r + theta - step_rad * np.floor(theta / step_rad + 0.5)
+            if load_forces is not None:
+                qfrc[index] = load_forces[k]
+            mujoco.mj_step(m, d)
+        ctrl[self._mq_all_adr] = sent
 
     # -- commands ---------------------------------------------------------------------------
     def set_command(
@@ -186,6 +251,9 @@ class Plant:
         """One physics step per row of ``tau_nm`` (n_steps, n_sim, n_joint), each with its
         load torque [N·m] (:meth:`set_load` then :meth:`step`)."""
         m, d, qfrc, index = self.model, self.data, self.data.qfrc_applied, self._load_index
+        if self._any_motor_quantised:
+            self._quantised_steps(len(tau_nm), -np.reshape(tau_nm, (len(tau_nm), -1)))
+            return
         for force in -np.reshape(tau_nm, (len(tau_nm), -1)):
             qfrc[index] = force
             mujoco.mj_step(m, d)
@@ -196,7 +264,15 @@ class Plant:
         return float(self.data.time)
 
     def encoder(self) -> np.ndarray:
-        """Absolute-encoder reading θ_l(t − T_sc) [rad], noise-free, shape (n_sim, n_joint)."""
+        """Absolute-encoder reading θ_l(t − T_sc) [rad], noise-free, shape (n_sim, n_joint),
+        quantised to the link encoder's counts (:mod:`rh2_sim.params.encoder`; ideal: the
+        angle itself)."""
+        if self._link_quantised:
+            return quantise_rad(self._raw_encoder(), self.link_encoder_step_rad)
+        return self._raw_encoder()
+
+    def _raw_encoder(self) -> np.ndarray:
+        """θ_l(t − T_sc) [rad], not quantised."""
         if self._encoder_source == "sensor":
             return self.data.sensordata[self.link_sensor_adr]
         if self._encoder_source == "state":
@@ -211,7 +287,7 @@ class Plant:
         after the wanted sample, so floating-point timestamps cannot round to the wrong one
         (``mj_readSensor`` itself subtracts the sensor's configured delay).
         """
-        out = np.array(self.encoder(), dtype=float)
+        out = np.array(self._raw_encoder(), dtype=float)
         m, d = self.model, self.data
         dt = m.opt.timestep
         result = np.zeros(1)
@@ -221,6 +297,8 @@ class Plant:
             when = d.time - (age - 0.5) * dt + m.sensor_delay[sid]
             value = mujoco.mj_readSensor(m, d, sid, when, result, 0)
             out[i, j] = (result if value is None else value)[0]
+        if self._link_quantised:
+            return quantise_rad(out, self.link_encoder_step_rad)
         return out
 
     def command_triplets(self) -> np.ndarray:
@@ -244,6 +322,13 @@ class Plant:
     def motor_position(self) -> np.ndarray:
         """θ_m [rad, motor side]."""
         return self.data.qpos[self.rotor_qpos]
+
+    def motor_encoder(self) -> np.ndarray:
+        """What the drivers' position loop reads: q(θ_m) [rad, motor side] (θ_m where the
+        motor encoder is ideal)."""
+        if not self._any_motor_quantised:
+            return self.motor_position()
+        return quantise_rad(self.motor_position(), self.motor_encoder_step_rad)
 
     def motor_velocity(self) -> np.ndarray:
         """dθ_m/dt [rad/s, motor side]."""
@@ -274,7 +359,7 @@ class Plant:
         voltage], shape (n_sim, n_joint); ``V' / voltage_limit`` is the demand relative to
         the clamp.
         """
-        th, w = self.motor_position(), self.motor_velocity()
+        th, w = self.motor_encoder(), self.motor_velocity()
         x_i = self.driver_integrator()
         tau = (self.kp * (controls[0] - th) + self.kd * (controls[1] - w) + self.ki * x_i
                + controls[2])
