@@ -81,6 +81,8 @@ def test_jitter_reads_the_frame_that_many_steps_older():
 
 
 FAULTS = FaultsSpec(sensor_frame_loss=0.3, sensor_jitter_s=0.0004)
+STOP_S = 1.6
+"""The walks end at this simulation time (standing, weight shift, lift-off at 1.3 s)."""
 
 
 @pytest.fixture(scope="module")
@@ -89,10 +91,10 @@ def walks():
     part switched off (one plan for both)."""
     scenario = Scenario(faults=FAULTS)
     plan = plan_gait(scenario)
-    faulted = run_walk(WalkConfig(scenario=scenario), plan)
+    faulted = run_walk(WalkConfig(scenario=scenario), plan, stop_s=STOP_S)
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(SensorFrameFaults, "any", property(lambda self: False))
-        encoders_only = run_walk(WalkConfig(scenario=scenario), plan)
+        encoders_only = run_walk(WalkConfig(scenario=scenario), plan, stop_s=STOP_S)
     return {"faults": faulted, "encoders_only": encoders_only}
 
 
