@@ -9,6 +9,7 @@ recorder need; it knows nothing about controllers.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -123,7 +124,7 @@ class Plant:
             adr = self._triplet_adr[:, mask]
             self._mq_adr = tuple(_as_slice(a) for a in adr)
             self._mq_all_adr = adr.reshape(-1)
-        self.driver_commands = None
+        self.driver_commands: Any = None  # a CommandBuffer (rh2_sim.bus imports plant)
         """With a quantised motor encoder: the bus's :class:`~rh2_sim.bus.CommandBuffer`
         (attached by the closed loop), which says the command in effect at each step."""
         self._apply_constant_forces()

@@ -118,9 +118,10 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     bodies = BodyRecorder()
     # the bus's frame loss and jitter hit the sensors' frames too, drawn from their own
     # generator (the encoders' draws and every noise unchanged)
-    frame_faults = ({"faults": bus.faults, "fault_rng": sensor_fault_generator(config.seed)}
-                    if bus.faults.sensor_frame_loss or bus.faults.sensor_jitter_s else {})
-    sensors = SensorRecorder(sc.sensors, sensor_generator(config.seed), **frame_faults)
+    faulty = bool(bus.faults.sensor_frame_loss or bus.faults.sensor_jitter_s)
+    sensors = SensorRecorder(sc.sensors, sensor_generator(config.seed),
+                             bus.faults if faulty else None,
+                             sensor_fault_generator(config.seed) if faulty else None)
     pushes = (PushSchedule(sc.disturbances, legs.model, config.physics_step_s)
               if sc.disturbances else None)
     start = time.perf_counter()
