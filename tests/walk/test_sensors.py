@@ -155,7 +155,7 @@ def test_noise_drawn_tick_by_tick_equals_noise_drawn_at_once():
 class _NoSensors:
     """Stands in for the sensor recorder: records nothing, touches nothing."""
 
-    def __init__(self, noise, rng):
+    def __init__(self, noise, rng, *faults):
         self.noise = noise
 
     def start(self, n_tick, stepper):
