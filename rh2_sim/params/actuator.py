@@ -9,9 +9,13 @@ from rh2_sim.params.drive import DriveParams
 from rh2_sim.params.friction import FrictionParams
 from rh2_sim.params.gear import GearParams
 from rh2_sim.params.motor import MotorParams
-from rh2_sim.params.validation import check_nonnegative, check_positive
+from rh2_sim.params.validation import check_nonnegative, check_positive, check_range
 
-__all__ = ["ActuatorParams", "JointFixtureParams"]
+__all__ = ["ActuatorParams", "JointFixtureParams", "MAX_BACKLASH_RAD"]
+
+MAX_BACKLASH_RAD = 0.1
+"""Largest backlash accepted [rad] (5.7°): far beyond any gear of a humanoid joint
+(Harmonic Drives ≈ 1e-4 rad, worn spur gears ≈ 1e-2 rad)."""
 
 
 @dataclass(frozen=True)
@@ -29,6 +33,11 @@ class ActuatorParams:
     """Joint stiffness c [N·m/rad] between transmission output and link (Eq. 7)."""
     torque_limit_nm: float = 0.0
     """Joint-side peak torque limit of the transmission [N·m]; 0 disables it."""
+    backlash_rad: float = 0.0
+    """Backlash b [rad, joint side]: total free play of the transmission output. The spring
+    torque is c·(δ − b/2) for δ > b/2, c·(δ + b/2) for δ < −b/2 and 0 between
+    (δ = θ_m/N − θ_l); 0 (default) is the paper's backlash-free joint. At most
+    :data:`MAX_BACKLASH_RAD`. docs/plant.md "Backlash"."""
 
     def __post_init__(self) -> None:
         for name, cls in (("motor", MotorParams), ("gear", GearParams),
@@ -37,6 +46,7 @@ class ActuatorParams:
                 raise ParameterError(name, getattr(self, name), f"a {cls.__name__}")
         check_positive("stiffness_nm_per_rad", self.stiffness_nm_per_rad)
         check_nonnegative("torque_limit_nm", self.torque_limit_nm)
+        check_range("backlash_rad", self.backlash_rad, 0.0, MAX_BACKLASH_RAD)
 
     @property
     def reflected_rotor_inertia_kg_m2(self) -> float:

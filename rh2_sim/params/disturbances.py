@@ -7,6 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from rh2_sim.errors import ParameterError
+from rh2_sim.params.actuator import MAX_BACKLASH_RAD
 from rh2_sim.params.validation import (
     check_choice,
     check_finite,
@@ -79,6 +80,11 @@ class PlantErrors:
     """Every joint spring's stiffness c times this [-]."""
     friction_scale: float = 1.0
     """Every drive's Coulomb and viscous friction times this [-]."""
+    backlash_rad: float = 0.0
+    """Backlash added to every joint's (``models/<robot>/actuators.toml``'s, 0 there
+    today) [rad, joint side], at most :data:`rh2_sim.params.actuator.MAX_BACKLASH_RAD`."""
+    load_friction_coefficient: float = 0.0
+    """μ of Eq. 3 added to every drive's (after ``friction_scale``) [-], in [0, 1]."""
 
     def __post_init__(self) -> None:
         check_range("plant.payload_kg", self.payload_kg, 0.0, 1000.0)
@@ -90,6 +96,8 @@ class PlantErrors:
         check_range("plant.floor_friction", self.floor_friction, 0.0, 5.0)
         check_range("plant.stiffness_scale", self.stiffness_scale, 0.05, 20.0)
         check_range("plant.friction_scale", self.friction_scale, 0.0, 20.0)
+        check_range("plant.backlash_rad", self.backlash_rad, 0.0, MAX_BACKLASH_RAD)
+        check_range("plant.load_friction_coefficient", self.load_friction_coefficient, 0.0, 1.0)
 
     @property
     def nominal(self) -> bool:

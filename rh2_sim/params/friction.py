@@ -7,7 +7,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 
-from rh2_sim.params.validation import check_choice, check_finite, check_nonnegative
+from rh2_sim.params.validation import check_choice, check_finite, check_nonnegative, check_range
 
 __all__ = ["FrictionParams", "FrictionBiasWarning", "friction_bias_on_purpose", "VISCOUS_SIDES"]
 
@@ -54,12 +54,18 @@ class FrictionParams:
     """Global Coulomb friction C_t [N·m], motor side."""
     coulomb_asymmetry_nm: float = -0.0025
     """Difference of Coulomb friction ΔC_t [N·m], motor side."""
+    load_coefficient: float = 0.0
+    """μ of Eq. 3 [-]: a load-dependent Coulomb term μ |τ_fl| at the joint, τ_fl the torque
+    the transmission carries (the spring torque); on the motor shaft the breakaway and
+    sliding friction become C_t + μ |τ_fl| / (α_m N). 0 (default, the paper's Eq. 6) drops
+    it. docs/plant.md "Load-dependent friction"."""
 
     def __post_init__(self) -> None:
         check_nonnegative("friction.viscous_nm_s_per_rad", self.viscous_nm_s_per_rad)
         check_choice("friction.viscous_side", self.viscous_side, VISCOUS_SIDES)
         check_nonnegative("friction.coulomb_nm", self.coulomb_nm)
         check_finite("friction.coulomb_asymmetry_nm", self.coulomb_asymmetry_nm)
+        check_range("friction.load_coefficient", self.load_coefficient, 0.0, 1.0)
         if abs(self.coulomb_asymmetry_nm) > self.coulomb_nm:
             warnings.warn(
                 f"friction.coulomb_asymmetry_nm = {self.coulomb_asymmetry_nm!r} exceeds "
@@ -73,3 +79,8 @@ class FrictionParams:
         if self.viscous_side == "motor":
             return self.viscous_nm_s_per_rad
         return self.viscous_nm_s_per_rad / (torque_transfer * ratio**2)
+
+    def motor_load_coefficient(self, ratio: float, torque_transfer: float) -> float:
+        """μ / (α_m N) [-]: motor-side Coulomb friction [N·m] per N·m of transmitted joint
+        torque (Eq. 6's reflection of joint-side Coulomb terms)."""
+        return self.load_coefficient / (torque_transfer * ratio)

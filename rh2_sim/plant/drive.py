@@ -13,6 +13,13 @@ For a joint named ``j`` whose link hinge ``j`` already exists, :func:`add_joint_
   or a raw ``voltage`` input for open-loop use; its controls are delayed by T_ca;
 - sensors ``j_link_pos`` (absolute encoder, delayed by T_sc) and ``j_motor_pos``.
 
+Backlash b (``ActuatorParams.backlash_rad``) is the spring tendon's dead band
+``springlength = (−b/2, b/2)``: zero torque inside, the linear spring beyond (the exact
+force law of a massless gear output with free play b in series with the spring). The
+load-dependent friction μ |τ_fl| of Eq. 3 (``FrictionParams.load_coefficient``) is the
+rotor's ``frictionloss`` updated by :class:`~rh2_sim.plant.plant.Plant` before every physics
+step; the element carries the constant C_t.
+
 The constant ΔC_t of Eq. 6 is not an element: :class:`~rh2_sim.plant.plant.Plant` applies
 it as a generalized force on the rotor (``qfrc_applied``), which costs nothing per step where
 a constant-bias actuator cost ≈ 15 % of the fixture's step (measured, docs/plant.md).
@@ -67,6 +74,11 @@ class DriveElements:
     coulomb_asymmetry_nm: float
     """ΔC_t [N·m, motor side]: the rotor feels the constant torque −ΔC_t (Eq. 6), applied by
     :class:`~rh2_sim.plant.plant.Plant`."""
+    load_friction_coefficient: float = 0.0
+    """μ of Eq. 3 [-], joint side: :class:`~rh2_sim.plant.plant.Plant` sets the rotor's
+    Coulomb friction to C_t + μ |τ_fl| / (α_m N) before each physics step."""
+    torque_transfer: float = 1.0
+    """α_m [-], for the motor-side reflection of μ |τ_fl|."""
 
 
 def delay_steps(field: str, delay_s: float, timestep_s: float) -> int:
@@ -137,7 +149,8 @@ def add_joint_drive(
     tendon = spec.add_tendon(
         name=f"{name}_spring",
         stiffness=params.stiffness_nm_per_rad,
-        springlength=[0.0, 0.0],
+        springlength=[-0.5 * params.backlash_rad, 0.5 * params.backlash_rad]
+        if params.backlash_rad > 0 else [0.0, 0.0],
     )
     tendon.wrap_joint(f"{name}_rotor", 1.0 / gear.ratio)
     tendon.wrap_joint(link_joint, -1.0)
@@ -206,4 +219,6 @@ def add_joint_drive(
         motor_map=mmap,
         sensor_delay_steps=n_sc,
         coulomb_asymmetry_nm=fr.coulomb_asymmetry_nm,
+        load_friction_coefficient=fr.load_coefficient,
+        torque_transfer=gear.torque_transfer,
     )

@@ -30,6 +30,11 @@ def _as_slice(index: np.ndarray) -> slice | np.ndarray:
     return flat
 
 
+def _beyond_play(stretch: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """The part of ``stretch`` outside the dead band [low, high] (0 inside)."""
+    return stretch - np.minimum(np.maximum(stretch, low), high)
+
+
 def _ids(model: mujoco.MjModel, objtype: mujoco.mjtObj, names: np.ndarray) -> np.ndarray:
     return np.vectorize(lambda n: mujoco.mj_name2id(model, objtype, n), otypes=[int])(names)
 
@@ -45,6 +50,8 @@ class Plant:
     The plant owns ``data.qfrc_applied``: the rotors carry the constant −ΔC_t of Eq. 6 and
     the links the load torque −τ_l of :meth:`set_load` (Eq. 7); both are generalized forces,
     not actuators (an actuator per drive for each cost 15–20 % of the fixture's step).
+    With a load-dependent friction (a drive's μ > 0) it also owns the rotors'
+    ``model.dof_frictionloss``: C_t + μ |τ_fl| / (α_m N), set before every physics step.
     """
 
     def __init__(
@@ -106,6 +113,7 @@ class Plant:
         self.coulomb_asymmetry_nm = np.vectorize(lambda el: el.coulomb_asymmetry_nm,
                                                  otypes=[float])(grid)
         self._load_index = _as_slice(self.link_dof)
+        self._init_transmission(grid)
         self._apply_constant_forces()
 
     # -- state -----------------------------------------------------------------------------
@@ -128,6 +136,8 @@ class Plant:
             d.qpos[self.link_qpos] = np.broadcast_to(link_position_rad, self.shape)
         theta = d.qpos[self.link_qpos]
         d.qpos[self.rotor_qpos] = self.gear_ratio * theta
+        if self._load_friction:
+            self._update_load_friction()
         if self.closed_loop:
             zero = np.zeros(self.shape)
             self.set_command(theta, zero, zero)
@@ -154,6 +164,11 @@ class Plant:
 
     def step(self, n_steps: int = 1) -> None:
         """Advance the physics by ``n_steps`` steps."""
+        if self._load_friction:
+            for _ in range(n_steps):
+                self._update_load_friction()
+                mujoco.mj_step(self.model, self.data)
+            return
         mujoco.mj_step(self.model, self.data, n_steps)
 
     # -- commands ---------------------------------------------------------------------------
@@ -188,6 +203,8 @@ class Plant:
         m, d, qfrc, index = self.model, self.data, self.data.qfrc_applied, self._load_index
         for force in -np.reshape(tau_nm, (len(tau_nm), -1)):
             qfrc[index] = force
+            if self._load_friction:
+                self._update_load_friction()
             mujoco.mj_step(m, d)
 
     # -- readings ---------------------------------------------------------------------------
@@ -260,8 +277,43 @@ class Plant:
         return np.where(self._has_integrator, self.data.act[self.integrator_adr], 0.0)
 
     def spring_torque_nm(self) -> np.ndarray:
-        """Flexible torque τ_fl = c (θ_m/N − θ_l) at the joint [N·m]."""
+        """Flexible torque τ_fl = c (θ_m/N − θ_l) at the joint [N·m] (with backlash b:
+        c times the part of θ_m/N − θ_l beyond ±b/2, 0 inside the play)."""
+        if self._backlash:
+            return self.stiffness * _beyond_play(self.data.ten_length[self.tendon],
+                                                 self._play_low, self._play_high)
         return self.stiffness * self.data.ten_length[self.tendon]
+
+    # -- transmission: backlash and load-dependent friction (docs/plant.md) -----------------
+    def _init_transmission(self, grid: np.ndarray) -> None:
+        """Read the springs' dead bands (backlash) and the load-dependent friction μ."""
+        m = self.model
+        self._play_low = m.tendon_lengthspring[self.tendon, 0]
+        self._play_high = m.tendon_lengthspring[self.tendon, 1]
+        self._backlash = bool(np.any(self._play_high > self._play_low))
+        mu = np.vectorize(lambda el: el.load_friction_coefficient, otypes=[float])(grid)
+        alpha = np.vectorize(lambda el: el.torque_transfer, otypes=[float])(grid)
+        self.load_friction_coefficient = mu
+        self._load_friction = bool(np.any(mu > 0))
+        if self._load_friction:
+            self._motor_load_coefficient = mu / (alpha * self.gear_ratio)
+            self._base_frictionloss = m.dof_frictionloss[self.rotor_dof].copy()
+
+    def transmitted_torque_from_state_nm(self) -> np.ndarray:
+        """τ_fl [N·m] from the current ``qpos`` (not from MuJoCo's last position stage):
+        the torque the next physics step's spring force is evaluated at."""
+        qpos = self.data.qpos
+        stretch = qpos[self.rotor_qpos] / self.gear_ratio - qpos[self.link_qpos]
+        if self._backlash:
+            stretch = _beyond_play(stretch, self._play_low, self._play_high)
+        return self.stiffness * stretch
+
+    def _update_load_friction(self) -> None:
+        """Rotor Coulomb bound C_t + μ |τ_fl| / (α_m N) at the state the next step starts
+        from (MuJoCo builds the friction constraint from ``dof_frictionloss`` there)."""
+        self.model.dof_frictionloss[self.rotor_dof] = (
+            self._base_frictionloss
+            + self._motor_load_coefficient * np.abs(self.transmitted_torque_from_state_nm()))
 
     # -- the driver's voltage law ------------------------------------------------------------
     def driver_voltage_demand(self, controls: np.ndarray) -> np.ndarray:

@@ -78,7 +78,8 @@ class _MotorTable:
 
 @dataclass(frozen=True)
 class _JointTable:
-    """One ``[joint.<joint type>]`` table (every key required)."""
+    """One ``[joint.<joint type>]`` table (every key required but the optional ones with a
+    default)."""
 
     motor: str
     gear_ratio: float
@@ -89,6 +90,10 @@ class _JointTable:
     coulomb_asymmetry_nm: float
     gear_rated_torque_nm: float
     torque_limit_nm: float
+    load_friction_coefficient: float = 0.0
+    """Optional: μ of Eq. 3 (FrictionParams.load_coefficient); 0 drops the term."""
+    backlash_rad: float = 0.0
+    """Optional: backlash b [rad, joint side] (ActuatorParams.backlash_rad); 0 = none."""
 
 
 def _table(cls, data: object, name: str, path: Path, **kw):
@@ -148,9 +153,10 @@ def load_actuators(path: str | Path = ACTUATORS_PATH) -> MappingProxyType:
                         friction=_build(where, FrictionParams,
                                         viscous_nm_s_per_rad=j.viscous_nm_s_per_rad,
                                         coulomb_nm=j.coulomb_nm,
-                                        coulomb_asymmetry_nm=j.coulomb_asymmetry_nm),
+                                        coulomb_asymmetry_nm=j.coulomb_asymmetry_nm,
+                                        load_coefficient=j.load_friction_coefficient),
                         drive=drive, stiffness_nm_per_rad=j.stiffness_nm_per_rad,
-                        torque_limit_nm=j.torque_limit_nm)
+                        torque_limit_nm=j.torque_limit_nm, backlash_rad=j.backlash_rad)
         for side in SIDES:
             name = f"{side}_{jtype}"
             out[name] = _build(where, JointActuator, joint=name, motor_name=j.motor,

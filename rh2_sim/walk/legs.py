@@ -67,7 +67,8 @@ def build_leg_plant(bus: BusParams, physics_step_s: float = WALK_PHYSICS_STEP_S,
     ``errors`` (default: none) makes the simulated robot differ from the nominal one the
     planner and the controllers know: a payload body welded to the trunk, the sole–floor
     friction, every spring's stiffness and every drive's Coulomb and viscous friction
-    scaled. The returned ``stiffness_nm_per_rad``, ``peak_*`` stay the nominal ratings."""
+    scaled, backlash and load-dependent friction added. The returned
+    ``stiffness_nm_per_rad``, ``peak_*`` stay the nominal ratings."""
     selected = robot_entry(robot)
     actuators = load_actuators(selected.actuators_path)
     elements: dict[str, DriveElements] = {}
@@ -113,7 +114,12 @@ def _scale_model(model: mujoco.MjModel, elements: dict[str, DriveElements],
     model.tendon_stiffness[:] *= errors.stiffness_scale  # the drives' springs
     model.dof_frictionloss[:] *= errors.friction_scale
     model.dof_damping[:] *= errors.friction_scale
-    return {n: replace(el, coulomb_asymmetry_nm=el.coulomb_asymmetry_nm * errors.friction_scale)
+    if errors.backlash_rad > 0.0:  # the drives' springs: dead band ±b/2 wider
+        model.tendon_lengthspring[:, 0] -= 0.5 * errors.backlash_rad
+        model.tendon_lengthspring[:, 1] += 0.5 * errors.backlash_rad
+    return {n: replace(el, coulomb_asymmetry_nm=el.coulomb_asymmetry_nm * errors.friction_scale,
+                       load_friction_coefficient=el.load_friction_coefficient
+                       * errors.friction_scale + errors.load_friction_coefficient)
             for n, el in elements.items()}
 
 
