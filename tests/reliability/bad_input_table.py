@@ -121,6 +121,11 @@ FILES: dict[str, str | bytes] = {
     "gait_nan_duration": "[[footsteps]]\nfoot = \"left\"\nx_m = 0.1\ny_m = 0.145\n"
                          "double_support_s = nan\n",
     "gait_off_grid": "[walk]\nsteps = 4\ndouble_support_s = 0.405\n",
+    # -- backlash and load-dependent friction (issue 17) --
+    "walk_backlash_negative": "[plant]\nbacklash_rad = -0.001\n",
+    "walk_backlash_nan": "[plant]\nbacklash_rad = nan\n",
+    "walk_load_friction_negative": "[plant]\nload_friction_coefficient = -0.05\n",
+    "walk_load_friction_nan": "[plant]\nload_friction_coefficient = nan\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -506,6 +511,15 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("plan: a double support off the planning grid", ["plan", "{gait_off_grid}"],
      "walk.double_support_s = 0.405 is invalid; allowed: a whole multiple of "
      "timing.planning_dt_s = 0.01 s", 2),
+    # -- backlash and load-dependent friction (issue 17) --
+    ("walk: a negative backlash", ["walk", "{walk_backlash_negative}"],
+     "plant.backlash_rad = -0.001 is invalid; allowed: a number in [0, 0.1]", 2),
+    ("walk: a NaN backlash", ["walk", "{walk_backlash_nan}"],
+     "plant.backlash_rad = nan is invalid; allowed: a finite real number", 2),
+    ("walk: a negative load-dependent friction", ["walk", "{walk_load_friction_negative}"],
+     "plant.load_friction_coefficient = -0.05 is invalid; allowed: a number in [0, 1]", 2),
+    ("walk: a NaN load-dependent friction", ["walk", "{walk_load_friction_nan}"],
+     "plant.load_friction_coefficient = nan is invalid; allowed: a finite real number", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 

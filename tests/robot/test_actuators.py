@@ -138,3 +138,24 @@ def test_talos_walk_torques_within_continuous_torque(talos_actuators):
     # the joints this model loads most (numbers in models/talos/actuators.toml)
     assert loads["right_knee"].gait_peak_nm[0] > loads["right_knee"].stance_nm > 40.0
     assert loads["right_hip_roll"].gait_peak_nm[0] > 80.0
+
+
+# -- backlash and load-dependent friction (issue 17) --
+def test_optional_backlash_and_load_friction_keys(tmp_path):
+    """Absent: 0 (today's joints); given: they reach the knee's ActuatorParams."""
+    assert all(a.params.backlash_rad == 0.0 and a.params.friction.load_coefficient == 0.0
+               for a in load_actuators().values())
+    path = _write(tmp_path, "gear_ratio = 240.0",
+                  "gear_ratio = 240.0\nbacklash_rad = 0.002\nload_friction_coefficient = 0.05")
+    knee = load_actuators(path)["left_knee"].params
+    assert knee.backlash_rad == 0.002 and knee.friction.load_coefficient == 0.05
+
+
+@pytest.mark.parametrize("key,value", [("backlash_rad", "-0.002"), ("backlash_rad", "nan"),
+                                       ("load_friction_coefficient", "-0.05"),
+                                       ("load_friction_coefficient", "nan")])
+def test_bad_backlash_or_load_friction_names_the_field(tmp_path, key, value):
+    path = _write(tmp_path, "gear_ratio = 240.0", f"gear_ratio = 240.0\n{key} = {value}")
+    field = "backlash_rad" if key == "backlash_rad" else "friction.load_coefficient"
+    with pytest.raises(ParameterError, match=rf"joint\.knee.*{field}"):
+        load_actuators(path)
