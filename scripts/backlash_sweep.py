@@ -60,6 +60,7 @@ def row(summary: dict) -> dict:
     err = {n: j["max_abs_error_deg"] for n, j in joints.items()}
     worst = max(err, key=err.get)
     return {"fell": bool(summary["fell"]), "diverged": bool(summary["diverged"]),
+            "fall": summary["fall"]["message"], "fall_time_s": summary["fall"]["time_s"],
             "ankle_max_deg": max(err[n] for n in ANKLES),
             "knee_max_deg": max(err["left_knee"], err["right_knee"]),
             "all_max_deg": err[worst], "worst_joint": worst,
@@ -71,25 +72,34 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--widths", type=float, nargs="+", default=list(DEFAULT_WIDTHS_RAD),
                     metavar="RAD", help="backlash widths b [rad] (default: %(default)s)")
     ap.add_argument("--json", type=Path, default=None, help="also write the rows here")
+    ap.add_argument("--keep", type=Path, default=None, metavar="DIR",
+                    help="keep the walks' scenarios and run directories in DIR (a new "
+                         "folder; default: a temporary one, removed)")
     args = ap.parse_args(argv)
     for b in args.widths:
         if not (math.isfinite(b) and b >= 0):
             print(f"--widths: {b!r} is invalid; allowed: finite numbers >= 0 [rad]",
                   file=sys.stderr)
             return 2
+    if args.keep is not None and args.keep.exists():
+        print(f"--keep: {args.keep} exists; allowed: a new folder", file=sys.stderr)
+        return 2
     rows = []
     print("| b [rad] | b [deg] | ankle max\\|e\\| [deg] | ankle RMS [deg] | knee max\\|e\\| "
           "[deg] | worst joint max\\|e\\| [deg] | fell |")
     print("|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as tmp:
+        workdir = Path(tmp) if args.keep is None else args.keep
+        workdir.mkdir(parents=True, exist_ok=True)
         for b in args.widths:
-            r = {"backlash_rad": b, **row(walk_with_plant({"backlash_rad": b}, Path(tmp),
+            r = {"backlash_rad": b, **row(walk_with_plant({"backlash_rad": b}, workdir,
                                                           f"b{b:g}"))}
             rows.append(r)
+            fell = f"yes ({r['fall']})" if r["fell"] else "no"
             print(f"| {b:g} | {math.degrees(b):.3f} | {r['ankle_max_deg']:.3f} | "
                   f"{r['ankle_rms_deg']:.3f} | {r['knee_max_deg']:.3f} | "
                   f"{r['all_max_deg']:.3f} ({r['worst_joint']}) | "
-                  f"{'yes' if r['fell'] else 'no'} |", flush=True)
+                  f"{fell} |", flush=True)
     broken = [r["backlash_rad"] for r in rows
               if r["fell"] or r["ankle_max_deg"] >= SUB_DEGREE_DEG]
     print(f"smallest width with an ankle error >= {SUB_DEGREE_DEG:g} deg (or a fall): "

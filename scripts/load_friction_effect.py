@@ -31,14 +31,15 @@ from rh2_sim.studies.scenario import load_scenario
 REALISTIC_MU = 0.05
 
 
-def table1(mu: float) -> dict[str, tuple[float, float, float]]:
-    """Controller → (mean|e|, max|e|, RMS e) [rad] of the feasible benchmark at μ."""
+def table1(mu: float) -> tuple[dict[str, tuple[float, float, float]], float]:
+    """Controller → (mean|e|, max|e|, RMS e) [rad] of the feasible benchmark at μ, and its
+    wall time [s]."""
     base = JointFixtureParams()
     params = replace(base, actuator=replace(
         base.actuator, friction=replace(base.actuator.friction, load_coefficient=mu)))
     result = run_benchmark(load_scenario("feasible"), params=params)
-    return {n: (m.mean_abs_error_rad, m.max_abs_error_rad, m.rms_error_rad)
-            for n, m in result.metrics.items()}
+    return ({n: (m.mean_abs_error_rad, m.max_abs_error_rad, m.rms_error_rad)
+             for n, m in result.metrics.items()}, result.wall_time_s)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -56,18 +57,22 @@ def main(argv: list[str] | None = None) -> int:
         print("| μ | controller | mean\\|e\\| [rad] | max\\|e\\| [rad] | RMS e [rad] |")
         print("|---|---|---|---|---|")
         for mu in args.mu:
-            for name, (mean, mx, rms) in table1(mu).items():
+            metrics, wall_s = table1(mu)
+            for name, (mean, mx, rms) in metrics.items():
                 print(f"| {mu:g} | {name} | {mean:.5f} | {mx:.5f} | {rms:.5f} |", flush=True)
+            print(f"(μ = {mu:g}: wall time {wall_s:.1f} s)", flush=True)
     if not args.no_walk:
-        print("| μ | ankle max\\|e\\| [deg] | knee max\\|e\\| [deg] | worst joint [deg] | fell |")
-        print("|---|---|---|---|---|")
+        print("| μ | ankle max\\|e\\| [deg] | knee max\\|e\\| [deg] | worst joint [deg] | fell "
+              "| timing |")
+        print("|---|---|---|---|---|---|")
         with tempfile.TemporaryDirectory() as tmp:
             for mu in args.mu:
-                r = row(walk_with_plant({"load_friction_coefficient": mu}, Path(tmp),
-                                        f"mu{mu:g}"))
+                summary = walk_with_plant({"load_friction_coefficient": mu}, Path(tmp),
+                                          f"mu{mu:g}")
+                r = row(summary)
                 print(f"| {mu:g} | {r['ankle_max_deg']:.3f} | {r['knee_max_deg']:.3f} | "
                       f"{r['all_max_deg']:.3f} ({r['worst_joint']}) | "
-                      f"{'yes' if r['fell'] else 'no'} |", flush=True)
+                      f"{'yes' if r['fell'] else 'no'} | {summary['timing']} |", flush=True)
     return 0
 
 

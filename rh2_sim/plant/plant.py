@@ -286,7 +286,10 @@ class Plant:
 
     # -- transmission: backlash and load-dependent friction (docs/plant.md) -----------------
     def _init_transmission(self, grid: np.ndarray) -> None:
-        """Read the springs' dead bands (backlash) and the load-dependent friction μ."""
+        """Read the springs' dead bands (backlash) and the load-dependent friction μ.
+
+        The per-step update works on flat ``intp`` index arrays: indexing MuJoCo's arrays
+        with the (n_sim, n_joint) int32 ones costs ≈ 10 µs a time, with these ≈ 0.3 µs."""
         m = self.model
         self._play_low = m.tendon_lengthspring[self.tendon, 0]
         self._play_high = m.tendon_lengthspring[self.tendon, 1]
@@ -295,25 +298,38 @@ class Plant:
         alpha = np.vectorize(lambda el: el.torque_transfer, otypes=[float])(grid)
         self.load_friction_coefficient = mu
         self._load_friction = bool(np.any(mu > 0))
-        if self._load_friction:
-            self._motor_load_coefficient = mu / (alpha * self.gear_ratio)
-            self._base_frictionloss = m.dof_frictionloss[self.rotor_dof].copy()
+
+        def flat(a: np.ndarray, dtype=float) -> np.ndarray:
+            return np.ascontiguousarray(np.reshape(a, -1), dtype=dtype)
+
+        self._rotor_qpos_i = flat(self.rotor_qpos, np.intp)
+        self._link_qpos_i = flat(self.link_qpos, np.intp)
+        self._rotor_dof_i = flat(self.rotor_dof, np.intp)
+        self._inv_ratio_f = 1.0 / flat(self.gear_ratio)  # the tendon's coefficient on θ_m
+        self._stiffness_f = flat(self.stiffness)
+        self._play_low_f, self._play_high_f = flat(self._play_low), flat(self._play_high)
+        self._motor_load_coefficient_f = flat(mu / (alpha * self.gear_ratio))
+        self._base_frictionloss_f = m.dof_frictionloss[self._rotor_dof_i].copy()
 
     def transmitted_torque_from_state_nm(self) -> np.ndarray:
         """τ_fl [N·m] from the current ``qpos`` (not from MuJoCo's last position stage):
-        the torque the next physics step's spring force is evaluated at."""
+        the torque the next physics step's spring force is evaluated at, shape
+        (n_sim, n_joint)."""
+        return self._transmitted_flat().reshape(self.shape)
+
+    def _transmitted_flat(self) -> np.ndarray:
         qpos = self.data.qpos
-        stretch = qpos[self.rotor_qpos] / self.gear_ratio - qpos[self.link_qpos]
+        stretch = qpos[self._rotor_qpos_i] * self._inv_ratio_f - qpos[self._link_qpos_i]
         if self._backlash:
-            stretch = _beyond_play(stretch, self._play_low, self._play_high)
-        return self.stiffness * stretch
+            stretch = _beyond_play(stretch, self._play_low_f, self._play_high_f)
+        return self._stiffness_f * stretch
 
     def _update_load_friction(self) -> None:
         """Rotor Coulomb bound C_t + μ |τ_fl| / (α_m N) at the state the next step starts
         from (MuJoCo builds the friction constraint from ``dof_frictionloss`` there)."""
-        self.model.dof_frictionloss[self.rotor_dof] = (
-            self._base_frictionloss
-            + self._motor_load_coefficient * np.abs(self.transmitted_torque_from_state_nm()))
+        self.model.dof_frictionloss[self._rotor_dof_i] = (
+            self._base_frictionloss_f
+            + self._motor_load_coefficient_f * np.abs(self._transmitted_flat()))
 
     # -- the driver's voltage law ------------------------------------------------------------
     def driver_voltage_demand(self, controls: np.ndarray) -> np.ndarray:
