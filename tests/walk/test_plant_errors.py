@@ -115,3 +115,19 @@ def test_a_walk_echoes_its_push_and_plant_errors_and_reports_the_measured_zmp():
     k = np.searchsorted(result.time_s, 1.7)
     assert result.bodies.com_m[k, 1] > still.bodies.com_m[k, 1] + 1e-4
     np.testing.assert_array_equal(result.bodies.com_m[:k - 100], still.bodies.com_m[:k - 100])
+
+
+# -- backlash and load-dependent friction (issue 17) --
+def test_plant_backlash_and_load_friction_reach_every_drive():
+    """[plant] backlash_rad widens every spring's dead band to ±b/2, load_friction_coefficient
+    is added to every drive's μ (after friction_scale); the springs' torques honour the band."""
+    legs = build_leg_plant(BusParams(), errors=PlantErrors(backlash_rad=2e-3,
+                                                           load_friction_coefficient=0.05,
+                                                           friction_scale=2.0))
+    plant, model = legs.plant, legs.model
+    assert np.allclose(model.tendon_lengthspring[plant.tendon], [-1e-3, 1e-3], atol=0.0)
+    assert np.all(plant.load_friction_coefficient == 0.05)  # 2 x 0 (actuators.toml) + 0.05
+    plant.reset()
+    model_free = build_leg_plant(BusParams()).model
+    assert np.array_equal(model.dof_frictionloss, model_free.dof_frictionloss * 2.0)
+    assert np.all(plant.spring_torque_nm() == 0.0)  # relaxed springs: inside the play
