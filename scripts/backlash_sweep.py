@@ -3,7 +3,7 @@
 Runs ``rh2-sim walk`` (the acyclic step, i-PID) once per backlash width b, with the
 scenario's ``[plant] backlash_rad = b`` (added to every joint's actuators.toml width, 0
 today), and prints the joints' maximum tracking errors in the maneuver window. A walk
-takes ≈ 30–60 s on a two-core machine; the default sweep is 8 walks.
+takes ≈ 30–60 s on a two-core machine; the default sweep is 12 walks.
 
     python scripts/backlash_sweep.py                   # the default widths
     python scripts/backlash_sweep.py --widths 0 1e-3   # [rad]
@@ -25,7 +25,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 STEP = ROOT / "gaits" / "acyclic_step.toml"
-DEFAULT_WIDTHS_RAD = (0.0, 1e-4, 3e-4, 1e-3, 2e-3, 3e-3, 5e-3, 1e-2)
+DEFAULT_WIDTHS_RAD = (0.0, 1e-4, 3e-4, 5e-4, 7e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 3e-2, 5e-2)
 """0; Harmonic Drive class (< 1 arcmin ≈ 3e-4 rad); worn or belt/spur stages (1e-3–1e-2)."""
 ANKLES = ("left_ankle_pitch", "left_ankle_roll", "right_ankle_pitch", "right_ankle_roll")
 SUB_DEGREE_DEG = 1.0
