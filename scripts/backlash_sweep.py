@@ -8,6 +8,7 @@ takes ≈ 30–60 s on a two-core machine; the default sweep is 12 walks.
     python scripts/backlash_sweep.py                   # the default widths
     python scripts/backlash_sweep.py --widths 0 1e-3   # [rad]
     python scripts/backlash_sweep.py --json sweep.json
+    python scripts/backlash_sweep.py --table1 --widths 0 1e-3   # Table 1 instead of the step
 
 Results: docs/reproduction.md "Actuator physics: effects on Table 1 and the step".
 """
@@ -67,11 +68,29 @@ def row(summary: dict) -> dict:
             "ankle_rms_deg": max(joints[n]["rms_error_deg"] for n in ANKLES)}
 
 
+def table1(width_rad: float) -> dict[str, tuple[float, float, float]]:
+    """Controller → (mean|e|, max|e|, RMS e) [rad] of ``rh2-sim joint --scenario feasible``'s
+    benchmark on Table 2's joint with backlash ``width_rad``."""
+    from dataclasses import replace
+
+    from rh2_sim.params import JointFixtureParams
+    from rh2_sim.studies.benchmark import run_benchmark
+    from rh2_sim.studies.scenario import load_scenario
+
+    base = JointFixtureParams()
+    params = replace(base, actuator=replace(base.actuator, backlash_rad=width_rad))
+    result = run_benchmark(load_scenario("feasible"), params=params)
+    return {n: (m.mean_abs_error_rad, m.max_abs_error_rad, m.rms_error_rad)
+            for n, m in result.metrics.items()}
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--widths", type=float, nargs="+", default=list(DEFAULT_WIDTHS_RAD),
                     metavar="RAD", help="backlash widths b [rad] (default: %(default)s)")
     ap.add_argument("--json", type=Path, default=None, help="also write the rows here")
+    ap.add_argument("--table1", action="store_true",
+                    help="Table 1 (feasible scenario, every controller) instead of the step")
     ap.add_argument("--keep", type=Path, default=None, metavar="DIR",
                     help="keep the walks' scenarios and run directories in DIR (a new "
                          "folder; default: a temporary one, removed)")
@@ -84,6 +103,13 @@ def main(argv: list[str] | None = None) -> int:
     if args.keep is not None and args.keep.exists():
         print(f"--keep: {args.keep} exists; allowed: a new folder", file=sys.stderr)
         return 2
+    if args.table1:
+        print("| b [rad] | controller | mean\\|e\\| [rad] | max\\|e\\| [rad] | RMS e [rad] |")
+        print("|---|---|---|---|---|")
+        for b in args.widths:
+            for name, (mean, mx, rms) in table1(b).items():
+                print(f"| {b:g} | {name} | {mean:.5f} | {mx:.5f} | {rms:.5f} |", flush=True)
+        return 0
     rows = []
     print("| b [rad] | b [deg] | ankle max\\|e\\| [deg] | ankle RMS [deg] | knee max\\|e\\| "
           "[deg] | worst joint max\\|e\\| [deg] | fell |")
