@@ -16,6 +16,12 @@ For a joint named ``j`` whose link hinge ``j`` already exists, :func:`add_joint_
 Encoder quantisation (``params.encoder``, :mod:`rh2_sim.params.encoder`) is applied by the
 :class:`~rh2_sim.plant.plant.Plant` when it reads the encoders; a quantised motor encoder
 moves the control delay T_ca from MuJoCo's actuator history into the plant's stepping.
+Backlash b (``ActuatorParams.backlash_rad``) is the spring tendon's dead band
+``springlength = (−b/2, b/2)``: zero torque inside, the linear spring beyond (the exact
+force law of a massless gear output with free play b in series with the spring). The
+load-dependent friction μ |τ_fl| of Eq. 3 (``FrictionParams.load_coefficient``) is the
+rotor's ``frictionloss`` updated by :class:`~rh2_sim.plant.plant.Plant` before every physics
+step; the element carries the constant C_t.
 
 The constant ΔC_t of Eq. 6 is not an element: :class:`~rh2_sim.plant.plant.Plant` applies
 it as a generalized force on the rotor (``qfrc_applied``), which costs nothing per step where
@@ -78,6 +84,11 @@ class DriveElements:
     """Δ_m of the motor encoder the driver's position loop reads [rad, motor side]; 0:
     ideal. When > 0 the actuator carries no MuJoCo control delay: the plant feeds the
     driver the command in effect at every physics step itself (:meth:`Plant.step`)."""
+    load_friction_coefficient: float = 0.0
+    """μ of Eq. 3 [-], joint side: :class:`~rh2_sim.plant.plant.Plant` sets the rotor's
+    Coulomb friction to C_t + μ |τ_fl| / (α_m N) before each physics step."""
+    torque_transfer: float = 1.0
+    """α_m [-], for the motor-side reflection of μ |τ_fl|."""
 
 
 def delay_steps(field: str, delay_s: float, timestep_s: float) -> int:
@@ -148,7 +159,8 @@ def add_joint_drive(
     tendon = spec.add_tendon(
         name=f"{name}_spring",
         stiffness=params.stiffness_nm_per_rad,
-        springlength=[0.0, 0.0],
+        springlength=[-0.5 * params.backlash_rad, 0.5 * params.backlash_rad]
+        if params.backlash_rad > 0 else [0.0, 0.0],
     )
     tendon.wrap_joint(f"{name}_rotor", 1.0 / gear.ratio)
     tendon.wrap_joint(link_joint, -1.0)
@@ -219,4 +231,6 @@ def add_joint_drive(
         coulomb_asymmetry_nm=fr.coulomb_asymmetry_nm,
         link_encoder_step_rad=params.encoder.link_resolution_rad,
         motor_encoder_step_rad=params.encoder.motor_resolution_rad,
+        load_friction_coefficient=fr.load_coefficient,
+        torque_transfer=gear.torque_transfer,
     )

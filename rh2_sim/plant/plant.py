@@ -33,6 +33,11 @@ def _as_slice(index: np.ndarray) -> slice | np.ndarray:
     return flat
 
 
+def _beyond_play(stretch: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """The part of ``stretch`` outside the dead band [low, high] (0 inside)."""
+    return stretch - np.minimum(np.maximum(stretch, low), high)
+
+
 def _ids(model: mujoco.MjModel, objtype: mujoco.mjtObj, names: np.ndarray) -> np.ndarray:
     return np.vectorize(lambda n: mujoco.mj_name2id(model, objtype, n), otypes=[int])(names)
 
@@ -48,6 +53,8 @@ class Plant:
     The plant owns ``data.qfrc_applied``: the rotors carry the constant −ΔC_t of Eq. 6 and
     the links the load torque −τ_l of :meth:`set_load` (Eq. 7); both are generalized forces,
     not actuators (an actuator per drive for each cost 15–20 % of the fixture's step).
+    With a load-dependent friction (a drive's μ > 0) it also owns the rotors'
+    ``model.dof_frictionloss``: C_t + μ |τ_fl| / (α_m N), set before every physics step.
     """
 
     def __init__(
@@ -127,6 +134,7 @@ class Plant:
         self.driver_commands: Any = None  # a CommandBuffer (rh2_sim.bus imports plant)
         """With a quantised motor encoder: the bus's :class:`~rh2_sim.bus.CommandBuffer`
         (attached by the closed loop), which says the command in effect at each step."""
+        self._init_transmission(grid)
         self._apply_constant_forces()
 
     # -- state -----------------------------------------------------------------------------
@@ -149,6 +157,8 @@ class Plant:
             d.qpos[self.link_qpos] = np.broadcast_to(link_position_rad, self.shape)
         theta = d.qpos[self.link_qpos]
         d.qpos[self.rotor_qpos] = self.gear_ratio * theta
+        if self._load_friction:
+            self._update_load_friction()
         if self.closed_loop:
             zero = np.zeros(self.shape)
             self.set_command(theta, zero, zero)
@@ -175,10 +185,14 @@ class Plant:
 
     def step(self, n_steps: int = 1) -> None:
         """Advance the physics by ``n_steps`` steps."""
-        if not self._any_motor_quantised:
+        if self._any_motor_quantised:
+            self._quantised_steps(n_steps)
+        elif self._load_friction:
+            for _ in range(n_steps):
+                self._update_load_friction()
+                mujoco.mj_step(self.model, self.data)
+        else:
             mujoco.mj_step(self.model, self.data, n_steps)
-            return
-        self._quantised_steps(n_steps)
 
     def _quantised_steps(self, n_steps: int, load_forces: np.ndarray | None = None) -> None:
         """``n_steps`` physics steps with the quantised motor encoder in the drivers' loop
@@ -219,6 +233,8 @@ class Plant:
             ctrl[pos_adr] = r + theta - step_rad * np.floor(theta / step_rad + 0.5)
             if load_forces is not None:
                 qfrc[index] = load_forces[k]
+            if self._load_friction:
+                self._update_load_friction()
             mujoco.mj_step(m, d)
         ctrl[self._mq_all_adr] = sent
 
@@ -257,6 +273,8 @@ class Plant:
             return
         for force in -np.reshape(tau_nm, (len(tau_nm), -1)):
             qfrc[index] = force
+            if self._load_friction:
+                self._update_load_friction()
             mujoco.mj_step(m, d)
 
     # -- readings ---------------------------------------------------------------------------
@@ -346,8 +364,59 @@ class Plant:
         return np.where(self._has_integrator, self.data.act[self.integrator_adr], 0.0)
 
     def spring_torque_nm(self) -> np.ndarray:
-        """Flexible torque τ_fl = c (θ_m/N − θ_l) at the joint [N·m]."""
+        """Flexible torque τ_fl = c (θ_m/N − θ_l) at the joint [N·m] (with backlash b:
+        c times the part of θ_m/N − θ_l beyond ±b/2, 0 inside the play)."""
+        if self._backlash:
+            return self.stiffness * _beyond_play(self.data.ten_length[self.tendon],
+                                                 self._play_low, self._play_high)
         return self.stiffness * self.data.ten_length[self.tendon]
+
+    # -- transmission: backlash and load-dependent friction (docs/plant.md) -----------------
+    def _init_transmission(self, grid: np.ndarray) -> None:
+        """Read the springs' dead bands (backlash) and the load-dependent friction μ.
+
+        The per-step update works on flat ``intp`` index arrays: indexing MuJoCo's arrays
+        with the (n_sim, n_joint) int32 ones costs ≈ 10 µs a time, with these ≈ 0.3 µs."""
+        m = self.model
+        self._play_low = m.tendon_lengthspring[self.tendon, 0]
+        self._play_high = m.tendon_lengthspring[self.tendon, 1]
+        self._backlash = bool(np.any(self._play_high > self._play_low))
+        mu = np.vectorize(lambda el: el.load_friction_coefficient, otypes=[float])(grid)
+        alpha = np.vectorize(lambda el: el.torque_transfer, otypes=[float])(grid)
+        self.load_friction_coefficient = mu
+        self._load_friction = bool(np.any(mu > 0))
+
+        def flat(a: np.ndarray, dtype=float) -> np.ndarray:
+            return np.ascontiguousarray(np.reshape(a, -1), dtype=dtype)
+
+        self._rotor_qpos_i = flat(self.rotor_qpos, np.intp)
+        self._link_qpos_i = flat(self.link_qpos, np.intp)
+        self._rotor_dof_i = flat(self.rotor_dof, np.intp)
+        self._inv_ratio_f = 1.0 / flat(self.gear_ratio)  # the tendon's coefficient on θ_m
+        self._stiffness_f = flat(self.stiffness)
+        self._play_low_f, self._play_high_f = flat(self._play_low), flat(self._play_high)
+        self._motor_load_coefficient_f = flat(mu / (alpha * self.gear_ratio))
+        self._base_frictionloss_f = m.dof_frictionloss[self._rotor_dof_i].copy()
+
+    def transmitted_torque_from_state_nm(self) -> np.ndarray:
+        """τ_fl [N·m] from the current ``qpos`` (not from MuJoCo's last position stage):
+        the torque the next physics step's spring force is evaluated at, shape
+        (n_sim, n_joint)."""
+        return self._transmitted_flat().reshape(self.shape)
+
+    def _transmitted_flat(self) -> np.ndarray:
+        qpos = self.data.qpos
+        stretch = qpos[self._rotor_qpos_i] * self._inv_ratio_f - qpos[self._link_qpos_i]
+        if self._backlash:
+            stretch = _beyond_play(stretch, self._play_low_f, self._play_high_f)
+        return self._stiffness_f * stretch
+
+    def _update_load_friction(self) -> None:
+        """Rotor Coulomb bound C_t + μ |τ_fl| / (α_m N) at the state the next step starts
+        from (MuJoCo builds the friction constraint from ``dof_frictionloss`` there)."""
+        self.model.dof_frictionloss[self._rotor_dof_i] = (
+            self._base_frictionloss_f
+            + self._motor_load_coefficient_f * np.abs(self._transmitted_flat()))
 
     # -- the driver's voltage law ------------------------------------------------------------
     def driver_voltage_demand(self, controls: np.ndarray) -> np.ndarray:

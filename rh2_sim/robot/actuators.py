@@ -86,7 +86,8 @@ class _MotorTable:
 
 @dataclass(frozen=True)
 class _JointTable:
-    """One ``[joint.<joint type>]`` table (every key required but the encoders')."""
+    """One ``[joint.<joint type>]`` table (every key required but the optional ones with a
+    default)."""
 
     motor: str
     gear_ratio: float
@@ -101,6 +102,10 @@ class _JointTable:
     """Absolute link encoder counts per revolution (0 = ideal; optional key)."""
     motor_encoder_counts_per_rev: int = 0
     """Motor encoder counts per motor revolution (0 = ideal; optional key)."""
+    load_friction_coefficient: float = 0.0
+    """Optional: μ of Eq. 3 (FrictionParams.load_coefficient); 0 drops the term."""
+    backlash_rad: float = 0.0
+    """Optional: backlash b [rad, joint side] (ActuatorParams.backlash_rad); 0 = none."""
 
 
 def _table(cls, data: object, name: str, path: Path, **kw):
@@ -162,9 +167,10 @@ def load_actuators(path: str | Path = ACTUATORS_PATH) -> MappingProxyType:
                         friction=_build(where, FrictionParams,
                                         viscous_nm_s_per_rad=j.viscous_nm_s_per_rad,
                                         coulomb_nm=j.coulomb_nm,
-                                        coulomb_asymmetry_nm=j.coulomb_asymmetry_nm),
+                                        coulomb_asymmetry_nm=j.coulomb_asymmetry_nm,
+                                        load_coefficient=j.load_friction_coefficient),
                         drive=drive, stiffness_nm_per_rad=j.stiffness_nm_per_rad,
-                        torque_limit_nm=j.torque_limit_nm,
+                        torque_limit_nm=j.torque_limit_nm, backlash_rad=j.backlash_rad,
                         encoder=_build(where, EncoderParams,
                                        link_counts_per_rev=j.link_encoder_counts_per_rev,
                                        motor_counts_per_rev=j.motor_encoder_counts_per_rev))

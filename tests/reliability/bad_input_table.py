@@ -125,6 +125,11 @@ FILES: dict[str, str | bytes] = {
     "joint_encoder_negative": "[encoder]\nlink_counts_per_rev = -1\n",
     "joint_encoder_nan": "[encoder]\nmotor_counts_per_rev = nan\n",
     "joint_encoder_fraction": "[encoder]\nlink_counts_per_rev = 1.5\n",
+    # -- backlash and load-dependent friction (issue 17) --
+    "walk_backlash_negative": "[plant]\nbacklash_rad = -0.001\n",
+    "walk_backlash_nan": "[plant]\nbacklash_rad = nan\n",
+    "walk_load_friction_negative": "[plant]\nload_friction_coefficient = -0.05\n",
+    "walk_load_friction_nan": "[plant]\nload_friction_coefficient = nan\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -518,6 +523,15 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      "encoder.motor_counts_per_rev = nan is invalid; allowed: an integer", 2),
     ("joint: fractional encoder counts", ["joint", "--scenario", "{joint_encoder_fraction}"],
      "encoder.link_counts_per_rev = 1.5 is invalid; allowed: an integer", 2),
+    # -- backlash and load-dependent friction (issue 17) --
+    ("walk: a negative backlash", ["walk", "{walk_backlash_negative}"],
+     "plant.backlash_rad = -0.001 is invalid; allowed: a number in [0, 0.1]", 2),
+    ("walk: a NaN backlash", ["walk", "{walk_backlash_nan}"],
+     "plant.backlash_rad = nan is invalid; allowed: a finite real number", 2),
+    ("walk: a negative load-dependent friction", ["walk", "{walk_load_friction_negative}"],
+     "plant.load_friction_coefficient = -0.05 is invalid; allowed: a number in [0, 1]", 2),
+    ("walk: a NaN load-dependent friction", ["walk", "{walk_load_friction_nan}"],
+     "plant.load_friction_coefficient = nan is invalid; allowed: a finite real number", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
