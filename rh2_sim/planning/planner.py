@@ -56,10 +56,14 @@ def _check_plannable(gait: Gait, planning_dt_s: float) -> None:
 def schedule_and_com(scenario: Scenario, robot: HumanoidModel,
                      gait: Gait | None = None) -> tuple[ContactSchedule, ComPlan, np.ndarray]:
     """The contact schedule of ``gait`` (default: the scenario's ``[step]`` from the robot's
-    neutral soles), its CoM plan and the control-clock samples [s] covering it."""
+    neutral soles), its CoM plan and the control-clock samples [s] covering it. A walk's
+    swings (any gait but the scenario's own ``[step]``) end with
+    :data:`TOUCHDOWN_APPROACH_FRACTION`'s vertical approach."""
+    own_step = gait is None and scenario.kind == "step"
     gait = gait if gait is not None else scenario_gait(scenario, robot.neutral_soles_m())
     _check_plannable(gait, scenario.timing.planning_dt_s)
-    schedule = ContactSchedule(gait, scenario.robot.sole_length_m, scenario.robot.sole_width_m)
+    schedule = ContactSchedule(gait, scenario.robot.sole_length_m, scenario.robot.sole_width_m,
+                               0.0 if own_step else TOUCHDOWN_APPROACH_FRACTION)
     t = _control_times_s(gait.duration_s, scenario.timing.control_dt_s)
     com_plan = plan_com(schedule, scenario.com, scenario.timing.planning_dt_s, t,
                         float(np.linalg.norm(robot.model.gravity.linear)))
@@ -95,24 +99,27 @@ def _check_velocity_limits(robot: HumanoidModel, t: np.ndarray, qd: np.ndarray,
     return float(ratio[k, j])
 
 
-def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
-              gait: Gait | None = None) -> GaitPlan:
-    """Plan ``scenario``'s step, or ``gait`` (footsteps and phases from the robot's neutral
-    soles) with the scenario's CoM, robot and clocks; ``robot`` defaults to the scenario's
-    URDF.
+TOUCHDOWN_APPROACH_FRACTION = 0.0
+"""A walk's swing foot ends its horizontal and yaw motion this fraction of the swing
+before touchdown (0.1 s of a 0.5 s swing, the foot then 10.5 mm above the floor at a 4 cm
+apex) and sets down vertically: in the soft contact the stance leg sinks (1.5 mm in single
+support against the plan's rigid floor), so the foot meets the floor some 40 ms early,
+and must be over its foothold by then. The paper's ``[step]`` keeps the one-phase swing."""
 
-    Raises :class:`~rh2_sim.planning.infeasible.InfeasiblePlanError` when no plan keeps
-    the ZMP margin, the IK cannot reach a target or a joint would exceed its limits.
-    """
-    robot = robot or HumanoidModel(scenario.robot)
-    own_step = gait is None and scenario.kind == "step"
-    schedule, com_plan, t = schedule_and_com(scenario, robot, gait)
-    gait = schedule.gait
+WHOLE_BODY_ZMP_PASSES = 1
+"""A walk's (``[walk]``/``[[footsteps]]``) CoM is planned again this many times with the
+whole-body ZMP's offset from the cart-table one (the swing leg's momentum, from the
+previous pass's IK, :func:`~rh2_sim.planning.zmp_planner.plan_com`'s ``zmp_offset_m``), so
+that the ZMP the robot produces, not the cart-table model's, tracks the stance sole's
+centre. The paper's ``[step]`` keeps the cart-table plan (0 passes)."""
+
+
+def _whole_body(robot: HumanoidModel, schedule: ContactSchedule, com_plan: ComPlan,
+                t: np.ndarray) -> tuple:
+    """Whole-body IK of every sample ``t`` [s] for the schedule's soles and ``com_plan``:
+    (q, v, a) of shape (n_t, nq), (n_t, nv), (n_t, nv), the largest position [m] and angle
+    [rad] residuals, and the solver (its iteration count)."""
     com, com_vel, com_acc = com_plan.evaluate(t)
-    zmp = com_plan.zmp_m(t)
-    phase = schedule.phase_index(t)
-    polygons = schedule.polygons()
-    margin = np.array([polygons[k].margin_m(p) for k, p in zip(phase, zmp, strict=True)])
     soles = schedule.sole_states(t)
     left, right = soles["left"], soles["right"]
     yaws = schedule.sole_yaws(t)
@@ -137,6 +144,37 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
                                    com_acc[k], zeros2, [trunk_acc]])
         q_all[k] = q
         v_all[k], a_all[k] = rates.solve(q, task_vel, task_acc)
+    return q_all, v_all, a_all, pos_err, ang_err, ik
+
+
+def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
+              gait: Gait | None = None) -> GaitPlan:
+    """Plan ``scenario``'s step, or ``gait`` (footsteps and phases from the robot's neutral
+    soles) with the scenario's CoM, robot and clocks; ``robot`` defaults to the scenario's
+    URDF.
+
+    Raises :class:`~rh2_sim.planning.infeasible.InfeasiblePlanError` when no plan keeps
+    the ZMP margin, the IK cannot reach a target or a joint would exceed its limits.
+    """
+    robot = robot or HumanoidModel(scenario.robot)
+    own_step = gait is None and scenario.kind == "step"
+    schedule, com_plan, t = schedule_and_com(scenario, robot, gait)
+    gait = schedule.gait
+    q_all, v_all, a_all, pos_err, ang_err, ik = _whole_body(robot, schedule, com_plan, t)
+    passes = 0 if own_step else WHOLE_BODY_ZMP_PASSES
+    for _ in range(passes):  # a walk: plan the CoM for the ZMP the whole body makes
+        offset = multibody_zmp_m(robot.model, q_all, v_all, a_all) - com_plan.zmp_m(t)
+        com_plan = plan_com(schedule, scenario.com, scenario.timing.planning_dt_s, t,
+                            float(np.linalg.norm(robot.model.gravity.linear)),
+                            zmp_offset_m=offset)
+        q_all, v_all, a_all, pos_err, ang_err, ik = _whole_body(robot, schedule, com_plan, t)
+    com, com_vel, com_acc = com_plan.evaluate(t)
+    zmp = com_plan.zmp_m(t)
+    phase = schedule.phase_index(t)
+    polygons = schedule.polygons()
+    margin = np.array([polygons[k].margin_m(p) for k, p in zip(phase, zmp, strict=True)])
+    soles = schedule.sole_states(t)
+    left, right = soles["left"], soles["right"]
     qd = v_all[:, robot.v_index]
     velocity_ratio = _check_velocity_limits(robot, t, qd, gait)
     vertices, counts = _supports(schedule, phase)
@@ -159,6 +197,7 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
             "lift_height_m": scenario.step.lift_height_m} if own_step else {}),
         "com_height_m": scenario.com.height_m,
         "zmp_margin_required_m": scenario.com.zmp_margin_m,
+        "com_whole_body_zmp_passes": passes,
         "zmp_margin_achieved_m": float(margin.min()),
         "zmp_margin_achieved_at_s": float(t[int(np.argmin(margin))]),
         "zmp_margin_multibody_m": float(whole_body_margin.min()),

@@ -78,6 +78,7 @@ def plan_com(
     planning_dt_s: float,
     control_times_s: np.ndarray,
     gravity_m_per_s2: float = STANDARD_GRAVITY_M_PER_S2,
+    zmp_offset_m: np.ndarray | None = None,
 ) -> ComPlan:
     """Solve the ZMP QP for ``schedule``'s gait; raise if no plan keeps the margin.
 
@@ -85,6 +86,11 @@ def plan_com(
     ``control_times_s``: the control-clock samples [s] the ZMP constraint also holds at;
     ``gravity_m_per_s2``: use the dynamics model's value so both ZMPs agree. The horizon
     is the gait's moving span (the robot stands before and after it).
+
+    ``zmp_offset_m`` (default none), shape (len(control_times_s), 2) [m]: a known offset
+    Δ(t) of the ZMP the robot will actually produce from the cart-table one (the swing
+    leg's momentum, :mod:`rh2_sim.planning.multibody_zmp`), linear between the control
+    samples. The margin then holds for, and the tracking cost pulls, ``c − (h/g) c̈ + Δ``.
     """
     t0, t1 = schedule.gait.moving_span_s
     n = int(round((t1 - t0) / planning_dt_s))
@@ -100,6 +106,10 @@ def plan_com(
     zero = np.zeros_like(zmp_mat)
     zmp_x = np.hstack([zmp_mat, zero])
     zmp_y = np.hstack([zero, zmp_mat])
+    offset = np.zeros((t.size, 2))
+    if zmp_offset_m is not None:
+        ctrl = np.asarray(control_times_s, dtype=float)
+        offset = np.column_stack([np.interp(t, ctrl, zmp_offset_m[:, i]) for i in range(2)])
 
     problem = placo.Problem()
     u = problem.add_variable(2 * n)
@@ -118,7 +128,7 @@ def plan_com(
         sel = phases == k
         for nrm, off in zip(normals, offsets, strict=True):
             rows_a.append(nrm[0] * zmp_x[sel] + nrm[1] * zmp_y[sel])
-            rows_b.append(nrm @ start - off + com.zmp_margin_m + np.zeros(sel.sum()))
+            rows_b.append(nrm @ start - off + com.zmp_margin_m + offset[sel] @ nrm)
     problem.add_constraint(affine(np.vstack(rows_a), np.concatenate(rows_b)) <= 0.0).configure(
         "hard", 1.0
     )
@@ -129,7 +139,7 @@ def plan_com(
     goal = np.concatenate([[end[0] - start[0], 0.0, 0.0], [end[1] - start[1], 0.0, 0.0]])
     problem.add_constraint(affine(terminal, -goal) == 0.0).configure("hard", 1.0)
 
-    target = schedule.zmp_reference_m(t) - start
+    target = schedule.zmp_reference_m(t) - start - offset
     track = affine(np.vstack([zmp_x, zmp_y]), -np.concatenate([target[:, 0], target[:, 1]]))
     problem.add_constraint(track == 0.0).configure("soft", ZMP_WEIGHT)
     problem.add_constraint(affine(np.eye(2 * n), np.zeros(2 * n)) == 0.0).configure(

@@ -50,7 +50,7 @@ def _wrap_deg(angle_deg: float) -> float:
     return (angle_deg + 180.0) % 360.0 - 180.0
 
 
-def step_landings(result: WalkResult) -> list[dict]:
+def step_landings(result: WalkResult, fall_time_s: float | None = None) -> list[dict]:
     """Per footstep of the plan's gait, in order: ``foot``; ``lift_off_s``, ``touchdown_s``
     [s] in simulation time (plan time + the settle: the clock of ``[[disturbances]]``'
     ``start_s``); ``planned_position_m`` [x, y] [m] and ``planned_yaw_deg`` [deg] (the
@@ -59,7 +59,9 @@ def step_landings(result: WalkResult) -> list[dict]:
     [m] (norm of the xy difference) and ``landing_yaw_error_deg`` [deg] (landed − planned,
     wrapped into [−180, 180)). The landed fields are ``null`` when the recording stops
     before that instant (a shortened or diverged run): a landing that was not measured is
-    not reported."""
+    not reported. ``after_fall``: True when the run fell (``fall_time_s`` [s], simulation
+    time, ``None`` if it did not) at or before that measurement instant, so the landing was
+    measured on a robot already falling (False otherwise)."""
     settle = result.config.settle_s
     t = result.time_s
     out = []
@@ -70,7 +72,9 @@ def step_landings(result: WalkResult) -> list[dict]:
         row: dict = {"foot": step.foot, "lift_off_s": lift_off, "touchdown_s": touchdown,
                      "planned_position_m": planned, "planned_yaw_deg": planned_yaw,
                      "landed_position_m": None, "landed_yaw_deg": None,
-                     "landing_error_m": None, "landing_yaw_error_deg": None}
+                     "landing_error_m": None, "landing_yaw_error_deg": None,
+                     "after_fall": (fall_time_s is not None
+                                    and fall_time_s <= touchdown + LANDING_SETTLE_S)}
         k = int(np.searchsorted(t, touchdown + LANDING_SETTLE_S - 1e-9))
         if k < t.size:
             xy = result.bodies.sole_m(step.foot)[k, :2]

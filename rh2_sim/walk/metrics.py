@@ -136,7 +136,7 @@ def summarize(result: WalkResult, criteria: FallCriteria | None = None) -> dict:
         "timing": {"sim_time_s": result.sim_time_s, "wall_time_s": result.wall_time_s,
                    "realtime_factor": result.realtime_factor},
         **_disturbances_and_zmp(result),
-        "steps": step_landings(result),
+        "steps": step_landings(result, fall.time_s if fall.fell else None),
         "base": base_summary(result),
     }
 

@@ -87,21 +87,27 @@ def _print_steps(c, steps: list) -> None:
         s = steps[0]
         err, yaw = _landing(s)
         c.print(f"footstep ({s['foot']}): touchdown t = {s['touchdown_s']:.3f} s, landing "
-                f"error {err} mm, yaw error {yaw} deg")
+                f"error {err} mm, yaw error {yaw} deg"
+                + (" (measured after the fall)" if s.get("after_fall") else ""))
         return
     if not steps:
         return
-    tab = Table(title=f"Footsteps (landed: {LANDING_SETTLE_S:g} s after touchdown)")
+    fell = any(s.get("after_fall") for s in steps)
+    tab = Table(title=f"Footsteps (landed: {LANDING_SETTLE_S:g} s after touchdown)",
+                caption="after fall: landed after the fall time (not a landing of the walk)"
+                if fell else None)
     for col in ("#", "foot", "lift-off [s]", "touchdown [s]", "planned x, y [m]",
-                "landed x, y [m]", "error [mm]", "yaw error [deg]"):
+                "landed x, y [m]", "error [mm]", "yaw error [deg]") + (("after fall",)
+                                                                     if fell else ()):
         tab.add_column(escape(col), justify="left" if col == "foot" else "right")
     for k, s in enumerate(steps):
         err, yaw = _landing(s)
         px, py = s["planned_position_m"]
         landed = ("—" if s["landed_position_m"] is None
                   else "{:.3f}, {:.3f}".format(*s["landed_position_m"]))
+        mark = (("yes" if s.get("after_fall") else "",) if fell else ())
         tab.add_row(str(k), s["foot"], f"{s['lift_off_s']:.3f}", f"{s['touchdown_s']:.3f}",
-                    f"{px:.3f}, {py:.3f}", landed, err, yaw)
+                    f"{px:.3f}, {py:.3f}", landed, err, yaw, *mark)
     c.print(tab)
 
 

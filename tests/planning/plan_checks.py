@@ -15,6 +15,9 @@ TIME_TOL_S = 1e-9
 MULTIBODY_MARGIN_M = 0.005
 """The whole-body ZMP differs from the cart-table one by the limbs' angular momentum;
 it must still stay this far inside the support."""
+WHOLE_BODY_RESIDUAL_M = 0.002
+"""A walk's CoM is planned for the whole-body ZMP of the previous pass's IK
+(``com_whole_body_zmp_passes``); the final whole-body ZMP keeps the margin to this."""
 
 
 def check_forward_kinematics(scenario: Scenario, robot: HumanoidModel, plan: GaitPlan) -> None:
@@ -57,11 +60,16 @@ def check_zmp(scenario: Scenario, robot: HumanoidModel, plan: GaitPlan) -> None:
     lipm = plan.com_m[:, :2] - scenario.com.height_m / g * plan.com_acceleration_m_per_s2[:, :2]
     np.testing.assert_allclose(lipm, plan.zmp_m, atol=1e-12)
     margin = polygon_margins(plan, lipm)
-    assert margin.min() >= scenario.com.zmp_margin_m - 1e-9
     assert abs(margin.min() - plan.metadata["zmp_margin_achieved_m"]) < 1e-12
     whole_body = multibody_zmp_m(
         robot.model, plan.configuration, plan.generalized_velocity, plan.generalized_acceleration
     )
+    if plan.metadata.get("com_whole_body_zmp_passes", 0):  # a walk: the margin is the robot's
+        assert margin.min() > 0.0
+        assert (polygon_margins(plan, whole_body).min()
+                >= scenario.com.zmp_margin_m - WHOLE_BODY_RESIDUAL_M)
+        return
+    assert margin.min() >= scenario.com.zmp_margin_m - 1e-9
     assert polygon_margins(plan, whole_body).min() >= MULTIBODY_MARGIN_M
 
 

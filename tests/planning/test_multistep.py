@@ -45,6 +45,39 @@ def test_three_steps_keep_the_zmp_margin_and_reach_every_target(walked):
     plan_checks.check_smoothness(plan)
 
 
+def _whole_body_deviation_m(scenario, robot, plan) -> np.ndarray:
+    """RMS over the single supports of the whole-body (RNEA) ZMP's distance from the stance
+    sole's centre [m], per axis (x, y)."""
+    from rh2_sim.planning import ContactSchedule, multibody_zmp_m
+
+    wb = multibody_zmp_m(robot.model, plan.configuration, plan.generalized_velocity,
+                         plan.generalized_acceleration)
+    schedule = ContactSchedule(plan.gait, scenario.robot.sole_length_m,
+                               scenario.robot.sole_width_m)
+    single = np.array([plan.gait.phases[k].kind == "single_support" for k in plan.phase])
+    error = wb[single] - schedule.zmp_reference_m(plan.time_s)[single]
+    return np.sqrt((error ** 2).mean(axis=0))
+
+
+def test_a_walks_com_is_planned_for_the_whole_body_zmp(walked, monkeypatch):
+    """The cart-table model ignores the swing leg's momentum: planned with it alone, the
+    ZMP the whole body makes swings tens of mm off the stance sole's centre (the soft
+    contact then tilts the robot and the next foot lands late). A walk's CoM is planned
+    again with that offset: the sagittal whole-body ZMP (the swing leg's forward momentum)
+    stays near the centre. (Laterally the ZMP crosses between the soles at the ends of each
+    single support, within the margin either way.)"""
+    from rh2_sim.planning import planner
+
+    scenario, robot, plan = walked
+    assert plan.metadata["com_whole_body_zmp_passes"] == planner.WHOLE_BODY_ZMP_PASSES >= 1
+    monkeypatch.setattr(planner, "WHOLE_BODY_ZMP_PASSES", 0)
+    cart_table = plan_gait(scenario, robot, plan.gait)
+    assert cart_table.metadata["com_whole_body_zmp_passes"] == 0
+    before = _whole_body_deviation_m(scenario, robot, cart_table)
+    after = _whole_body_deviation_m(scenario, robot, plan)
+    assert after[0] < 0.5 * before[0], (before, after)
+
+
 def test_soles_follow_the_footsteps(walked):
     _, _, plan = walked
     gait = plan.gait

@@ -62,3 +62,28 @@ def test_every_footstep_is_measured_and_reported(two_steps, capsys):
     print_walk(s)
     out = capsys.readouterr().out
     assert "Footsteps" in out and out.count("not measured") == 0
+
+
+def test_landings_measured_after_a_fall_are_flagged(two_steps, capsys):
+    """A landing measured (touchdown + LANDING_SETTLE_S) at or after the fall time is marked
+    ``after_fall`` in the summary and in the console table; earlier ones and every landing
+    of a walk that did not fall are not."""
+    from rh2_sim.walk.falls import FallCriteria
+    from rh2_sim.walk.landings import LANDING_SETTLE_S, step_landings
+    from rh2_sim.walk.report import print_walk
+
+    result, s = two_steps
+    assert [r["after_fall"] for r in s["steps"]] == [False, False]  # it did not fall
+    measured = [r["touchdown_s"] + LANDING_SETTLE_S for r in s["steps"]]
+    between = 0.5 * (measured[0] + measured[1])
+    assert [r["after_fall"] for r in step_landings(result, between)] == [False, True]
+    assert [r["after_fall"] for r in step_landings(result, measured[0])] == [True, True]
+    # a detector that calls any stance motion a fall: it "falls" in the first stance
+    fallen = summarize(result, FallCriteria(max_stance_slip_m=1e-9))
+    assert fallen["fell"] and fallen["fall"]["time_s"] < measured[0]
+    assert [r["after_fall"] for r in fallen["steps"]] == [True, True]
+    print_walk(fallen)
+    out = capsys.readouterr().out
+    assert "after fall" in out and out.count("yes") == 2
+    print_walk(s)
+    assert "after fall" not in capsys.readouterr().out
