@@ -25,16 +25,11 @@ def _xy(hold: Foothold) -> np.ndarray:
 @dataclass(frozen=True)
 class ContactSchedule:
     """The contact sequence of ``gait`` for soles ``sole_length_m`` × ``sole_width_m`` [m]
-    (rectangles centred on the sole frame, turned by each foothold's yaw).
-    ``touchdown_approach_fraction`` [-]: every swing's horizontal and yaw motion ends this
-    fraction of its duration before its touchdown
-    (:class:`~rh2_sim.planning.swing.SwingTrajectory`'s ``approach_s``; 0, the default,
-    for the paper's step)."""
+    (rectangles centred on the sole frame, turned by each foothold's yaw)."""
 
     gait: Gait
     sole_length_m: float
     sole_width_m: float
-    touchdown_approach_fraction: float = 0.0
 
     def phase_index(self, t_s: np.ndarray) -> np.ndarray:
         """Index into ``gait.phases`` of each time (phase k holds on [start_k, stop_k))."""
@@ -62,9 +57,7 @@ class ContactSchedule:
                                        t_start_s=step.lift_off_s,
                                        duration_s=step.swing_duration_s,
                                        start_yaw_rad=start.yaw_rad,
-                                       end_yaw_rad=step.yaw_rad,
-                                       approach_s=self.touchdown_approach_fraction
-                                       * step.swing_duration_s))
+                                       end_yaw_rad=step.yaw_rad))
         return tuple(out)
 
     def _zmp_knots(self) -> tuple[list[float], list[np.ndarray]]:

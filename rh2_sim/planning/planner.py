@@ -56,14 +56,10 @@ def _check_plannable(gait: Gait, planning_dt_s: float) -> None:
 def schedule_and_com(scenario: Scenario, robot: HumanoidModel,
                      gait: Gait | None = None) -> tuple[ContactSchedule, ComPlan, np.ndarray]:
     """The contact schedule of ``gait`` (default: the scenario's ``[step]`` from the robot's
-    neutral soles), its CoM plan and the control-clock samples [s] covering it. A walk's
-    swings (any gait but the scenario's own ``[step]``) end with
-    :data:`TOUCHDOWN_APPROACH_FRACTION`'s vertical approach."""
-    own_step = gait is None and scenario.kind == "step"
+    neutral soles), its CoM plan and the control-clock samples [s] covering it."""
     gait = gait if gait is not None else scenario_gait(scenario, robot.neutral_soles_m())
     _check_plannable(gait, scenario.timing.planning_dt_s)
-    schedule = ContactSchedule(gait, scenario.robot.sole_length_m, scenario.robot.sole_width_m,
-                               0.0 if own_step else TOUCHDOWN_APPROACH_FRACTION)
+    schedule = ContactSchedule(gait, scenario.robot.sole_length_m, scenario.robot.sole_width_m)
     t = _control_times_s(gait.duration_s, scenario.timing.control_dt_s)
     com_plan = plan_com(schedule, scenario.com, scenario.timing.planning_dt_s, t,
                         float(np.linalg.norm(robot.model.gravity.linear)))
@@ -98,13 +94,6 @@ def _check_velocity_limits(robot: HumanoidModel, t: np.ndarray, qd: np.ndarray,
         )
     return float(ratio[k, j])
 
-
-TOUCHDOWN_APPROACH_FRACTION = 0.0
-"""A walk's swing foot ends its horizontal and yaw motion this fraction of the swing
-before touchdown (0.1 s of a 0.5 s swing, the foot then 10.5 mm above the floor at a 4 cm
-apex) and sets down vertically: in the soft contact the stance leg sinks (1.5 mm in single
-support against the plan's rigid floor), so the foot meets the floor some 40 ms early,
-and must be over its foothold by then. The paper's ``[step]`` keeps the one-phase swing."""
 
 WHOLE_BODY_ZMP_PASSES = 1
 """A walk's (``[walk]``/``[[footsteps]]``) CoM is planned again this many times with the

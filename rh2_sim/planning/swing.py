@@ -42,12 +42,6 @@ class SwingTrajectory:
     ``start_m``/``end_m`` [m], shape (3,); ``lift_height_m`` apex above the straight line
     between them [m]; ``t_start_s``/``duration_s`` [s]; ``start_yaw_rad``/``end_yaw_rad``
     the sole's yaw at lift-off and touchdown [rad]. Outside the swing the foot rests.
-
-    ``approach_s`` [s] (default 0: the paper's step): the horizontal and yaw motion end
-    this long before touchdown (their quintic spans ``duration_s − approach_s``), so the
-    foot sets down vertically along the bump's tail: a foot that meets the floor early (the
-    stance leg sinks into the soft contact) is already above its foothold, not dragged
-    onto it along the floor.
     """
 
     start_m: np.ndarray
@@ -57,7 +51,6 @@ class SwingTrajectory:
     duration_s: float
     start_yaw_rad: float = 0.0
     end_yaw_rad: float = 0.0
-    approach_s: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("start_m", "end_m"):
@@ -66,27 +59,17 @@ class SwingTrajectory:
             object.__setattr__(self, name, v)
         if self.duration_s <= 0.0:
             raise ValueError(f"duration_s must be > 0, got {self.duration_s}")
-        if not 0.0 <= self.approach_s < self.duration_s:
-            raise ValueError(f"approach_s must be in [0, duration_s = {self.duration_s}), "
-                             f"got {self.approach_s}")
-
-    @property
-    def horizontal_duration_s(self) -> float:
-        """How long the horizontal and yaw motion take [s]: ``duration_s − approach_s``."""
-        return self.duration_s - self.approach_s
 
     def _tau(self, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Phase of the horizontal/yaw quintic and where it moves, at ``t_s``."""
         t = np.atleast_1d(np.asarray(t_s, dtype=float))
-        span = self.horizontal_duration_s
-        tau = np.clip((t - self.t_start_s) / span, 0.0, 1.0)
-        return tau, (t > self.t_start_s) & (t < self.t_start_s + span)
+        tau = np.clip((t - self.t_start_s) / self.duration_s, 0.0, 1.0)
+        return tau, (t > self.t_start_s) & (t < self.t_start_s + self.duration_s)
 
     def evaluate_yaw(self, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Yaw [rad], yaw rate [rad/s], yaw acceleration [rad/s²] at ``t_s``, each (n,)."""
         tau, moving = self._tau(t_s)
         s, ds, dds = _min_jerk(tau)
-        delta, inv_t = self.end_yaw_rad - self.start_yaw_rad, 1.0 / self.horizontal_duration_s
+        delta, inv_t = self.end_yaw_rad - self.start_yaw_rad, 1.0 / self.duration_s
         return (self.start_yaw_rad + s * delta, ds * delta * inv_t * moving,
                 dds * delta * inv_t**2 * moving)
 
@@ -100,15 +83,7 @@ class SwingTrajectory:
         delta = self.end_m - self.start_m
         up = np.array([0.0, 0.0, self.lift_height_m])
         inv_t = 1.0 / self.duration_s
-        if self.approach_s == 0.0:  # one quintic phase for all axes (the paper's step)
-            pos = self.start_m + s[:, None] * delta + b[:, None] * up
-            vel = (ds[:, None] * delta + db[:, None] * up) * inv_t * moving
-            acc = (dds[:, None] * delta + ddb[:, None] * up) * inv_t**2 * moving
-            return pos, vel, acc
-        tau_h, moving_h = self._tau(t)
-        s, ds, dds = _min_jerk(tau_h)
-        inv_h, moving_h = 1.0 / self.horizontal_duration_s, moving_h[:, None]
         pos = self.start_m + s[:, None] * delta + b[:, None] * up
-        vel = ds[:, None] * delta * inv_h * moving_h + db[:, None] * up * inv_t * moving
-        acc = dds[:, None] * delta * inv_h**2 * moving_h + ddb[:, None] * up * inv_t**2 * moving
+        vel = (ds[:, None] * delta + db[:, None] * up) * inv_t * moving
+        acc = (dds[:, None] * delta + ddb[:, None] * up) * inv_t**2 * moving
         return pos, vel, acc

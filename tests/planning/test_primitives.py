@@ -23,37 +23,6 @@ def test_swing_apex_endpoints_and_derivatives():
     np.testing.assert_allclose((vel[2:] - vel[:-2]) / (2 * h), acc[1:-1], atol=5e-3)
 
 
-def test_swing_with_a_touchdown_approach_sets_down_vertically():
-    """With ``approach_s`` the horizontal motion and the yaw end that long before
-    touchdown, at rest (zero velocity and acceleration), over the foothold; z follows the
-    same bump as without; the derivatives stay consistent; ``approach_s = 0`` is the
-    one-phase swing bit for bit."""
-    start, end = [0.0, 0.1, 0.0], [0.3, 0.12, 0.0]
-    plain = SwingTrajectory(start, end, 0.04, 0.7, 0.5, 0.0, 0.2)
-    assert all(np.array_equal(a, b) for a, b in zip(
-        plain.evaluate(np.linspace(0.6, 1.3, 701)),
-        SwingTrajectory(start, end, 0.04, 0.7, 0.5, 0.0, 0.2, approach_s=0.0).evaluate(
-            np.linspace(0.6, 1.3, 701)), strict=True))
-    swing = SwingTrajectory(start, end, 0.04, 0.7, 0.5, 0.0, 0.2, approach_s=0.1)
-    t = np.linspace(0.6, 1.3, 7001)
-    pos, vel, acc = swing.evaluate(t)
-    yaw, rate, yaw_acc = swing.evaluate_yaw(t)
-    approach = t >= 1.1
-    np.testing.assert_allclose(pos[approach, :2], np.tile(end[:2], (approach.sum(), 1)),
-                               atol=1e-15)
-    np.testing.assert_allclose(vel[approach, :2], 0.0, atol=1e-12)
-    np.testing.assert_allclose(acc[approach, :2], 0.0, atol=1e-9)
-    np.testing.assert_allclose(yaw[approach], 0.2, atol=1e-15)
-    np.testing.assert_allclose(rate[approach], 0.0, atol=1e-12)
-    descending = approach & (t < 1.2)
-    assert (vel[descending, 2] < 0).all()  # still coming down, vertically
-    np.testing.assert_array_equal(pos[:, 2], plain.evaluate(t)[0][:, 2])
-    h = t[1] - t[0]
-    np.testing.assert_allclose((pos[2:] - pos[:-2]) / (2 * h), vel[1:-1], atol=1e-4)
-    np.testing.assert_allclose((vel[2:] - vel[:-2]) / (2 * h), acc[1:-1], atol=1e-2)
-    np.testing.assert_allclose((yaw[2:] - yaw[:-2]) / (2 * h), rate[1:-1], atol=1e-4)
-
-
 def test_polygon_margin_and_hull():
     rect = SupportPolygon.hull_of(sole_corners([0.0, 0.0], 0.22, 0.12))
     assert rect.margin_m(np.array([0.0, 0.0])) == 0.06
