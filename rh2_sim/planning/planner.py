@@ -151,6 +151,8 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
     gait = schedule.gait
     q_all, v_all, a_all, pos_err, ang_err, ik = _whole_body(robot, schedule, com_plan, t)
     passes = 0 if own_step else WHOLE_BODY_ZMP_PASSES
+    if passes:  # a gait too fast for the joints is refused as such, before the next QP
+        _check_velocity_limits(robot, t, v_all[:, robot.v_index], gait)
     for _ in range(passes):  # a walk: plan the CoM for the ZMP the whole body makes
         offset = multibody_zmp_m(robot.model, q_all, v_all, a_all) - com_plan.zmp_m(t)
         com_plan = plan_com(schedule, scenario.com, scenario.timing.planning_dt_s, t,

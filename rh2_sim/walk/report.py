@@ -94,7 +94,7 @@ def _print_steps(c, steps: list) -> None:
         return
     fell = any(s.get("after_fall") for s in steps)
     tab = Table(title=f"Footsteps (landed: {LANDING_SETTLE_S:g} s after touchdown)",
-                caption="after fall: landed after the fall time (not a landing of the walk)"
+                caption="after fall: measured at or after the fall time (already falling)"
                 if fell else None)
     for col in ("#", "foot", "lift-off [s]", "touchdown [s]", "planned x, y [m]",
                 "landed x, y [m]", "error [mm]", "yaw error [deg]") + (("after fall",)
