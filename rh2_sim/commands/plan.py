@@ -50,9 +50,11 @@ def run(args: argparse.Namespace) -> int:
         plot_plan(plan, tmp / "plan.png")
         (tmp / "summary.json").write_text(json.dumps(summary, indent=2) + "\n",
                                           encoding="utf-8")
+    whole_body = summary.get("com_whole_body_zmp_passes", 0) > 0  # a walk: the body's ZMP
+    margin = summary["zmp_margin_multibody_m" if whole_body else "zmp_margin_achieved_m"]
     print(
-        f"planned {scenario.name}: {plan.n_samples} samples, ZMP margin "
-        f"{1e3 * summary['zmp_margin_achieved_m']:.1f} mm (required "
+        f"planned {scenario.name}: {plan.n_samples} samples, "
+        f"{'whole-body ' if whole_body else ''}ZMP margin {1e3 * margin:.1f} mm (required "
         f"{1e3 * summary['zmp_margin_required_m']:.1f} mm), IK error "
         f"{summary['ik_max_position_error_m']:.1e} m -> {out}"
     )

@@ -96,7 +96,8 @@ def _check_velocity_limits(robot: HumanoidModel, t: np.ndarray, qd: np.ndarray,
 
 
 WHOLE_BODY_ZMP_PASSES = 1
-"""A walk's (``[walk]``/``[[footsteps]]``) CoM is planned again this many times with the
+"""A walk's (``[walk]``/``[[footsteps]]``, any gait but the scenario's own ``[step]``) CoM
+is planned again this many times with the
 whole-body ZMP's offset from the cart-table one (the swing leg's momentum, from the
 previous pass's IK, :func:`~rh2_sim.planning.zmp_planner.plan_com`'s ``zmp_offset_m``), so
 that the ZMP the robot produces, not the cart-table model's, tracks the stance sole's

@@ -31,3 +31,17 @@ def test_plan_command_reports_bad_scenario(tmp_path, capsys):
     scenario.write_text("[step]\nlift_hieght_m = 0.04\n")
     assert main(["plan", str(scenario), "--out", str(tmp_path / "run")]) == 2
     assert "did you mean 'lift_height_m'?" in capsys.readouterr().err
+
+
+def test_plan_command_reports_a_walks_whole_body_margin(tmp_path, capsys):
+    """A walk's QP holds the whole-body ZMP's margin (its cart-table ZMP moves to
+    compensate the swing leg): the command prints that margin, not the cart-table one."""
+    scenario = tmp_path / "walk.toml"
+    scenario.write_text(f'[walk]\nsteps = 1\nstep_length_m = 0.10\n[robot]\nurdf_path = '
+                        f'"{HERE / "biped_test.urdf"}"\n', encoding="utf-8")
+    out = tmp_path / "run"
+    assert main(["plan", str(scenario), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["com_whole_body_zmp_passes"] >= 1
+    printed = capsys.readouterr().out
+    assert f"whole-body ZMP margin {1e3 * summary['zmp_margin_multibody_m']:.1f} mm" in printed
