@@ -155,3 +155,12 @@ def test_plan_figure_joint_references_in_degrees(walk):
     assert {"single support", "final double support"} <= band_names(fig)
     assert_units_on_y(fig)
     assert_legends_off_data(fig)
+
+
+def test_fig8_of_the_papers_step_is_the_swing_legs_three_joints(walk):
+    fig = fig8_figure(walk)
+    side = walk.plan.gait.footsteps[0].foot
+    angles = [ax.get_ylabel() for ax in fig.axes if ax.get_ylabel().endswith("[deg]")
+              and not ax.get_ylabel().startswith("error")]
+    assert angles == [f"{side} knee [deg]", f"{side} ankle roll [deg]",
+                      f"{side} ankle pitch [deg]"]

@@ -14,13 +14,19 @@ from rh2_sim.walk.metrics import foot_error_m, foot_reference_m
 from rh2_sim.walk.phases import swing_foot
 from rh2_sim.walk.run import WalkResult
 
-__all__ = ["plot_fig8", "plot_fig9", "fig8_figure", "fig9_figure", "FIG8_JOINTS"]
+__all__ = ["plot_fig8", "plot_fig9", "fig8_figure", "fig9_figure", "FIG8_JOINTS",
+           "FOOT_COLORS", "shade_supports", "save_figure"]
 
 FIG8_JOINTS = ("knee", "ankle_roll", "ankle_pitch")
 """The paper's Fig. 8 joints (of the swing leg)."""
 _PHASE_COLORS = {"settle": "#eeeeee", "pre_roll": "#f4f4f4", "maneuver": "#e3f0fb",
                  "final_double_support": "#fbf1e0", "post_roll": "#f4f4f4"}
 _OTHER_PHASE_COLOR = "#f4f4f4"
+FOOT_COLORS = {"left": "tab:blue", "right": "tab:red"}
+"""Colour of each foot's footholds and soles in the walk's figures."""
+_STANCE_COLORS = {"left": "#dce9f7", "right": "#fbe3d6"}
+"""Shading of a single support, by stance foot (the other foot swings)."""
+_DOUBLE_COLOR = "#eeeeee"
 
 
 def _shade(ax, result: WalkResult, named: bool = False) -> None:
@@ -36,6 +42,27 @@ def _shade(ax, result: WalkResult, named: bool = False) -> None:
         label_bands(ax, windows)
 
 
+def shade_supports(ax, result: WalkResult, named: bool = False) -> None:
+    """Shade every support phase of the walk's gait on ``ax`` (simulation time): the settle
+    and double supports grey, each single support by its stance foot; ``named``: also
+    number the footsteps along its top (``3L``: footstep 3, the left foot swings)."""
+    o = result.config.settle_s
+    ax.axvspan(0.0, o, color=_PHASE_COLORS["settle"], zorder=0, lw=0)
+    bands = {"settle": (0.0, o)}
+    for p in result.plan.gait.phases:
+        if p.kind == "single_support":
+            assert p.stance_foot is not None and p.swing_foot is not None
+            ax.axvspan(o + p.start_s, o + p.stop_s, color=_STANCE_COLORS[p.stance_foot],
+                       zorder=0, lw=0, label=f"single support on the {p.stance_foot} foot")
+            bands[f"{p.step_index + 1}{p.swing_foot[0].upper()}"] = (o + p.start_s,
+                                                                     o + p.stop_s)
+        else:
+            ax.axvspan(o + p.start_s, o + p.stop_s, color=_DOUBLE_COLOR, zorder=0, lw=0,
+                       label="double support")
+    if named:
+        label_bands(ax, bands)
+
+
 def _figure_legend(fig, axes) -> None:
     """One legend below every axes, each label once (the lift-off marker last)."""
     seen: dict = {}
@@ -47,31 +74,46 @@ def _figure_legend(fig, axes) -> None:
                ncol=min(4, len(labels)), fontsize=8)
 
 
-def _save(fig, path: str | Path) -> Path:
+def save_figure(fig, path: str | Path) -> Path:
+    """Write ``fig`` as PNG (110 dpi) at ``path`` and return it."""
     fig.savefig(path, dpi=110)
     return Path(path)
 
 
+
 def plot_fig8(result: WalkResult, path: str | Path) -> Path:
     """Write :func:`fig8_figure` as PNG at ``path``."""
-    return _save(fig8_figure(result), path)
+    return save_figure(fig8_figure(result), path)
 
 
 def fig8_figure(result: WalkResult):
-    """Swing leg's knee, ankle roll, ankle pitch: θ_d and θ_l [deg], error [deg] and load
-    (spring torque) [N·m], phases shaded and named in the legend below (a matplotlib
-    Figure, not managed by pyplot)."""
-    side = swing_foot(result.plan.gait)
+    """Knee, ankle roll, ankle pitch: θ_d and θ_l [deg], error [deg] and load (spring
+    torque) [N·m] over the whole walk (a matplotlib Figure, not managed by pyplot).
+
+    One footstep (the paper's step): the swing leg's three joints, the walk's phase windows
+    shaded and named (the paper's Fig. 8). More footsteps: both legs' (every leg that
+    steps), each support phase shaded (single supports by stance foot) and every footstep
+    numbered along the top, a lift-off marker per footstep."""
+    gait = result.plan.gait
+    walk = len(gait.footsteps) > 1
+    sides = gait.stepping_feet if walk else (swing_foot(gait),)
+    rows = [(side, jt) for side in sides for jt in FIG8_JOINTS]
     t = result.time_s
     rec = result.joints
-    fig = new_figure(figsize=(12, 9.5), layout="constrained")
-    axes = fig.subplots(len(FIG8_JOINTS), 2, sharex=True)
+    size = (float(np.clip(4.0 + 1.0 * t[-1], 12.0, 20.0)), 3.0 * len(rows) + 1.0) if walk \
+        else (12, 9.5)
+    fig = new_figure(figsize=size, layout="constrained")
+    axes = np.atleast_2d(fig.subplots(len(rows), 2, sharex=True))
     twins = []
-    for row, jt in enumerate(FIG8_JOINTS):
+    for row, (side, jt) in enumerate(rows):
         j = result.legs.joint_names.index(f"{side}_{jt}")
         a, b = axes[row]
         for ax in (a, b):
-            _shade(ax, result, named=row == 0)
+            if walk:
+                shade_supports(ax, result, named=row == 0)
+                _lift_offs(ax, result)
+            else:
+                _shade(ax, result, named=row == 0)
         a.plot(t, np.degrees(rec.reference_rad[:, 0, j]), "k--", lw=1.2, label="reference θ_d")
         a.plot(t, np.degrees(rec.link_rad[:, 0, j]), "C0", lw=1.0, label="actual θ_l")
         a.set_ylabel(f"{side} {jt.replace('_', ' ')} [deg]")
@@ -85,9 +127,17 @@ def fig8_figure(result: WalkResult):
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
     _figure_legend(fig, [*axes[0], twins[0]])
-    fig.suptitle(f"Fig. 8 — {result.config.scenario.name}, {result.config.controller}: "
-                 "swing-leg knee and ankle tracking and loads")
+    what = (f"both legs' knee and ankle tracking and loads, {len(gait.footsteps)} footsteps"
+            if walk else "swing-leg knee and ankle tracking and loads")
+    fig.suptitle(f"Fig. 8 — {result.config.scenario.name}, {result.config.controller}: {what}")
     return fig
+
+
+def _lift_offs(ax, result: WalkResult) -> None:
+    """A dotted line at every footstep's lift-off, in its foot's colour."""
+    for step in result.plan.gait.footsteps:
+        ax.axvline(result.config.settle_s + step.lift_off_s, color=FOOT_COLORS[step.foot],
+                   lw=0.6, ls=":", zorder=0.5, label=f"{step.foot} foot lift-off")
 
 
 _CHAIN = ("hip_yaw", "hip_pitch", "knee", "ankle_pitch")
@@ -125,7 +175,7 @@ def _side_view(ax, result: WalkResult) -> None:
 
 def plot_fig9(result: WalkResult, path: str | Path) -> Path:
     """Write :func:`fig9_figure` as PNG at ``path``."""
-    return _save(fig9_figure(result), path)
+    return save_figure(fig9_figure(result), path)
 
 
 def fig9_figure(result: WalkResult):

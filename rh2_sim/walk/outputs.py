@@ -12,6 +12,7 @@ from rh2_sim.npz_header import save_npz
 from rh2_sim.planning import scenario_to_toml
 from rh2_sim.provenance import provenance as take_provenance
 from rh2_sim.run_directory import atomic_run_dir
+from rh2_sim.walk.balance_figures import plot_balance, plot_footsteps
 from rh2_sim.walk.bodies import BODY_ARRAYS
 from rh2_sim.walk.figures import plot_fig8, plot_fig9
 from rh2_sim.walk.metrics import foot_reference_m
@@ -54,6 +55,8 @@ def write_run(result: WalkResult, summary: Mapping, out: Path, prefix: str = "",
                                                encoding="utf-8")
     plot_fig8(result, out / f"{prefix}fig8_joints.png")
     plot_fig9(result, out / f"{prefix}fig9_foot.png")
+    plot_footsteps(result, out / f"{prefix}footsteps.png")
+    plot_balance(result, out / f"{prefix}zmp_dcm_com.png")
 
 
 def write_run_dir(out: Path, results: Mapping[str, tuple[WalkResult, Mapping]],

@@ -3,8 +3,9 @@
 Entities: ``world/robot/<body>`` (transform over time; its geoms as static shapes),
 ``world/com`` and ``world/<side>_sole`` (points over time) with planned paths as static
 line strips, ``joints/<joint>/{reference,actual}`` [deg], ``load/<joint>`` [N·m],
-``current/<joint>`` [A]. Timeline ``time`` (seconds of simulation). Rerun is imported here
-only, when a recording is asked for.
+``current/<joint>`` [A], and the balance entities of :mod:`rh2_sim.walk.rerun_balance`
+(footsteps, support polygon, ZMP, DCM, contact forces, pushes, phases). Timeline ``time``
+(seconds of simulation). Rerun is imported here only, when a recording is asked for.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 
 from rh2_sim.walk.metrics import foot_reference_m
 from rh2_sim.walk.phases import swing_foot
+from rh2_sim.walk.rerun_balance import balance_views, log_balance
 from rh2_sim.walk.run import WalkResult
 
 __all__ = ["save_rerun"]
@@ -30,7 +32,8 @@ def _blueprint(rrb, swing: str):
     return rrb.Blueprint(rrb.Horizontal(
         rrb.Spatial3DView(origin="world", name="RH-2"),
         rrb.Vertical(*series),
-        column_shares=[3, 2]), collapse_panels=True)
+        rrb.Vertical(*balance_views(rrb)),
+        column_shares=[3, 2, 2]), collapse_panels=True)
 
 
 def _static_geometry(rr, result: WalkResult) -> None:
@@ -103,6 +106,7 @@ def save_rerun(result: WalkResult, path: str | Path) -> Path:
             rr.send_columns(f"error/{name}", indexes=times, columns=rr.Scalars.columns(
                 scalars=np.degrees(jr.error_rad[:, 0, j])))
         rr.log("joints", rr.SeriesLines(widths=1.5), static=True)
+        log_balance(rr, result)
     rec.flush()
     rec.disconnect()
     return Path(path)

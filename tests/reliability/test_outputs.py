@@ -108,6 +108,12 @@ def test_walk_summary_provenance_and_arrays(walk_run):
     assert plan["arrays"]["q_rad"]["unit"] == "rad"
 
 
+def test_walk_writes_its_figures(walk_run):
+    out = walk_run[0]
+    for name in ("fig8_joints.png", "fig9_foot.png", "footsteps.png", "zmp_dcm_com.png"):
+        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+
+
 SPRING_TOL = 0.025
 """|τ_fl − c(θ_m/N − θ_l)| allowed, as a fraction of the joint's peak |τ_fl|: the recorded
 torque is one physics step older than the angles (MuJoCo's tendon lengths precede its
