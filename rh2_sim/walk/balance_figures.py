@@ -17,7 +17,8 @@ import numpy as np
 from rh2_sim.planning.support import sole_corners
 from rh2_sim.plotting import legend_beside, new_figure
 from rh2_sim.walk.dcm import planned_dcm_m, simulated_dcm_m, walk_omega_rad_per_s
-from rh2_sim.walk.figures import FOOT_COLORS, save_figure, shade_supports
+from rh2_sim.walk.figures import FALL_COLOR as _FALL
+from rh2_sim.walk.figures import FOOT_COLORS, fall_label, fall_report, save_figure, shade_supports
 from rh2_sim.walk.landings import step_landings
 from rh2_sim.walk.run import WalkResult
 from rh2_sim.walk.zmp import measured_zmp_m
@@ -26,6 +27,7 @@ __all__ = ["plot_footsteps", "footsteps_figure", "plot_balance", "balance_figure
 
 _PLANNED = dict(ls="--", lw=1.2)
 _ZMP, _COM, _DCM = "tab:green", "k", "tab:purple"
+
 
 
 def _sole(ax, result: WalkResult, xy, yaw_rad: float, color, **kw):
@@ -45,13 +47,17 @@ def footsteps_figure(result: WalkResult):
     """From above, x–y [m] in the world: the initial and planned footholds (sole rectangles
     at their yaw, dashed, numbered in order) against the landed ones (solid: the sole frame
     0.1 s after touchdown, :func:`~rh2_sim.walk.landings.step_landings`), planned CoM and
-    ZMP against the simulated CoM and the measured ZMP; below, each footstep's landing
-    error [mm] (a matplotlib Figure, not managed by pyplot)."""
+    ZMP against the simulated CoM and the measured ZMP (grey after a fall, the CoM there
+    marked ×); below, each footstep's landing error [mm] and |yaw error| [deg] (a
+    matplotlib Figure, not managed by pyplot)."""
     gait, plan = result.plan.gait, result.plan
     landings = step_landings(result)
     after = result.time_s >= result.config.settle_s  # the plan's part of the walk
     com = result.bodies.com_m[after, :2]
-    zmp = measured_zmp_m(result)[after]
+    fall = fall_report(result)
+    standing = after if not fall.fell else after & (result.time_s <= fall.time_s)
+    measured = measured_zmp_m(result)
+    zmp, fallen = measured[standing], measured[after & ~standing]
     holds = [h.position_m[:2] for h in (*gait.initial_footholds, *gait.footsteps)]
     pts = np.vstack([plan.com_m[:, :2], plan.zmp_m, com, np.array(holds)])
     pts = pts[np.isfinite(pts).all(axis=1)]
@@ -67,8 +73,8 @@ def footsteps_figure(result: WalkResult):
         color = FOOT_COLORS[step.foot]
         _sole(top, result, step.position_m, step.yaw_rad, color, **_PLANNED,
               label=f"planned foothold, {step.foot} foot")
-        top.annotate(f"{k + 1}", step.position_m[:2], color=color, fontsize=8,
-                     ha="center", va="center")
+        top.annotate(f"{k + 1}", step.position_m[:2], color=color, fontsize=11,
+                     fontweight="bold", ha="center", va="center")
         if land["landed_position_m"] is not None:
             _sole(top, result, land["landed_position_m"], math.radians(land["landed_yaw_deg"]),
                   color, lw=1.0, label=f"landed foothold, {step.foot} foot")
@@ -76,7 +82,13 @@ def footsteps_figure(result: WalkResult):
     top.plot(com[:, 0], com[:, 1], color=_COM, lw=1.0, label="simulated CoM (MuJoCo)")
     top.plot(plan.zmp_m[:, 0], plan.zmp_m[:, 1], color=_ZMP, **_PLANNED, label="planned ZMP")
     top.plot(zmp[:, 0], zmp[:, 1], color=_ZMP, lw=0.5, alpha=0.6,
-             label="measured ZMP (ankle F/T)")
+             label="measured ZMP (ankle F/T)" + (" until the fall" if fall.fell else ""))
+    if fall.fell:
+        top.plot(fallen[:, 0], fallen[:, 1], color="0.55", lw=0.4, alpha=0.6,
+                 label="measured ZMP (ankle F/T) after the fall")
+        k = int(np.searchsorted(result.time_s, fall.time_s))
+        top.plot(*result.bodies.com_m[k, :2], "x", color=_FALL, ms=12, mew=2.5,
+                 label="simulated CoM at the " + fall_label(fall))
     top.set(xlabel="x [m]", ylabel="y [m]",
             title="footholds from above: planned (dashed, numbered) vs landed (solid)")
     top.set_aspect("equal", adjustable="datalim")
@@ -92,14 +104,17 @@ def footsteps_figure(result: WalkResult):
                label="landing error |landed − planned| (x, y)")
     bottom.set(xlabel="footstep", ylabel="landing error [mm]")
     bottom.set_xticks(n if n.size else [0])
+    bottom.set_xlim(0.3, max(len(landings), 1) + 0.7)
     yaw = bottom.twinx()
     yaw.bar(n + 0.2, np.abs(yaw_err), 0.4, color="0.6", label="|landed − planned yaw|")
     yaw.set_ylabel("yaw error [deg]")
     h1, l1 = bottom.get_legend_handles_labels()
     h2, l2 = yaw.get_legend_handles_labels()
     legend_beside(yaw, h1 + h2, l1 + l2, bbox_to_anchor=(1.08, 1.0))
+    n_steps = len(gait.footsteps)
     fig.suptitle(f"Footsteps — {result.config.scenario.name}, {result.config.controller}: "
-                 f"{len(gait.footsteps)} footsteps")
+                 f"{n_steps} footstep{'s' * (n_steps != 1)}"
+                 + (f"; {fall_label(fall)}" if fall.fell else ""))
     return fig
 
 
@@ -129,6 +144,7 @@ def balance_figure(result: WalkResult):
     dcm_plan = planned_dcm_m(plan, omega)
     dcm_sim = simulated_dcm_m(result)
     com = result.bodies.com_m
+    fall = fall_report(result)
     width = float(np.clip(2.0 + 1.1 * t[-1], 12.0, 22.0)) if t.size else 12.0
     fig = new_figure(figsize=(width, 8.5), layout="constrained")
     axes = fig.subplots(2, 1, sharex=True)
@@ -140,6 +156,8 @@ def balance_figure(result: WalkResult):
         ax.plot(t, com[:, i], color=_COM, lw=1.0, label="simulated CoM (MuJoCo)")
         ax.plot(tp, dcm_plan[:, i], color=_DCM, **_PLANNED, label="planned DCM ξ = c + ċ/ω")
         ax.plot(t, dcm_sim[:, i], color=_DCM, lw=1.0, label="simulated DCM (MuJoCo)")
+        if fall.fell:
+            ax.axvline(fall.time_s, color=_FALL, lw=1.5, label=fall_label(fall))
         ax.set_ylabel(f"{axis} [m]")
         ax.grid(alpha=0.3)
     axes[-1].set_xlabel("time [s] (simulation; the plan starts after the settle)")

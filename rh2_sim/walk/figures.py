@@ -10,12 +10,14 @@ from matplotlib.cm import ScalarMappable
 from matplotlib.colors import Normalize
 
 from rh2_sim.plotting import label_bands, new_figure
+from rh2_sim.walk.falls import FallReport, detect_fall
 from rh2_sim.walk.metrics import foot_error_m, foot_reference_m
-from rh2_sim.walk.phases import swing_foot
+from rh2_sim.walk.phases import stance_masks, swing_foot
 from rh2_sim.walk.run import WalkResult
 
 __all__ = ["plot_fig8", "plot_fig9", "fig8_figure", "fig9_figure", "FIG8_JOINTS",
-           "FOOT_COLORS", "shade_supports", "save_figure"]
+           "FOOT_COLORS", "FALL_COLOR", "shade_supports", "save_figure", "fall_report",
+           "fall_label"]
 
 FIG8_JOINTS = ("knee", "ankle_roll", "ankle_pitch")
 """The paper's Fig. 8 joints (of the swing leg)."""
@@ -27,6 +29,19 @@ FOOT_COLORS = {"left": "tab:blue", "right": "tab:red"}
 _STANCE_COLORS = {"left": "#dce9f7", "right": "#fbe3d6"}
 """Shading of a single support, by stance foot (the other foot swings)."""
 _DOUBLE_COLOR = "#eeeeee"
+FALL_COLOR = "crimson"
+"""Colour of the fall marker in the walk's figures."""
+
+
+def fall_report(result: WalkResult) -> FallReport:
+    """The walk's fall check, the one its summary makes (default criteria)."""
+    stance = stance_masks(result.plan.gait, result.plan.phase[result.plan_index])
+    return detect_fall(result.time_s, result.bodies, stance)
+
+
+def fall_label(fall: FallReport) -> str:
+    """A fall marker's legend: when, which body, what."""
+    return f"fall detected, t = {fall.time_s:.3f} s ({fall.body} {fall.quantity})"
 
 
 def _shade(ax, result: WalkResult, named: bool = False) -> None:
@@ -105,6 +120,7 @@ def fig8_figure(result: WalkResult):
     fig = new_figure(figsize=size, layout="constrained")
     axes = np.atleast_2d(fig.subplots(len(rows), 2, sharex=True))
     twins = []
+    fall = fall_report(result) if walk else None
     for row, (side, jt) in enumerate(rows):
         j = result.legs.joint_names.index(f"{side}_{jt}")
         a, b = axes[row]
@@ -112,6 +128,8 @@ def fig8_figure(result: WalkResult):
             if walk:
                 shade_supports(ax, result, named=row == 0)
                 _lift_offs(ax, result)
+                if fall is not None and fall.fell:
+                    ax.axvline(fall.time_s, color=FALL_COLOR, lw=1.5, label=fall_label(fall))
             else:
                 _shade(ax, result, named=row == 0)
         a.plot(t, np.degrees(rec.reference_rad[:, 0, j]), "k--", lw=1.2, label="reference θ_d")

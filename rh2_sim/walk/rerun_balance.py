@@ -19,7 +19,8 @@ unless said):
   pushed body's origin, :data:`FORCE_ARROW_M_PER_N` per newton, cleared at its end;
 * ``balance/<x|y>/<series>`` [m]: the same planned/measured/simulated ZMP, DCM and CoM
   as time series (the ZMP–DCM–CoM figure's lines);
-* ``phases``: a text entry at each phase start (its name, the stance).
+* ``phases``: a text entry at each phase start (its name, the stance), and a warning at
+  the fall if the walk fell (the summary's fall check).
 
 Every per-tick entity is one ``send_columns`` call; the few phase, landing and push events
 are logged one by one.
@@ -31,6 +32,7 @@ import numpy as np
 
 from rh2_sim.planning.support import sole_corners
 from rh2_sim.walk.dcm import planned_dcm_m, simulated_dcm_m, walk_omega_rad_per_s
+from rh2_sim.walk.figures import fall_label, fall_report
 from rh2_sim.walk.landings import LANDING_SETTLE_S, step_landings
 from rh2_sim.walk.run import WalkResult
 from rh2_sim.walk.sensors import SIDES
@@ -105,8 +107,15 @@ def _phases(rr, result: WalkResult) -> None:
         rr.set_time("time", duration=o + p.start_s)
         rr.log("world/support_polygon", rr.LineStrips3D(
             [_on_floor(np.vstack([poly, poly[:1]]))], colors=[(90, 90, 90)], radii=0.003))
+    levels = ["INFO"] * len(texts)
+    fall = fall_report(result)
+    if fall.fell:
+        k = int(np.searchsorted(starts, fall.time_s, side="right"))
+        texts.insert(k, fall_label(fall))
+        starts.insert(k, fall.time_s)
+        levels.insert(k, "WARN")
     rr.send_columns("phases", indexes=[rr.TimeColumn("time", duration=starts)],
-                    columns=rr.TextLog.columns(text=texts, level=["INFO"] * len(texts)))
+                    columns=rr.TextLog.columns(text=texts, level=levels))
 
 
 def _points(rr, path: str, t: np.ndarray, xy: np.ndarray, rgb) -> None:

@@ -59,7 +59,12 @@ def _static_geometry(rr, result: WalkResult) -> None:
             box = size if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX else half
             shape = rr.Boxes3D(centers=[m.geom_pos[g]], half_sizes=[box], **pose)
         rr.log(f"world/robot/{m.body(b).name}/geom{g}", shape, static=True)
-    rr.log("world/floor", rr.Boxes3D(centers=[[0.1, 0, -0.005]], half_sizes=[[0.5, 0.4, 0.005]],
+    gait = result.plan.gait
+    holds = np.array([h.position_m[:2] for h in (*gait.initial_footholds, *gait.footsteps)])
+    lo = np.minimum([-0.4, -0.4], holds.min(axis=0) - 0.4)  # the step's floor, or more
+    hi = np.maximum([0.6, 0.4], holds.max(axis=0) + 0.4)
+    rr.log("world/floor", rr.Boxes3D(centers=[[*(0.5 * (lo + hi)), -0.005]],
+                                     half_sizes=[[*(0.5 * (hi - lo)), 0.005]],
                                      colors=[(200, 200, 205)]), static=True)
 
 

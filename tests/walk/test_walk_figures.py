@@ -179,3 +179,25 @@ def test_rerun_recording_holds_the_balance_entities(walk, tmp_path):
     window = int(((t >= PUSH.start_s - 1e-9) & (t < PUSH.start_s + PUSH.duration_s - 1e-9)).sum())
     assert window > 0
     assert rows["world/push/0"] == window + 2  # the arrows, its static style, the clear
+
+
+def test_a_fall_is_marked_and_the_measured_zmp_stops_there(walk, monkeypatch):
+    import rh2_sim.walk.balance_figures as bf
+    from rh2_sim.walk.falls import FallReport
+
+    fall = FallReport(True, 2.0, "trunk", "tilt [rad]", 0.2, 0.17)
+    monkeypatch.setattr(bf, "fall_report", lambda result: fall)
+    top = footsteps_figure(walk).axes[0]
+    lines = _lines(top)
+    zmp = lines["measured ZMP (ankle F/T) until the fall"]
+    t = walk.time_s
+    after = t >= walk.config.settle_s
+    assert len(zmp.get_xdata()) == int((after & (t <= 2.0)).sum())
+    rest = lines["measured ZMP (ankle F/T) after the fall"]
+    assert len(rest.get_xdata()) == int((after & (t > 2.0)).sum()) > 0
+    marker = next(v for k, v in lines.items() if "fall detected, t = 2.000 s" in k)
+    k = int(np.searchsorted(t, 2.0))
+    assert marker.get_xdata()[0] == walk.bodies.com_m[k, 0]
+    for ax in [ax for ax in balance_figure(walk).axes if ax.lines]:
+        assert any("fall detected" in line.get_label() and line.get_xdata()[0] == 2.0
+                   for line in ax.lines)
