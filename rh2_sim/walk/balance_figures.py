@@ -63,7 +63,7 @@ def footsteps_figure(result: WalkResult):
     pts = pts[np.isfinite(pts).all(axis=1)]
     span = np.ptp(pts, axis=0) + 0.35
     width = 13.0
-    height = float(np.clip(width * span[1] / span[0], 3.0, 9.0)) + 3.2
+    height = float(np.clip(0.62 * width * span[1] / span[0], 2.5, 9.0)) + 3.2  # beside: legend
     fig = new_figure(figsize=(width, height), layout="constrained")
     top, bottom = fig.subplots(2, 1, height_ratios=(height - 3.2, 2.6))
     for hold in gait.initial_footholds:
@@ -88,10 +88,10 @@ def footsteps_figure(result: WalkResult):
                  label="measured ZMP (ankle F/T) after the fall")
         k = int(np.searchsorted(result.time_s, fall.time_s))
         top.plot(*result.bodies.com_m[k, :2], "x", color=_FALL, ms=12, mew=2.5,
-                 label="simulated CoM at the " + fall_label(fall))
+                 label=f"simulated CoM at the fall, t = {fall.time_s:.3f} s")
     top.set(xlabel="x [m]", ylabel="y [m]",
             title="footholds from above: planned (dashed, numbered) vs landed (solid)")
-    top.set_aspect("equal", adjustable="datalim")
+    top.set_aspect("equal", adjustable="box")
     top.grid(alpha=0.3)
     _dedup_legend(top)
 

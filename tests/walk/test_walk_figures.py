@@ -195,7 +195,8 @@ def test_a_fall_is_marked_and_the_measured_zmp_stops_there(walk, monkeypatch):
     assert len(zmp.get_xdata()) == int((after & (t <= 2.0)).sum())
     rest = lines["measured ZMP (ankle F/T) after the fall"]
     assert len(rest.get_xdata()) == int((after & (t > 2.0)).sum()) > 0
-    marker = next(v for k, v in lines.items() if "fall detected, t = 2.000 s" in k)
+    assert "fall detected, t = 2.000 s (trunk tilt [rad])" in top.figure.get_suptitle()
+    marker = lines["simulated CoM at the fall, t = 2.000 s"]
     k = int(np.searchsorted(t, 2.0))
     assert marker.get_xdata()[0] == walk.bodies.com_m[k, 0]
     for ax in [ax for ax in balance_figure(walk).axes if ax.lines]:
