@@ -35,6 +35,13 @@ def walk():
     return run_walk(WalkConfig(scenario=scenario), plan)
 
 
+@pytest.fixture(scope="module")
+def recording(walk, tmp_path_factory):
+    from rh2_sim.walk.rerun_log import save_rerun
+
+    return save_rerun(walk, tmp_path_factory.mktemp("rerun") / "walk.rrd")
+
+
 def _lines(ax) -> dict:
     return {line.get_label(): line for line in ax.lines}
 
@@ -155,15 +162,13 @@ def test_fig8_of_a_walk_shows_both_legs_over_every_footstep(walk):
         [walk.config.settle_s + s.lift_off_s for s in walk.plan.gait.footsteps])
 
 
-def test_rerun_recording_holds_the_balance_entities(walk, tmp_path):
+def test_rerun_recording_holds_the_balance_entities(walk, recording):
     import rerun as rr
 
     from rh2_sim.walk.rerun_balance import BALANCE_ENTITIES
-    from rh2_sim.walk.rerun_log import save_rerun
 
-    path = save_rerun(walk, tmp_path / "walk.rrd")
     rows: dict[str, int] = {}
-    for chunk in rr.chunk.RrdReader(path).stream():
+    for chunk in rr.chunk.RrdReader(recording).stream():
         rows[chunk.entity_path.lstrip("/")] = rows.get(chunk.entity_path.lstrip("/"), 0) \
             + chunk.num_rows
     assert set(BALANCE_ENTITIES) <= set(rows)
@@ -202,3 +207,18 @@ def test_a_fall_is_marked_and_the_measured_zmp_stops_there(walk, monkeypatch):
     for ax in [ax for ax in balance_figure(walk).axes if ax.lines]:
         assert any("fall detected" in line.get_label() and line.get_xdata()[0] == 2.0
                    for line in ax.lines)
+
+
+def test_the_default_blueprint_shows_the_balance_views(recording):
+    import rerun as rr
+
+    reader = rr.chunk.RrdReader(recording)
+    views = set()
+    for chunk in reader.stream(store=reader.blueprints()[0]):
+        batch = chunk.to_record_batch()
+        if "ViewBlueprint:space_origin" in batch.schema.names:
+            kind = batch.column("ViewBlueprint:class_identifier").to_pylist()[0][0]
+            origin = batch.column("ViewBlueprint:space_origin").to_pylist()[0][0]
+            views.add((kind, origin))
+    assert {("3D", "world"), ("TimeSeries", "balance/x"), ("TimeSeries", "balance/y"),
+            ("TextLog", "phases")} <= views
