@@ -125,14 +125,29 @@ def _points(rr, path: str, t: np.ndarray, xy: np.ndarray, rgb) -> None:
     rr.log(path, rr.Points3D.from_fields(colors=[rgb], radii=[0.012]), static=True)
 
 
+_SERIES_STYLE = {
+    "zmp_planned": ("ZMP planned", (130, 210, 130), 1.5),
+    "zmp_measured": ("ZMP measured (F/T)", (30, 150, 30), 1.0),
+    "com_planned": ("CoM planned", (160, 160, 160), 1.5),
+    "com_simulated": ("CoM simulated", (245, 245, 245), 1.5),
+    "dcm_planned": ("DCM planned", (200, 160, 240), 1.5),
+    "dcm_simulated": ("DCM simulated", (150, 70, 200), 1.5),
+}
+"""Legend name, colour and width of each ``balance/<axis>/<series>`` (dark background:
+planned light, measured/simulated saturated)."""
+
+
 def _series(rr, result: WalkResult, series: dict[str, np.ndarray]) -> None:
     t = result.time_s
     for name, xy in series.items():
+        label, rgb, width = _SERIES_STYLE[name]
         for i, axis in enumerate("xy"):
             keep = np.isfinite(xy[:, i])
-            rr.send_columns(f"balance/{axis}/{name}",
-                            indexes=[rr.TimeColumn("time", duration=t[keep])],
+            path = f"balance/{axis}/{name}"
+            rr.send_columns(path, indexes=[rr.TimeColumn("time", duration=t[keep])],
                             columns=rr.Scalars.columns(scalars=xy[keep, i]))
+            rr.log(path, rr.SeriesLines(colors=[rgb], widths=[width], names=[label]),
+                   static=True)
 
 
 def _forces(rr, result: WalkResult) -> None:

@@ -25,12 +25,17 @@ __all__ = ["save_rerun"]
 _KEY_JOINTS = ("knee", "ankle_pitch", "ankle_roll")
 
 
-def _blueprint(rrb, swing: str):
+def _blueprint(rrb, swing: str, walk: bool = False):
+    """The default layout; ``walk`` (several footsteps): the 3-D eye follows the trunk, from
+    behind on the robot's right, so the robot stays in view however far it walks."""
     series = [rrb.TimeSeriesView(origin=f"joints/{swing}_{j}", name=f"{swing} {j} [deg]")
               for j in _KEY_JOINTS]
     series.append(rrb.TimeSeriesView(origin="load", name="loads [N·m]"))
+    eye = {} if not walk else {"eye_controls": rrb.EyeControls3D(
+        position=[-1.2, -1.6, 1.3], look_target=[0.0, 0.0, 0.4], eye_up=[0.0, 0.0, 1.0],
+        tracking_entity="world/robot/trunk")}
     return rrb.Blueprint(rrb.Horizontal(
-        rrb.Spatial3DView(origin="world", name="RH-2"),
+        rrb.Spatial3DView(origin="world", name="RH-2", **eye),
         rrb.Vertical(*series),
         rrb.Vertical(*balance_views(rrb)),
         column_shares=[3, 2, 2]), collapse_panels=True)
@@ -61,8 +66,8 @@ def _static_geometry(rr, result: WalkResult) -> None:
         rr.log(f"world/robot/{m.body(b).name}/geom{g}", shape, static=True)
     gait = result.plan.gait
     holds = np.array([h.position_m[:2] for h in (*gait.initial_footholds, *gait.footsteps)])
-    lo = np.minimum([-0.4, -0.4], holds.min(axis=0) - 0.4)  # the step's floor, or more
-    hi = np.maximum([0.6, 0.4], holds.max(axis=0) + 0.4)
+    lo = np.minimum([-0.4, -0.4], holds.min(axis=0) - 0.25)  # the step's floor, or more
+    hi = np.maximum([0.6, 0.4], holds.max(axis=0) + 0.25)
     rr.log("world/floor", rr.Boxes3D(centers=[[*(0.5 * (lo + hi)), -0.005]],
                                      half_sizes=[[*(0.5 * (hi - lo)), 0.005]],
                                      colors=[(200, 200, 205)]), static=True)
@@ -75,7 +80,8 @@ def save_rerun(result: WalkResult, path: str | Path) -> Path:
 
     swing = swing_foot(result.plan.gait)
     rec = rr.RecordingStream("rh2_sim_walk")
-    rec.save(str(path), default_blueprint=_blueprint(rrb, swing))
+    walk = len(result.plan.gait.footsteps) > 1
+    rec.save(str(path), default_blueprint=_blueprint(rrb, swing, walk))
     with rec:
         _static_geometry(rr, result)
         t = result.time_s

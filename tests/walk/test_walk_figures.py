@@ -176,7 +176,7 @@ def test_rerun_recording_holds_the_balance_entities(walk, recording):
     n = walk.time_s.size
     assert rows["world/contact_force/left"] >= n and rows["world/dcm/simulated"] >= n
     for axis in "xy":
-        assert rows[f"balance/{axis}/dcm_planned"] == n
+        assert rows[f"balance/{axis}/dcm_planned"] == n + 1  # and its static style
     phases = [p for p in walk.plan.gait.phases if p.stop_s > p.start_s]
     assert rows["phases"] == len(phases)
     assert rows["world/support_polygon"] == len(phases)
