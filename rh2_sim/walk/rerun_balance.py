@@ -16,7 +16,8 @@ unless said):
   vertical arrow at its measured CoP, :data:`FORCE_ARROW_M_PER_N` long per newton (zero
   length while the foot carries no load);
 * ``world/push/<k>``: ``[[disturbances]]`` k during its window, an arrow ending at the
-  pushed body's origin, :data:`FORCE_ARROW_M_PER_N` per newton, cleared at its end;
+  pushed body's centre of mass (where MuJoCo applies it), :data:`PUSH_ARROW_M_PER_N` per
+  newton, cleared at its end;
 * ``balance/<x|y>/<series>`` [m]: the same planned/measured/simulated ZMP, DCM and CoM
   as time series (the ZMP–DCM–CoM figure's lines);
 * ``phases``: a text entry at each phase start (its name, the stance), and a warning at
@@ -38,10 +39,14 @@ from rh2_sim.walk.run import WalkResult
 from rh2_sim.walk.sensors import SIDES
 from rh2_sim.walk.zmp import foot_cop_world_m, measured_zmp_m
 
-__all__ = ["log_balance", "balance_views", "FORCE_ARROW_M_PER_N", "BALANCE_ENTITIES"]
+__all__ = ["log_balance", "balance_views", "body_com_world_m", "FORCE_ARROW_M_PER_N",
+           "PUSH_ARROW_M_PER_N", "BALANCE_ENTITIES"]
 
-FORCE_ARROW_M_PER_N = 0.0005
-"""Length of a force arrow per newton [m/N]: the robot's weight on one foot ≈ 0.3 m."""
+FORCE_ARROW_M_PER_N = 0.001
+"""Length of a contact force arrow per newton [m/N]: the robot's weight on one foot ≈ 0.6 m,
+so the arrow stands out of the leg it runs up."""
+PUSH_ARROW_M_PER_N = 0.01
+"""Length of a push arrow per newton [m/N]: 60 N = 0.6 m, out of the trunk it ends in."""
 _FLOOR_Z_M = 0.001
 """Height the floor drawings float at [m], above the floor box's top face."""
 _FOOT_RGB = {"left": (30, 120, 220), "right": (220, 80, 30)}
@@ -162,7 +167,18 @@ def _forces(rr, result: WalkResult) -> None:
         rr.send_columns(f"world/contact_force/{side}", indexes=times,
                         columns=rr.Arrows3D.columns(origins=_on_floor(origin), vectors=vectors))
         rr.log(f"world/contact_force/{side}", rr.Arrows3D.from_fields(
-            colors=[_FOOT_RGB[side]], radii=[0.006]), static=True)
+            colors=[_FOOT_RGB[side]], radii=[0.008]), static=True)
+
+
+def body_com_world_m(position_m: np.ndarray, quaternion_wxyz: np.ndarray,
+                     com_offset_m: np.ndarray) -> np.ndarray:
+    """World position [m] of a body's centre of mass from its frame's positions (n, 3) [m]
+    and orientations (n, 4) (w, x, y, z) and its CoM in the body frame (3,) [m] (MuJoCo's
+    ``body_ipos``): p + R(q) c, shape (n, 3)."""
+    w, u = quaternion_wxyz[:, :1], quaternion_wxyz[:, 1:]
+    c = np.broadcast_to(np.asarray(com_offset_m, dtype=float), u.shape)
+    t = 2.0 * np.cross(u, c)  # R(q) c = c + w t + u × t with t = 2 u × c (unit q)
+    return position_m + c + w * t + np.cross(u, t)
 
 
 def _pushes(rr, result: WalkResult) -> None:
@@ -174,8 +190,11 @@ def _pushes(rr, result: WalkResult) -> None:
         sel = (t >= push.start_s - 1e-9) & (t < stop - 1e-9)
         if not sel.any() or push.body not in names:
             continue
-        target = result.bodies.body_position_m[sel, names.index(push.body)]
-        vector = np.tile(FORCE_ARROW_M_PER_N * np.asarray(push.force_n), (int(sel.sum()), 1))
+        b = names.index(push.body)
+        target = body_com_world_m(result.bodies.body_position_m[sel, b],
+                                  result.bodies.body_quaternion_wxyz[sel, b],
+                                  result.legs.model.body(push.body).ipos)
+        vector = np.tile(PUSH_ARROW_M_PER_N * np.asarray(push.force_n), (int(sel.sum()), 1))
         rr.send_columns(path, indexes=[rr.TimeColumn("time", duration=t[sel])],
                         columns=rr.Arrows3D.columns(origins=target - vector, vectors=vector))
         rr.log(path, rr.Arrows3D.from_fields(

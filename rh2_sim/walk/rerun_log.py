@@ -25,17 +25,17 @@ __all__ = ["save_rerun"]
 _KEY_JOINTS = ("knee", "ankle_pitch", "ankle_roll")
 
 
-def _blueprint(rrb, swing: str, walk: bool = False):
-    """The default layout; ``walk`` (several footsteps): the 3-D eye follows the trunk, from
-    behind on the robot's right, so the robot stays in view however far it walks."""
+def _blueprint(rrb, swing: str):
+    """The default layout: the 3-D view (its eye follows the trunk from behind on the
+    robot's right, so the robot stays in view however far it walks), the swing leg's
+    joints and the loads, the balance series and the phase log."""
     series = [rrb.TimeSeriesView(origin=f"joints/{swing}_{j}", name=f"{swing} {j} [deg]")
               for j in _KEY_JOINTS]
     series.append(rrb.TimeSeriesView(origin="load", name="loads [N·m]"))
-    eye = {} if not walk else {"eye_controls": rrb.EyeControls3D(
-        position=[-1.2, -1.6, 1.3], look_target=[0.0, 0.0, 0.4], eye_up=[0.0, 0.0, 1.0],
-        tracking_entity="world/robot/trunk")}
+    eye = rrb.EyeControls3D(position=[-1.2, -1.6, 1.3], look_target=[0.0, 0.0, 0.4],
+                            eye_up=[0.0, 0.0, 1.0], tracking_entity="world/robot/trunk")
     return rrb.Blueprint(rrb.Horizontal(
-        rrb.Spatial3DView(origin="world", name="RH-2", **eye),
+        rrb.Spatial3DView(origin="world", name="RH-2", eye_controls=eye),
         rrb.Vertical(*series),
         rrb.Vertical(*balance_views(rrb)),
         column_shares=[3, 2, 2]), collapse_panels=True)
@@ -80,8 +80,7 @@ def save_rerun(result: WalkResult, path: str | Path) -> Path:
 
     swing = swing_foot(result.plan.gait)
     rec = rr.RecordingStream("rh2_sim_walk")
-    walk = len(result.plan.gait.footsteps) > 1
-    rec.save(str(path), default_blueprint=_blueprint(rrb, swing, walk))
+    rec.save(str(path), default_blueprint=_blueprint(rrb, swing))
     with rec:
         _static_geometry(rr, result)
         t = result.time_s

@@ -222,3 +222,21 @@ def test_the_default_blueprint_shows_the_balance_views(recording):
             views.add((kind, origin))
     assert {("3D", "world"), ("TimeSeries", "balance/x"), ("TimeSeries", "balance/y"),
             ("TextLog", "phases")} <= views
+
+
+def test_a_push_arrow_ends_at_the_bodys_centre_of_mass_as_mujoco_places_it(walk):
+    import mujoco
+
+    from rh2_sim.walk.rerun_balance import body_com_world_m
+
+    model = walk.legs.model
+    data = mujoco.MjData(model)
+    data.qpos[:] = model.qpos0
+    data.qpos[3:7] = [np.cos(0.3), 0.2 * np.sin(0.3), -0.5 * np.sin(0.3), 0.84 * np.sin(0.3)]
+    data.qpos[3:7] /= np.linalg.norm(data.qpos[3:7])
+    mujoco.mj_forward(model, data)
+    b = model.body("trunk").id
+    com = body_com_world_m(data.xpos[b][None], data.xquat[b][None], model.body_ipos[b])
+    assert np.linalg.norm(model.body_ipos[b]) > 1e-3  # an offset, so the rotation matters
+    assert abs(data.xquat[b][0]) < 0.99  # and the trunk is turned
+    np.testing.assert_allclose(com[0], data.xipos[b], atol=1e-12)
