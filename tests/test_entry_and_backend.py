@@ -23,7 +23,7 @@ import sys
 import matplotlib
 matplotlib.use("svg")
 import numpy as np, pyarrow as pa
-import rh2_sim.planning, rh2_sim.walk.figures, rh2_sim.studies.figures
+import rh2_sim.planning, rh2_sim.walk.figures, rh2_sim.walk.balance_figures, rh2_sim.studies.figures
 from rh2_sim.studies.robustness.report import plot_fig6
 table = pa.table({"controller": ["pid"] * 4, "j_tot": np.array([0.1, 0.2, 3.0, np.inf])})
 plot_fig6(table, ["pid"], 1.0, sys.argv[1])
