@@ -58,7 +58,8 @@ def footsteps_figure(result: WalkResult):
     standing = after if not fall.fell else after & (result.time_s <= fall.time_s)
     measured = measured_zmp_m(result)
     zmp, fallen = measured[standing], measured[after & ~standing]
-    holds = [h.position_m[:2] for h in (*gait.initial_footholds, *gait.footsteps)]
+    holds = [h.position_m[:2] for h in gait.initial_footholds]
+    holds += [s.position_m[:2] for s in gait.footsteps]
     pts = np.vstack([plan.com_m[:, :2], plan.zmp_m, com, np.array(holds)])
     pts = pts[np.isfinite(pts).all(axis=1)]
     span = np.ptp(pts, axis=0) + 0.35
@@ -83,7 +84,7 @@ def footsteps_figure(result: WalkResult):
     top.plot(plan.zmp_m[:, 0], plan.zmp_m[:, 1], color=_ZMP, **_PLANNED, label="planned ZMP")
     top.plot(zmp[:, 0], zmp[:, 1], color=_ZMP, lw=0.5, alpha=0.6,
              label="measured ZMP (ankle F/T)" + (" until the fall" if fall.fell else ""))
-    if fall.fell:
+    if fall.fell and fall.time_s is not None:
         top.plot(fallen[:, 0], fallen[:, 1], color="0.55", lw=0.4, alpha=0.6,
                  label="measured ZMP (ankle F/T) after the fall")
         k = int(np.searchsorted(result.time_s, fall.time_s))

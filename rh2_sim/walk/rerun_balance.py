@@ -114,7 +114,7 @@ def _phases(rr, result: WalkResult) -> None:
             [_on_floor(np.vstack([poly, poly[:1]]))], colors=[(90, 90, 90)], radii=0.003))
     levels = ["INFO"] * len(texts)
     fall = fall_report(result)
-    if fall.fell:
+    if fall.fell and fall.time_s is not None:
         k = int(np.searchsorted(starts, fall.time_s, side="right"))
         texts.insert(k, fall_label(fall))
         starts.insert(k, fall.time_s)

@@ -65,7 +65,8 @@ def _static_geometry(rr, result: WalkResult) -> None:
             shape = rr.Boxes3D(centers=[m.geom_pos[g]], half_sizes=[box], **pose)
         rr.log(f"world/robot/{m.body(b).name}/geom{g}", shape, static=True)
     gait = result.plan.gait
-    holds = np.array([h.position_m[:2] for h in (*gait.initial_footholds, *gait.footsteps)])
+    holds = np.array([h.position_m[:2] for h in gait.initial_footholds]
+                     + [s.position_m[:2] for s in gait.footsteps])
     lo = np.minimum([-0.4, -0.4], holds.min(axis=0) - 0.25)  # the step's floor, or more
     hi = np.maximum([0.6, 0.4], holds.max(axis=0) + 0.25)
     rr.log("world/floor", rr.Boxes3D(centers=[[*(0.5 * (lo + hi)), -0.005]],
