@@ -95,7 +95,6 @@ def save_figure(fig, path: str | Path) -> Path:
     return Path(path)
 
 
-
 def plot_fig8(result: WalkResult, path: str | Path) -> Path:
     """Write :func:`fig8_figure` as PNG at ``path``."""
     return save_figure(fig8_figure(result), path)
@@ -145,7 +144,8 @@ def fig8_figure(result: WalkResult):
     for ax in axes[-1]:
         ax.set_xlabel("time [s]")
     _figure_legend(fig, [*axes[0], twins[0]])
-    what = (f"both legs' knee and ankle tracking and loads, {len(gait.footsteps)} footsteps"
+    legs = "both legs'" if len(sides) == 2 else f"{sides[0]} leg's"
+    what = (f"{legs} knee and ankle tracking and loads, {len(gait.footsteps)} footsteps"
             if walk else "swing-leg knee and ankle tracking and loads")
     fig.suptitle(f"Fig. 8 — {result.config.scenario.name}, {result.config.controller}: {what}")
     return fig
