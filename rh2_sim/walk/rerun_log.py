@@ -3,8 +3,9 @@
 Entities: ``world/robot/<body>`` (transform over time; its geoms as static shapes),
 ``world/com`` and ``world/<side>_sole`` (points over time) with planned paths as static
 line strips, ``joints/<joint>/{reference,actual}`` [deg], ``load/<joint>`` [N·m],
-``current/<joint>`` [A]. Timeline ``time`` (seconds of simulation). Rerun is imported here
-only, when a recording is asked for.
+``current/<joint>`` [A], and the balance entities of :mod:`rh2_sim.walk.rerun_balance`
+(footsteps, support polygon, ZMP, DCM, contact forces, pushes, phases). Timeline ``time``
+(seconds of simulation). Rerun is imported here only, when a recording is asked for.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 
 from rh2_sim.walk.metrics import foot_reference_m
 from rh2_sim.walk.phases import swing_foot
+from rh2_sim.walk.rerun_balance import balance_views, log_balance
 from rh2_sim.walk.run import WalkResult
 
 __all__ = ["save_rerun"]
@@ -24,13 +26,19 @@ _KEY_JOINTS = ("knee", "ankle_pitch", "ankle_roll")
 
 
 def _blueprint(rrb, swing: str):
+    """The default layout: the 3-D view (its eye follows the trunk from behind on the
+    robot's right, so the robot stays in view however far it walks), the swing leg's
+    joints and the loads, the balance series and the phase log."""
     series = [rrb.TimeSeriesView(origin=f"joints/{swing}_{j}", name=f"{swing} {j} [deg]")
               for j in _KEY_JOINTS]
     series.append(rrb.TimeSeriesView(origin="load", name="loads [N·m]"))
+    eye = rrb.EyeControls3D(position=[-1.2, -1.6, 1.3], look_target=[0.0, 0.0, 0.4],
+                            eye_up=[0.0, 0.0, 1.0], tracking_entity="world/robot/trunk")
     return rrb.Blueprint(rrb.Horizontal(
-        rrb.Spatial3DView(origin="world", name="RH-2"),
+        rrb.Spatial3DView(origin="world", name="RH-2", eye_controls=eye),
         rrb.Vertical(*series),
-        column_shares=[3, 2]), collapse_panels=True)
+        rrb.Vertical(*balance_views(rrb)),
+        column_shares=[3, 2, 2]), collapse_panels=True)
 
 
 def _static_geometry(rr, result: WalkResult) -> None:
@@ -56,7 +64,13 @@ def _static_geometry(rr, result: WalkResult) -> None:
             box = size if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_BOX else half
             shape = rr.Boxes3D(centers=[m.geom_pos[g]], half_sizes=[box], **pose)
         rr.log(f"world/robot/{m.body(b).name}/geom{g}", shape, static=True)
-    rr.log("world/floor", rr.Boxes3D(centers=[[0.1, 0, -0.005]], half_sizes=[[0.5, 0.4, 0.005]],
+    gait = result.plan.gait
+    holds = np.array([h.position_m[:2] for h in gait.initial_footholds]
+                     + [s.position_m[:2] for s in gait.footsteps])
+    lo = np.minimum([-0.4, -0.4], holds.min(axis=0) - 0.25)  # the step's floor, or more
+    hi = np.maximum([0.6, 0.4], holds.max(axis=0) + 0.25)
+    rr.log("world/floor", rr.Boxes3D(centers=[[*(0.5 * (lo + hi)), -0.005]],
+                                     half_sizes=[[*(0.5 * (hi - lo)), 0.005]],
                                      colors=[(200, 200, 205)]), static=True)
 
 
@@ -103,6 +117,7 @@ def save_rerun(result: WalkResult, path: str | Path) -> Path:
             rr.send_columns(f"error/{name}", indexes=times, columns=rr.Scalars.columns(
                 scalars=np.degrees(jr.error_rad[:, 0, j])))
         rr.log("joints", rr.SeriesLines(widths=1.5), static=True)
+        log_balance(rr, result)
     rec.flush()
     rec.disconnect()
     return Path(path)
