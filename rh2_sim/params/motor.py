@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from rh2_sim.errors import ParameterError
+from rh2_sim.params.thermal import ThermalParams
 from rh2_sim.params.validation import check_nonnegative, check_positive, check_range
 
 __all__ = ["MotorParams"]
@@ -35,6 +37,9 @@ class MotorParams:
     """Bound on the voltage modulation |u_m| ≤ this (paper: 1), so |V| ≤ E·limit."""
     current_limit_a: float = 0.0
     """Continuous current limit of the driver [A]; 0 disables it (the paper's benchmark)."""
+    thermal: ThermalParams | None = None
+    """The winding's thermal data (``models/<robot>/actuators.toml`` ``[thermal.<motor>]``);
+    ``None``: none known. Used only by a run with thermal conditions (docs/plant.md)."""
 
     def __post_init__(self) -> None:
         check_positive("motor.resistance_ohm", self.resistance_ohm)
@@ -45,6 +50,8 @@ class MotorParams:
         check_positive("motor.supply_voltage_v", self.supply_voltage_v)
         check_range("motor.modulation_limit", self.modulation_limit, 1e-9, 1.0)
         check_nonnegative("motor.current_limit_a", self.current_limit_a)
+        if self.thermal is not None and not isinstance(self.thermal, ThermalParams):
+            raise ParameterError("motor.thermal", self.thermal, "a ThermalParams or None")
 
     @property
     def max_voltage_v(self) -> float:

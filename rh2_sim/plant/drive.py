@@ -30,7 +30,9 @@ import numpy as np
 
 from rh2_sim.errors import ParameterError
 from rh2_sim.params import ActuatorParams, BusParams
+from rh2_sim.params.thermal import ThermalConditions
 from rh2_sim.plant.motor_map import MotorMap
+from rh2_sim.plant.thermal import DriveThermal, mujoco_thermal
 
 __all__ = ["DriveElements", "add_joint_drive", "delay_steps", "MAX_HISTORY_S"]
 
@@ -67,6 +69,8 @@ class DriveElements:
     coulomb_asymmetry_nm: float
     """ΔC_t [N·m, motor side]: the rotor feels the constant torque −ΔC_t (Eq. 6), applied by
     :class:`~rh2_sim.plant.plant.Plant`."""
+    thermal: DriveThermal | None = None
+    """The winding-temperature model (:mod:`rh2_sim.plant.thermal`); ``None``: off."""
 
 
 def delay_steps(field: str, delay_s: float, timestep_s: float) -> int:
@@ -90,6 +94,7 @@ def add_joint_drive(
     axis: tuple[float, float, float] | np.ndarray = (0.0, 0.0, 1.0),
     design: ActuatorParams | None = None,
     closed_loop: bool = True,
+    thermal: ThermalConditions | None = None,
 ) -> DriveElements:
     """Add the drive of hinge ``link_joint`` to ``spec``.
 
@@ -104,6 +109,9 @@ def add_joint_drive(
         design: the parameters the driver's gains were designed for (default: ``params``).
         closed_loop: the driver's Siciliano loop with inputs ``(pos, vel, ff)`` [motor rad,
             rad/s, N·m]; ``False`` gives a raw terminal-voltage input instead [MuJoCo V].
+        thermal: the run's thermal conditions: the dcmotor gets its winding-temperature
+            state (R(T) in its electrics, :mod:`rh2_sim.plant.thermal`) from
+            ``params.motor.thermal``; ``None`` (the default): no thermal state.
     """
     dt = spec.option.timestep
     n_sc = delay_steps("bus.sensor_delay_s", bus.sensor_delay_s, dt)
@@ -117,6 +125,14 @@ def add_joint_drive(
     gear, fr, motor = params.gear, params.friction, params.motor
     mmap = MotorMap.build(params, design)
     name = link_joint
+    drive_thermal = None
+    if thermal is not None:
+        if motor.thermal is None:
+            raise ParameterError(f"{name}.motor.thermal", None,
+                                 "the motor's thermal data ([thermal.<motor>] in the "
+                                 "actuator file) when the thermal model is on")
+        thermal.check_limit(f"{name}.motor.thermal", motor.thermal)
+        drive_thermal = DriveThermal(motor.thermal, thermal)
 
     rotor = parent.add_body(name=f"{name}_rotor", pos=list(pos))
     rotor.explicitinertial = True
@@ -168,6 +184,8 @@ def add_joint_drive(
         inductance=[motor.inductance_h, 0.0],
         controller=controller,
         ctrlspec=ctrlspec,
+        **({} if drive_thermal is None else
+           {"thermal": mujoco_thermal(motor.thermal, thermal, mmap.scale)}),
     )
     if n_ca > 0:
         act.nsample = n_ca
@@ -206,4 +224,5 @@ def add_joint_drive(
         motor_map=mmap,
         sensor_delay_steps=n_sc,
         coulomb_asymmetry_nm=fr.coulomb_asymmetry_nm,
+        thermal=drive_thermal,
     )

@@ -17,6 +17,7 @@ import numpy as np
 
 from rh2_sim.errors import ParameterError
 from rh2_sim.params import ActuatorParams, BusParams, JointFixtureParams
+from rh2_sim.params.thermal import ThermalConditions
 from rh2_sim.params.validation import check_positive
 from rh2_sim.physics_steps import BENCHMARK_PHYSICS_STEP_S
 from rh2_sim.plant.drive import add_joint_drive
@@ -56,10 +57,12 @@ def build_fixture_spec(
     design: ActuatorParams | None = None,
     closed_loop: bool = True,
     integrator: str = "implicitfast",
+    thermal: ThermalConditions | None = None,
 ) -> tuple[mujoco.MjSpec, list]:
     """Build the spec of ``n_sim`` one-joint fixtures; returns ``(spec, drives)``.
 
-    ``integrator``: a key of :data:`INTEGRATORS`.
+    ``integrator``: a key of :data:`INTEGRATORS`. ``thermal``: the winding-temperature
+    model's conditions (:func:`~rh2_sim.plant.drive.add_joint_drive`; default: off).
     """
     check_positive("physics_step_s", physics_step_s)
     if integrator not in INTEGRATORS:
@@ -91,7 +94,8 @@ def build_fixture_spec(
         link.inertia = [p.link_inertia_kg_m2] * 3
         link.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_HINGE, axis=[0.0, 0.0, 1.0])
         drives.append(add_joint_drive(spec, spec.worldbody, name, p.actuator, b, pos=pos,
-                                      design=design, closed_loop=closed_loop))
+                                      design=design, closed_loop=closed_loop,
+                                      thermal=thermal))
     return spec, drives
 
 

@@ -14,6 +14,7 @@ import mujoco
 import numpy as np
 
 from rh2_sim.plant.drive import DriveElements
+from rh2_sim.plant.thermal import HousingNodes, has_thermal
 
 __all__ = ["Plant"]
 
@@ -73,10 +74,12 @@ class Plant:
         self.rotor_dof = m.jnt_dofadr[rotor_j]
         self.motor_actuator = motor_a
         self.ctrl_adr = m.actuator_ctrladr[motor_a]
-        # dcmotor activations: [integrator (if the driver has K_I), current]
+        # dcmotor activations: [integrator (if the driver has K_I), winding temperature
+        # (if thermal), current]
         actnum = m.actuator_actnum[motor_a]
+        thermal = has_thermal(m, motor_a)
         self.current_adr = m.actuator_actadr[motor_a] + actnum - 1
-        self.integrator_adr = np.where(actnum > 1, m.actuator_actadr[motor_a], -1)
+        self.integrator_adr = np.where(actnum - thermal > 1, m.actuator_actadr[motor_a], -1)
         self._has_integrator = self.integrator_adr >= 0
         self.link_sensor_adr = m.sensor_adr[sens]
         self.link_sensor_id = sens
@@ -107,6 +110,13 @@ class Plant:
                                                  otypes=[float])(grid)
         self._load_index = _as_slice(self.link_dof)
         self._apply_constant_forces()
+        self.thermal: HousingNodes | None = None
+        """The winding-temperature model's housings (``None``: the model is off)."""
+        if thermal.any():
+            if not thermal.all():
+                raise ValueError("the thermal model is on for some drives only")
+            self.thermal = HousingNodes(m, self.data, motor_a, self.current_adr - 1,
+                                        name(grid, "thermal"))
 
     # -- state -----------------------------------------------------------------------------
     def reset(self, link_position_rad: np.ndarray | float | None = None,
@@ -122,6 +132,8 @@ class Plant:
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
         self._apply_constant_forces()
+        if self.thermal is not None:
+            self.thermal.reset()
         if qpos is not None:
             d.qpos[:] = qpos
         if link_position_rad is not None:
@@ -153,8 +165,10 @@ class Plant:
         self.data.qfrc_applied[self.rotor_dof] = -self.coulomb_asymmetry_nm
 
     def step(self, n_steps: int = 1) -> None:
-        """Advance the physics by ``n_steps`` steps."""
+        """Advance the physics by ``n_steps`` steps (then the housings, if thermal)."""
         mujoco.mj_step(self.model, self.data, n_steps)
+        if self.thermal is not None:
+            self.thermal.advance(n_steps * self.model.opt.timestep)
 
     # -- commands ---------------------------------------------------------------------------
     def set_command(
@@ -189,6 +203,8 @@ class Plant:
         for force in -np.reshape(tau_nm, (len(tau_nm), -1)):
             qfrc[index] = force
             mujoco.mj_step(m, d)
+        if self.thermal is not None:
+            self.thermal.advance(len(tau_nm) * m.opt.timestep)
 
     # -- readings ---------------------------------------------------------------------------
     @property
@@ -252,6 +268,13 @@ class Plant:
     def current_a(self) -> np.ndarray:
         """Armature current i [A] (MuJoCo's current divided by the K_t/K_b scale)."""
         return self.data.act[self.current_adr] / self.scale
+
+    def winding_temperature_c(self) -> np.ndarray:
+        """Winding temperature T_w [°C] (:mod:`rh2_sim.plant.thermal`); raises when the
+        thermal model is off."""
+        if self.thermal is None:
+            raise ValueError("the plant has no thermal model")
+        return self.thermal.winding_c()
 
     def driver_integrator(self) -> np.ndarray:
         """The driver's integral state ∫(r − θ_m) dt [rad·s] (0 where it has none)."""

@@ -3,7 +3,8 @@
 Each leg joint gets one :class:`rh2_sim.params.ActuatorParams` (the plant) and the ratings
 the sizing needs: continuous and peak joint torque, and no-load speed.
 ``MotorParams.current_limit_a`` (the driver's clamp in the plant) is set to the motor's
-``peak_current_a``.
+``peak_current_a``. An optional ``[thermal.<motor>]`` table gives the motor's winding
+thermal data (:class:`rh2_sim.params.thermal.ThermalParams`, ``MotorParams.thermal``).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from types import MappingProxyType
 from rh2_sim.config import check_keys, from_dict, load_toml, table_of
 from rh2_sim.errors import ConfigError, ParameterError
 from rh2_sim.params import ActuatorParams, DriveParams, FrictionParams, GearParams, MotorParams
+from rh2_sim.params.thermal import ThermalParams
 from rh2_sim.params.validation import check_positive
 from rh2_sim.robot.paths import ACTUATORS_PATH
 from rh2_sim.robot.rh2 import LEG_JOINTS, SIDES
@@ -116,13 +118,14 @@ def load_actuators(path: str | Path = ACTUATORS_PATH) -> MappingProxyType:
     key) on any bad entry."""
     path = Path(path)
     data = load_toml(path, "actuator data")
-    check_keys(data, ("drive", "motor", "joint"), "", file=str(path))
+    check_keys(data, ("drive", "motor", "joint", "thermal"), "", file=str(path))
     for key in ("drive", "motor", "joint"):
         if key not in data:
             raise ConfigError(f"{path}: missing table [{key}]")
     drive = _table(DriveParams, data["drive"], "drive", path, complete=True)
     motor_t, joint_t = (table_of(data, k) for k in ("motor", "joint"))
     motors = {name: _table(_MotorTable, t, f"motor.{name}", path) for name, t in motor_t.items()}
+    thermal = _thermal_tables(data, motors, path)
     check_keys(joint_t, LEG_JOINTS, "joint", file=str(path))
     missing = [j for j in LEG_JOINTS if j not in joint_t]
     if missing:
@@ -141,7 +144,7 @@ def load_actuators(path: str | Path = ACTUATORS_PATH) -> MappingProxyType:
                        torque_constant_nm_per_a=mt.torque_constant_nm_per_a,
                        back_emf_v_s_per_rad=mt.back_emf_v_s_per_rad,
                        rotor_inertia_kg_m2=mt.rotor_inertia_kg_m2,
-                       supply_voltage_v=mt.supply_voltage_v)
+                       supply_voltage_v=mt.supply_voltage_v, thermal=thermal.get(j.motor))
         params = _build(where, ActuatorParams, motor=motor,
                         gear=_build(where, GearParams, ratio=j.gear_ratio,
                                     torque_transfer=j.torque_transfer),
@@ -159,3 +162,21 @@ def load_actuators(path: str | Path = ACTUATORS_PATH) -> MappingProxyType:
                                gear_rated_torque_nm=j.gear_rated_torque_nm)
     return MappingProxyType({f"{side}_{jtype}": out[f"{side}_{jtype}"]
                              for side in SIDES for jtype in LEG_JOINTS})
+
+
+def _thermal_tables(data: dict, motors: dict, path: Path) -> dict[str, ThermalParams]:
+    """The optional ``[thermal.<motor>]`` tables, each naming a ``[motor.*]`` table."""
+    out = {}
+    for name, table in table_of(data, "thermal").items():
+        if name not in motors:
+            raise ConfigError(f"{path}: [thermal.{name}] names no [motor.*] table; "
+                              f"choose one of: {', '.join(motors)}")
+        try:
+            out[name] = from_dict(ThermalParams, table, f"thermal.{name}")
+        except ParameterError as exc:  # the dataclass names its fields thermal.<key>
+            key = exc.field.rsplit(".", 1)[-1]
+            raise ParameterError(f"{path}: thermal.{name}.{key}", exc.value,
+                                 exc.allowed) from None
+        except ConfigError as exc:
+            raise ConfigError(f"{path}: {exc}") from None
+    return out
