@@ -38,7 +38,38 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--rerun", type=Path, default=None, metavar="FILE.rrd",
                         help="also record the first controller's run for Rerun, open it with "
                              "`rh2-sim view` (default: none)")
+    add_thermal_arguments(parser)
     add_no_progress(parser)
+
+
+def add_thermal_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--thermal``, ``--ambient-c``, ``--initial-temperature-c`` (issue 17)."""
+    parser.add_argument("--thermal", choices=("off", "on"), default=None,
+                        help="winding-temperature model of every motor (docs/plant.md); "
+                             "default: off, or on when a temperature below is given")
+    parser.add_argument("--ambient-c", type=float, default=None, metavar="C",
+                        help="ambient temperature [°C] of the thermal model (default: 25)")
+    parser.add_argument("--initial-temperature-c", type=float, default=None, metavar="C",
+                        help="winding and housing temperature at t = 0 [°C] (default: the "
+                             "ambient)")
+
+
+def thermal_conditions(args: argparse.Namespace):
+    """The :class:`~rh2_sim.params.thermal.ThermalConditions` the options ask for, or
+    ``None`` (the model off); a one-line ConfigError for a contradiction or a bad value."""
+    from rh2_sim.errors import ConfigError
+    from rh2_sim.params.thermal import ThermalConditions
+
+    given = args.ambient_c is not None or args.initial_temperature_c is not None
+    if args.thermal == "off":
+        if given:
+            raise ConfigError("--thermal off contradicts --ambient-c/--initial-temperature-c;"
+                              " drop one")
+        return None
+    if args.thermal is None and not given:
+        return None
+    return ThermalConditions(ambient_c=25.0 if args.ambient_c is None else args.ambient_c,
+                             initial_temperature_c=args.initial_temperature_c)
 
 
 def _check_rerun_path(path: Path | None) -> None:
@@ -82,14 +113,17 @@ def run(args: argparse.Namespace) -> int:
     from rh2_sim.walk.outputs import write_run_dir
     from rh2_sim.walk.report import print_comparison, print_walk
     from rh2_sim.walk.run import walk_recording_bytes
+    from rh2_sim.walk.thermal import print_thermal
 
     scenario = load_scenario(resolve_scenario_path(Path(scenario_arg(args))))
     names = controller_names(args.controllers or scenario.closed_loop.controller)
     # every input is checked before the (slow) planning and simulation
     if args.gains is not None and not args.gains.is_file():
         raise ConfigError(f"--gains: no gains file {str(args.gains)!r}")
+    thermal = thermal_conditions(args)
     configs = {name: WalkConfig(scenario=scenario, controller=name, noise_seed=args.seed,
-                                physics_step_s=args.physics_step, gains_path=args.gains)
+                                physics_step_s=args.physics_step, gains_path=args.gains,
+                                thermal=thermal)
                for name in names}
     for config in configs.values():  # the whole gains file, strictly (rh2_sim.gains_file)
         assert config.gains_path is not None  # WalkConfig.__post_init__ resolves it
@@ -111,6 +145,7 @@ def run(args: argparse.Namespace) -> int:
         summary = summarize(result)
         results[name] = (result, summary)
         print_walk(summary)
+        print_thermal(summary)
     comparison = None
     if len(names) > 1:
         comparison = {n: {"fell": s["fell"], "diverged": s["diverged"], "joints": s["joints"],

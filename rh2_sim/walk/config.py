@@ -7,6 +7,7 @@ from pathlib import Path
 
 from rh2_sim.control import check_name
 from rh2_sim.errors import ParameterError
+from rh2_sim.params.thermal import ThermalConditions
 from rh2_sim.physics_steps import WALK_PHYSICS_STEP_S
 from rh2_sim.planning import Scenario
 from rh2_sim.plant.drive import delay_steps
@@ -36,6 +37,9 @@ class WalkConfig:
     other windows come from the plan's gait); a whole number of control cycles."""
     gains_path: Path | None = None
     """Per-joint gains file; ``None``: the robot's (``models/<robot>/gains.toml``)."""
+    thermal: ThermalConditions | None = None
+    """The winding-temperature model's conditions (ambient, initial temperature); ``None``
+    (the default): the model is off, today's numbers (docs/plant.md)."""
 
     def __post_init__(self) -> None:
         if not self.controller:
@@ -71,6 +75,8 @@ class WalkConfig:
                                  f"names that include the {len(robot.joint_names)} leg joints "
                                  "the walk drives; missing: " + ", ".join(missing))
         object.__setattr__(self, "gains_path", Path(self.gains_path or robot.gains_path))
+        if self.thermal is not None:
+            _check_thermal(self.thermal, robot.actuators_path)
         if self.scenario.disturbances or not self.scenario.plant.nominal:
             from rh2_sim.walk.plant_errors import check_walk_plant  # builds the model
 
@@ -101,3 +107,19 @@ class WalkConfig:
         """Simulated time [s] of a plan lasting ``plan_duration_s`` [s]: settle + the whole
         plan (its last sample included)."""
         return self.settle_s + plan_duration_s + self.scenario.timing.control_dt_s
+
+
+def _check_thermal(conditions: ThermalConditions, actuators_path: Path) -> None:
+    """Every motor has thermal data, and every limit is above the ambient and the start
+    (checked before any planning)."""
+    from rh2_sim.robot import load_actuators
+
+    if not isinstance(conditions, ThermalConditions):
+        raise ParameterError("thermal", conditions, "a ThermalConditions or None")
+    for name, act in load_actuators(actuators_path).items():
+        if act.params.motor.thermal is None:
+            raise ParameterError(f"{actuators_path}: {name} motor {act.motor_name!r} thermal",
+                                 None, f"a [thermal.{act.motor_name}] table when the thermal "
+                                       "model is on")
+        conditions.check_limit(f"{actuators_path}: thermal.{act.motor_name}",
+                               act.params.motor.thermal)

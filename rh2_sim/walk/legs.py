@@ -10,6 +10,7 @@ import numpy as np
 
 from rh2_sim.params import BusParams
 from rh2_sim.params.disturbances import PlantErrors
+from rh2_sim.params.thermal import ThermalConditions
 from rh2_sim.physics_steps import WALK_PHYSICS_STEP_S
 from rh2_sim.plant import DriveElements, Plant, add_joint_drive
 from rh2_sim.robot import ContactParams, build_spec, load_actuators
@@ -58,7 +59,8 @@ class LegPlant:
 
 def build_leg_plant(bus: BusParams, physics_step_s: float = WALK_PHYSICS_STEP_S,
                     robot: str = DEFAULT_ROBOT,
-                    errors: PlantErrors | None = None) -> LegPlant:
+                    errors: PlantErrors | None = None,
+                    thermal: ThermalConditions | None = None) -> LegPlant:
     """Compile the registered ``robot`` standing on the floor with every joint's drive
     (``models/<robot>`` actuators), bus delays ``bus`` and physics step ``physics_step_s``
     [s]. The trunk IMU and ankle force/torque sensors are delayed by the bus's T_sc like
@@ -67,13 +69,15 @@ def build_leg_plant(bus: BusParams, physics_step_s: float = WALK_PHYSICS_STEP_S,
     ``errors`` (default: none) makes the simulated robot differ from the nominal one the
     planner and the controllers know: a payload body welded to the trunk, the sole–floor
     friction, every spring's stiffness and every drive's Coulomb and viscous friction
-    scaled. The returned ``stiffness_nm_per_rad``, ``peak_*`` stay the nominal ratings."""
+    scaled. The returned ``stiffness_nm_per_rad``, ``peak_*`` stay the nominal ratings.
+    ``thermal`` (default: off) puts every motor's winding-temperature model on."""
     selected = robot_entry(robot)
     actuators = load_actuators(selected.actuators_path)
     elements: dict[str, DriveElements] = {}
 
     def record(*args, **kwargs) -> DriveElements:
-        el = add_joint_drive(*args, **kwargs)
+        el = add_joint_drive(*args, **kwargs) if thermal is None else \
+            add_joint_drive(*args, thermal=thermal, **kwargs)
         elements[el.joint] = el
         return el
 

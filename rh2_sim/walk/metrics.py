@@ -115,7 +115,7 @@ def summarize(result: WalkResult, criteria: FallCriteria | None = None) -> dict:
                      "foot": _foot(result, swing, w)}
               for name, w in windows.items() if w[1] > w[0]}
     man = phases["maneuver"]
-    return {
+    summary = {
         "scenario": cfg.scenario.name,
         "controller": cfg.controller,
         "controller_mode": result.gains.mode,
@@ -139,6 +139,21 @@ def summarize(result: WalkResult, criteria: FallCriteria | None = None) -> dict:
         "steps": step_landings(result),
         "base": base_summary(result),
     }
+    return _with_thermal(summary, result)
+
+
+def _with_thermal(summary: dict, result: WalkResult) -> dict:
+    """With the thermal model on: ``joints.<name>.peak_winding_temperature_c`` (whole run)
+    and the ``thermal`` block (:func:`rh2_sim.walk.thermal.thermal_summary`); else as is."""
+    from rh2_sim.walk.thermal import thermal_summary
+
+    thermal = thermal_summary(result)
+    if thermal is None:
+        return summary
+    for name, joint in summary["joints"].items():
+        joint["peak_winding_temperature_c"] = thermal["joints"][name][
+            "peak_winding_temperature_c"]
+    return {**summary, "thermal": thermal}
 
 
 def _disturbances_and_zmp(result: WalkResult) -> dict:

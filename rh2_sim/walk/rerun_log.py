@@ -3,7 +3,8 @@
 Entities: ``world/robot/<body>`` (transform over time; its geoms as static shapes),
 ``world/com`` and ``world/<side>_sole`` (points over time) with planned paths as static
 line strips, ``joints/<joint>/{reference,actual}`` [deg], ``load/<joint>`` [N·m],
-``current/<joint>`` [A]. Timeline ``time`` (seconds of simulation). Rerun is imported here
+``current/<joint>`` [A], with the thermal model on ``temperature/<joint>`` [°C] (winding)
+and a panel of them. Timeline ``time`` (seconds of simulation). Rerun is imported here
 only, when a recording is asked for.
 """
 
@@ -23,10 +24,13 @@ __all__ = ["save_rerun"]
 _KEY_JOINTS = ("knee", "ankle_pitch", "ankle_roll")
 
 
-def _blueprint(rrb, swing: str):
+def _blueprint(rrb, swing: str, thermal: bool = False):
     series = [rrb.TimeSeriesView(origin=f"joints/{swing}_{j}", name=f"{swing} {j} [deg]")
               for j in _KEY_JOINTS]
     series.append(rrb.TimeSeriesView(origin="load", name="loads [N·m]"))
+    if thermal:
+        series.append(rrb.TimeSeriesView(origin="temperature",
+                                         name="winding temperature [°C]"))
     return rrb.Blueprint(rrb.Horizontal(
         rrb.Spatial3DView(origin="world", name="RH-2"),
         rrb.Vertical(*series),
@@ -67,7 +71,8 @@ def save_rerun(result: WalkResult, path: str | Path) -> Path:
 
     swing = swing_foot(result.plan.gait)
     rec = rr.RecordingStream("rh2_sim_walk")
-    rec.save(str(path), default_blueprint=_blueprint(rrb, swing))
+    thermal = result.winding_temperature_c
+    rec.save(str(path), default_blueprint=_blueprint(rrb, swing, thermal is not None))
     with rec:
         _static_geometry(rr, result)
         t = result.time_s
@@ -102,6 +107,9 @@ def save_rerun(result: WalkResult, path: str | Path) -> Path:
                             columns=rr.Scalars.columns(scalars=jr.current_a[:, 0, j]))
             rr.send_columns(f"error/{name}", indexes=times, columns=rr.Scalars.columns(
                 scalars=np.degrees(jr.error_rad[:, 0, j])))
+            if thermal is not None:
+                rr.send_columns(f"temperature/{name}", indexes=times,
+                                columns=rr.Scalars.columns(scalars=thermal[:, j]))
         rr.log("joints", rr.SeriesLines(widths=1.5), static=True)
     rec.flush()
     rec.disconnect()

@@ -22,6 +22,7 @@ from rh2_sim.walk.legs import DEFAULT_SINK_M, LegPlant, build_leg_plant
 from rh2_sim.walk.phases import phase_windows_s
 from rh2_sim.walk.reference import PlanReference
 from rh2_sim.walk.sensors import SensorRecorder, SensorRecording, sensor_generator
+from rh2_sim.walk.thermal import WindingRecorder
 
 __all__ = ["WalkResult", "run_walk", "walk_recording_bytes"]
 
@@ -44,6 +45,9 @@ class WalkResult:
     wall_time_s: float
     """Wall time of the closed-loop simulation alone [s]."""
     diverged: bool
+    winding_temperature_c: np.ndarray | None = None
+    """Winding temperature per tick and joint [°C], (n_tick, 12); ``None``: the thermal
+    model was off (:mod:`rh2_sim.walk.thermal`)."""
 
     @property
     def time_s(self) -> np.ndarray:
@@ -92,7 +96,8 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     bus = replace(sc.bus, faults=sc.faults.bus_faults(robot_entry(config.robot).joint_names,
                                                       config.settle_s))
     assert config.gains_path is not None  # WalkConfig.__post_init__ resolves it
-    legs = build_leg_plant(bus, config.physics_step_s, config.robot, sc.plant)
+    legs = build_leg_plant(bus, config.physics_step_s, config.robot, sc.plant,
+                           thermal=config.thermal)
     cols = [plan.joint_names.index(n) for n in legs.joint_names]
     reference = PlanReference(plan.time_s, plan.q_rad[:, cols], plan.qd_rad_per_s[:, cols],
                               plan.qdd_rad_per_s2[:, cols], time_offset_s=config.settle_s)
@@ -106,9 +111,11 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     sensors = SensorRecorder(sc.sensors, sensor_generator(config.seed))
     pushes = (PushSchedule(sc.disturbances, legs.model, config.physics_step_s)
               if sc.disturbances else None)
+    windings = (WindingRecorder(),) if config.thermal is not None else ()
     start = time.perf_counter()
     joints, diverged = run_closed_loop(legs.plant, controller, reference, timing, noise,
-                                       duration_s, recorders=(bodies, sensors, *recorders),
+                                       duration_s,
+                                       recorders=(bodies, sensors, *windings, *recorders),
                                        on_tick=on_tick, initial_qpos=qpos,
                                        raise_on_divergence=False,
                                        fault_rng=fault_generator(config.seed),
@@ -116,4 +123,5 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     wall = time.perf_counter() - start
     index = np.clip(np.arange(joints.time_s.size) - config.settle_ticks, 0, plan.n_samples - 1)
     return WalkResult(config, plan, gains, legs, joints, bodies.result(), sensors.result(),
-                      index, wall, bool(diverged.any()))
+                      index, wall, bool(diverged.any()),
+                      windings[0].result() if windings else None)

@@ -8,6 +8,12 @@ test's directory, ``{tmp}`` that directory (it also holds ``finished/``, a finis
 
 from __future__ import annotations
 
+from pathlib import Path
+
+_RH2_ACTUATORS = (Path(__file__).resolve().parents[2] / "rh2_sim" / "resources" / "models"
+                  / "rh2" / "actuators.toml").read_text(encoding="utf-8")
+"""RH-2's shipped actuator file, the base of the bad actuator files below."""
+
 FILES: dict[str, str | bytes] = {
     "malformed": "[step\nstride = 1\n",
     "walk_unknown_key": "[step]\nstrid_m = 0.2\n",
@@ -121,6 +127,12 @@ FILES: dict[str, str | bytes] = {
     "gait_nan_duration": "[[footsteps]]\nfoot = \"left\"\nx_m = 0.1\ny_m = 0.145\n"
                          "double_support_s = nan\n",
     "gait_off_grid": "[walk]\nsteps = 4\ndouble_support_s = 0.405\n",
+    # -- winding temperature (issue 17) --
+    "actuators_thermal_negative": _RH2_ACTUATORS.replace(
+        "winding_housing_k_per_w = 1.93", "winding_housing_k_per_w = -1.93"),
+    "actuators_thermal_nan": _RH2_ACTUATORS.replace(
+        "housing_time_constant_s = 1120.0", "housing_time_constant_s = nan"),
+    "actuators_thermal_motor": _RH2_ACTUATORS + "\n[thermal.re45_48v]\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -506,6 +518,27 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("plan: a double support off the planning grid", ["plan", "{gait_off_grid}"],
      "walk.double_support_s = 0.405 is invalid; allowed: a whole multiple of "
      "timing.planning_dt_s = 0.01 s", 2),
+    # -- winding temperature (issue 17) --
+    ("model: a negative thermal resistance", ["model", "--check", "--actuators",
+                                              "{actuators_thermal_negative}"],
+     "thermal.re40_48v.winding_housing_k_per_w = -1.93 is invalid; allowed: a finite "
+     "number > 0", 2),
+    ("model: a NaN thermal time constant", ["model", "--check", "--actuators",
+                                             "{actuators_thermal_nan}"],
+     "thermal.re40_48v.housing_time_constant_s = nan is invalid; allowed: a finite", 2),
+    ("model: thermal data of no motor", ["model", "--check", "--actuators",
+                                          "{actuators_thermal_motor}"],
+     "[thermal.re45_48v] names no [motor.*] table; choose one of: re35_48v", 2),
+    ("walk: a winding limit below the ambient", ["walk", "--ambient-c", "160"],
+     "max_winding_temperature_c = 155.0 is invalid; allowed: a limit above ambient_c = "
+     "160 °C", 2),
+    ("walk: a NaN ambient temperature", ["walk", "--ambient-c", "nan"],
+     "ambient_c = nan is invalid; allowed: a finite real number", 2),
+    ("walk: a NaN initial temperature", ["walk", "--initial-temperature-c", "nan"],
+     "initial_temperature_c = nan is invalid", 2),
+    ("walk: --thermal off with a temperature", ["walk", "--thermal", "off", "--ambient-c",
+                                                "30"],
+     "--thermal off contradicts --ambient-c/--initial-temperature-c", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
