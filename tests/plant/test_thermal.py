@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import mujoco
 import numpy as np
 import pytest
 import scipy.integrate
@@ -147,3 +148,41 @@ def test_a_limit_below_the_ambient_is_refused_before_building():
                       ThermalConditions(ambient_c=25.0))
     with pytest.raises(ParameterError, match="initial_temperature_c"):
         ThermalConditions(ambient_c=25.0, initial_temperature_c=float("nan"))
+
+
+def test_copper_loss_is_integrated_at_every_physics_step():
+    """Closed loop (the driver's Siciliano loop, a 2 Hz set-point and a load): over 2000
+    physics steps the winding's energy balance C_w ΔT_w + Σ (T_w − T_h)/R_th1 dt equals
+    Σ i² R(T_w) dt of the current at every physics step (MuJoCo's explicit step heats with
+    the state at the step's start), to rounding, with the current scale s ≈ 1.8 of the
+    default motor. The heat is the physics step's, not the control tick's."""
+    motor = replace(MotorParams(), thermal=FAST)
+    base = JointFixtureParams()
+    params = replace(base, actuator=replace(base.actuator, motor=motor))
+    plant = build_fixture(params, physics_step_s=2e-4,
+                          thermal=ThermalConditions(ambient_c=25.0))
+    plant.reset(0.0)
+    plant.set_load(np.full((1, 1), 2.0))
+    dt, n_tick, tick = 2e-4, 200, 10
+    cur, t_w, t_h = [plant.current_a()[0, 0]], [plant.winding_temperature_c()[0, 0]], \
+        [plant.thermal.housing_c[0, 0]]
+    for k in range(n_tick):
+        t = k * tick * dt
+        w = 2 * np.pi * 2.0
+        plant.set_command(np.full((1, 1), 0.3 * np.sin(w * t)),
+                          np.full((1, 1), 0.3 * w * np.cos(w * t)),
+                          np.full((1, 1), -0.3 * w * w * np.sin(w * t)))
+        for s in range(tick):  # Plant.step(tick) unrolled to read every physics step
+            mujoco.mj_step(plant.model, plant.data)
+            if s == tick - 1:
+                plant.thermal.advance(tick * dt)
+            cur.append(plant.current_a()[0, 0])
+            t_w.append(plant.winding_temperature_c()[0, 0])
+            t_h.append(plant.thermal.housing_c[0, 0])
+    cur, t_w, t_h = np.array(cur), np.array(t_w), np.array(t_h)
+    r = FAST.resistance_ohm(motor.resistance_ohm, t_w[:-1])
+    heat = np.sum(cur[:-1] ** 2 * r) * dt
+    balance = (FAST.winding_capacity_j_per_k * (t_w[-1] - t_w[0])
+               + np.sum(t_w[:-1] - t_h[:-1]) / FAST.winding_housing_k_per_w * dt)
+    assert heat > 1.0  # joules: the loop really works
+    assert balance == pytest.approx(heat, rel=1e-9)  # measured: 6e-16
