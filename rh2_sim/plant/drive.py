@@ -10,7 +10,8 @@ For a joint named ``j`` whose link hinge ``j`` already exists, :func:`add_joint_
   length: the flexible joint of Eq. 7 (the spring torque reaches the rotor divided by N);
 - actuator ``j_motor``: a ``<dcmotor>`` with inductance (current as activation state),
   voltage clamp, the driver's Siciliano loop as on-board controller (inputs ``pos vel ff``),
-  or a raw ``voltage`` input for open-loop use; its controls are delayed by T_ca;
+  or a raw ``voltage`` input for open-loop use; its controls are delayed by T_ca; with
+  ``thermal`` conditions also its winding-temperature state (:mod:`rh2_sim.plant.thermal`);
 - sensors ``j_link_pos`` (absolute encoder, delayed by T_sc) and ``j_motor_pos``.
 
 The constant ΔC_t of Eq. 6 is not an element: :class:`~rh2_sim.plant.plant.Plant` applies
