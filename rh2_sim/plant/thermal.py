@@ -86,6 +86,15 @@ class HousingNodes:
         self.ambient_c = get(thermal, lambda th: th.conditions.ambient_c)
         self.initial_c = get(thermal, lambda th: th.conditions.initial_temperature_c)
         self.limit_c = get(thermal, lambda th: th.params.max_winding_temperature_c)
+        # hot path: views into MuJoCo's arrays, flat indices, the steady-state weights and
+        # the decay factor of each interval length used (one per control period)
+        self._dynprm = model.actuator_dynprm
+        self._act = data.act
+        self._ambient_index = (np.asarray(actuators).reshape(-1), _DYNPRM_AMBIENT)
+        self._act_index = np.asarray(temperature_adr).reshape(-1)
+        self._w_winding = self.r2 / (self.r1 + self.r2)
+        self._ambient_term = self.r1 * self.ambient_c / (self.r1 + self.r2)
+        self._decay: dict[float, np.ndarray] = {}
         self.housing_c = self.initial_c.copy()
         self.reset()
 
@@ -93,19 +102,21 @@ class HousingNodes:
         """Winding and housing at the initial temperature (the activation is 0 after
         ``mj_resetData``)."""
         self.housing_c = self.initial_c.copy()
-        self.model.actuator_dynprm[self.actuators, _DYNPRM_AMBIENT] = self.housing_c
-        self.data.act[self.temperature_adr] = 0.0
+        self._dynprm[self._ambient_index] = self.housing_c.reshape(-1)
+        self._act[self._act_index] = 0.0
 
     def winding_c(self) -> np.ndarray:
         """T_w [°C]."""
-        return self.housing_c + self.data.act[self.temperature_adr]
+        return self.housing_c + self._act[self._act_index].reshape(self.housing_c.shape)
 
     def advance(self, h_s: float) -> None:
         """Move the housings over the last ``h_s`` seconds with the winding temperature
         now (exact exponential), keeping the winding temperature."""
+        decay = self._decay.get(h_s)
+        if decay is None:
+            decay = self._decay[h_s] = np.exp(-h_s / self.tau_s)
         t_w = self.winding_c()
-        r1, r2 = self.r1, self.r2
-        target = (r2 * t_w + r1 * self.ambient_c) / (r1 + r2)
-        self.housing_c = target + (self.housing_c - target) * np.exp(-h_s / self.tau_s)
-        self.model.actuator_dynprm[self.actuators, _DYNPRM_AMBIENT] = self.housing_c
-        self.data.act[self.temperature_adr] = t_w - self.housing_c
+        target = self._w_winding * t_w + self._ambient_term
+        self.housing_c = target + (self.housing_c - target) * decay
+        self._dynprm[self._ambient_index] = self.housing_c.reshape(-1)
+        self._act[self._act_index] = (t_w - self.housing_c).reshape(-1)
