@@ -8,7 +8,12 @@ import math
 import sys
 from pathlib import Path
 
-from rh2_sim.commands.options import add_controllers, add_no_progress, add_scenario
+from rh2_sim.commands.options import (
+    add_controllers,
+    add_no_progress,
+    add_scenario,
+    add_thermal_arguments,
+)
 from rh2_sim.errors import ConfigError
 from rh2_sim.run_directory import atomic_run_dir, check_destination, default_run_dir
 
@@ -38,6 +43,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "(default: the scenario's tuned gains in rh2_sim/data/gains)")
     parser.add_argument("--out", type=Path, default=None, metavar="DIR",
                         help="run directory (default: runs/joint-<scenario>-<timestamp>)")
+    add_thermal_arguments(parser)
     add_no_progress(parser)
 
 
@@ -63,6 +69,23 @@ def _table(result):
     return t
 
 
+def _print_thermal(summary: dict, err) -> None:
+    """With the thermal model on: each controller's peak winding temperature, and a
+    ``warning:`` line (stderr) for each above the motor's limit."""
+    thermal = summary.get("thermal")
+    if not thermal:
+        return
+    c, joints = thermal["conditions"], thermal["joints"]
+    print(f"winding temperature (ambient {c['ambient_c']:g} °C, start "
+          f"{c['initial_temperature_c']:g} °C), peak: " + ", ".join(
+              f"{n} {j['peak_winding_temperature_c']:.1f} °C" for n, j in joints.items()))
+    for n, j in thermal["joints"].items():
+        if j["over_limit"]:
+            err.print(f"warning: {n} winding reached {j['peak_winding_temperature_c']:.1f} °C, "
+                      f"above its limit {j['max_winding_temperature_c']:.1f} °C",
+                      highlight=False, markup=False)
+
+
 def _fault_record(result) -> dict:
     """The scenario's bus faults and, per controller, the ticks on which it held its last
     valid input (sample lost or encoder out) and the driver kept the previous command."""
@@ -79,7 +102,7 @@ def _fault_record(result) -> dict:
 def run(args: argparse.Namespace) -> int:
     from rich.console import Console
 
-    from rh2_sim.commands.options import controller_names
+    from rh2_sim.commands.options import controller_names, thermal_conditions
     from rh2_sim.memory import check_fits, format_seconds
     from rh2_sim.progress import progress_bar, progress_enabled
     from rh2_sim.provenance import provenance
@@ -98,6 +121,11 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError(f"--seed = {args.seed!r} is invalid; allowed: an integer >= 0")
     scenario = load_scenario(args.scenario)
     names = controller_names(args.controllers)
+    thermal = thermal_conditions(args)
+    if thermal is not None:  # the winding limit against the temperatures, before any work
+        from rh2_sim.studies.benchmark import thermal_fixture_params
+
+        thermal_fixture_params(thermal)
     gains = None if args.gains is None else load_gains(args.gains)
     out = check_destination(args.out or default_run_dir("joint", scenario.name))
     prov = provenance(getattr(args, "argv", None))
@@ -119,9 +147,11 @@ def run(args: argparse.Namespace) -> int:
         result = run_benchmark(scenario, names, gains=gains, duration_s=args.duration,
                                pre_roll_s=args.pre_roll, seed=args.seed,
                                on_tick=lambda k, t: bar.update(task, completed=t)
-                               if k % 50 == 0 else None)
+                               if k % 50 == 0 else None, **({} if thermal is None else
+                                                           {"thermal": thermal}))
     Console(width=None if sys.stdout.isatty() else 150).print(_table(result))
     summary = result.summary()
+    _print_thermal(summary, err)
     summary["faults"] = _fault_record(result)
     summary["provenance"] = prov
     run_info = {"provenance": prov, "timing": summary["timing"]}  # the run blocks alone

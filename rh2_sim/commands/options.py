@@ -13,7 +13,7 @@ from pathlib import Path
 from rh2_sim.errors import ConfigError
 
 __all__ = ["add_scenario", "add_controllers", "add_no_progress", "controller_names",
-           "scenario_arg", "DEFAULT_HELP_SUFFIX"]
+           "scenario_arg", "DEFAULT_HELP_SUFFIX", "add_thermal_arguments", "thermal_conditions"]
 
 DEFAULT_HELP_SUFFIX = "(default: "
 """How every option's help shows its default: ``... (default: X)`` at the end."""
@@ -86,3 +86,33 @@ def add_no_progress(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-progress", action="store_true",
                         help="no progress bar (one is drawn on stderr only when it is a "
                              "terminal)")
+
+
+def add_thermal_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--thermal``, ``--ambient-c``, ``--initial-temperature-c`` (issue 17)."""
+    parser.add_argument("--thermal", choices=("off", "on"), default=None,
+                        help="winding-temperature model of every motor (docs/plant.md) "
+                             "(default: off, on when a temperature below is given)")
+    parser.add_argument("--ambient-c", type=float, default=None, metavar="C",
+                        help="ambient temperature [°C] of the thermal model (default: 25)")
+    parser.add_argument("--initial-temperature-c", type=float, default=None, metavar="C",
+                        help="winding and housing temperature at t = 0 [°C] (default: the "
+                             "ambient)")
+
+
+def thermal_conditions(args: argparse.Namespace):
+    """The :class:`~rh2_sim.params.thermal.ThermalConditions` the options ask for, or
+    ``None`` (the model off); a one-line ConfigError for a contradiction or a bad value."""
+    from rh2_sim.errors import ConfigError
+    from rh2_sim.params.thermal import ThermalConditions
+
+    given = args.ambient_c is not None or args.initial_temperature_c is not None
+    if args.thermal == "off":
+        if given:
+            raise ConfigError("--thermal off contradicts --ambient-c/--initial-temperature-c;"
+                              " drop one")
+        return None
+    if args.thermal is None and not given:
+        return None
+    return ThermalConditions(ambient_c=25.0 if args.ambient_c is None else args.ambient_c,
+                             initial_temperature_c=args.initial_temperature_c)

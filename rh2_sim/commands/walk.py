@@ -10,7 +10,12 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rh2_sim.commands.options import add_controllers, add_no_progress, add_scenario
+from rh2_sim.commands.options import (
+    add_controllers,
+    add_no_progress,
+    add_scenario,
+    add_thermal_arguments,
+)
 from rh2_sim.physics_steps import WALK_PHYSICS_STEP_S
 
 __all__ = ["add_arguments", "run", "EXIT_FELL"]
@@ -42,36 +47,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_no_progress(parser)
 
 
-def add_thermal_arguments(parser: argparse.ArgumentParser) -> None:
-    """``--thermal``, ``--ambient-c``, ``--initial-temperature-c`` (issue 17)."""
-    parser.add_argument("--thermal", choices=("off", "on"), default=None,
-                        help="winding-temperature model of every motor (docs/plant.md); "
-                             "default: off, or on when a temperature below is given")
-    parser.add_argument("--ambient-c", type=float, default=None, metavar="C",
-                        help="ambient temperature [°C] of the thermal model (default: 25)")
-    parser.add_argument("--initial-temperature-c", type=float, default=None, metavar="C",
-                        help="winding and housing temperature at t = 0 [°C] (default: the "
-                             "ambient)")
-
-
-def thermal_conditions(args: argparse.Namespace):
-    """The :class:`~rh2_sim.params.thermal.ThermalConditions` the options ask for, or
-    ``None`` (the model off); a one-line ConfigError for a contradiction or a bad value."""
-    from rh2_sim.errors import ConfigError
-    from rh2_sim.params.thermal import ThermalConditions
-
-    given = args.ambient_c is not None or args.initial_temperature_c is not None
-    if args.thermal == "off":
-        if given:
-            raise ConfigError("--thermal off contradicts --ambient-c/--initial-temperature-c;"
-                              " drop one")
-        return None
-    if args.thermal is None and not given:
-        return None
-    return ThermalConditions(ambient_c=25.0 if args.ambient_c is None else args.ambient_c,
-                             initial_temperature_c=args.initial_temperature_c)
-
-
 def _check_rerun_path(path: Path | None) -> None:
     from rh2_sim.errors import ConfigError
     from rh2_sim.run_directory import check_parent_writable
@@ -100,7 +75,7 @@ def _ticker(bar, task):
 def run(args: argparse.Namespace) -> int:
     import sys
 
-    from rh2_sim.commands.options import controller_names, scenario_arg
+    from rh2_sim.commands.options import controller_names, scenario_arg, thermal_conditions
     from rh2_sim.errors import ConfigError
     from rh2_sim.memory import check_fits, format_seconds
     from rh2_sim.planning import load_scenario, plan_gait

@@ -2,7 +2,12 @@
 
 from rh2_sim.simulation.fault_rng import fault_generator
 from rh2_sim.simulation.loop import RUNAWAY_LINK_RAD, run_closed_loop
-from rh2_sim.simulation.recorders import JointRecorder, Recorder, VoltageDemandRecorder
+from rh2_sim.simulation.recorders import (
+    JointRecorder,
+    Recorder,
+    VoltageDemandRecorder,
+    WindingTemperatureRecorder,
+)
 from rh2_sim.simulation.recording import Recording
 from rh2_sim.simulation.signals import LoadSignal, ReferenceSignal, Sinusoid, SinusoidalLoad
 from rh2_sim.simulation.stepper import ClosedLoopStepper
@@ -18,6 +23,7 @@ __all__ = [
     "Sinusoid",
     "SinusoidalLoad",
     "VoltageDemandRecorder",
+    "WindingTemperatureRecorder",
     "fault_generator",
     "run_closed_loop",
 ]

@@ -15,7 +15,7 @@ import numpy as np
 from rh2_sim.simulation.recording import Recording
 from rh2_sim.simulation.stepper import ClosedLoopStepper
 
-__all__ = ["Recorder", "JointRecorder", "VoltageDemandRecorder"]
+__all__ = ["Recorder", "JointRecorder", "VoltageDemandRecorder", "WindingTemperatureRecorder"]
 
 
 class Recorder(Protocol):
@@ -103,3 +103,18 @@ class VoltageDemandRecorder:
     def result(self) -> np.ndarray:
         """V_demand / V_max per tick [-]."""
         return self.demand
+
+
+class WindingTemperatureRecorder:
+    """Every drive's winding temperature T_w [°C] per tick, shape (n_tick, n_sim, n_joint)
+    (the plant's thermal model must be on, :mod:`rh2_sim.plant.thermal`)."""
+
+    def start(self, n_tick: int, stepper: ClosedLoopStepper) -> None:
+        self.plant = stepper.plant
+        self.temperature_c = np.empty((n_tick, *stepper.shape))
+
+    def record(self, k: int, stepper: ClosedLoopStepper) -> None:
+        self.temperature_c[k] = self.plant.winding_temperature_c()
+
+    def result(self) -> np.ndarray:
+        return self.temperature_c

@@ -23,12 +23,14 @@ from rh2_sim.control.registry import names as controller_names
 from rh2_sim.control.registry import uses_model
 from rh2_sim.errors import ConfigError
 from rh2_sim.params import JointFixtureParams
+from rh2_sim.params.thermal import ThermalConditions
 from rh2_sim.plant import build_fixture
 from rh2_sim.simulation import (
     Recording,
     Sinusoid,
     SinusoidalLoad,
     VoltageDemandRecorder,
+    WindingTemperatureRecorder,
     fault_generator,
     run_closed_loop,
 )
@@ -70,9 +72,11 @@ def simulate_rows_with_demand(scenario: JointScenario, controllers: Sequence[Joi
     return _simulate(scenario, controllers, rows, params, None, True)
 
 
-def _simulate(scenario, controllers, rows, params, on_tick, with_demand):
+def _simulate(scenario, controllers, rows, params, on_tick, with_demand, thermal=None,
+              recorders=()):
     stack = StackedController(controllers, rows)
-    plant = build_fixture(params, scenario.bus, n_sim=stack.n_rows)
+    plant = build_fixture(params, scenario.bus, n_sim=stack.n_rows, **(
+        {} if thermal is None else {"thermal": thermal}))
     timing = BusTiming.build(scenario.bus, plant.shape, plant.model.opt.timestep)
     noise = EncoderNoise(scenario.bus.encoder_noise_rad, np.random.default_rng(scenario.seed))
     reference = Sinusoid(scenario.reference_amplitude_rad, scenario.reference_frequency_hz)
@@ -82,7 +86,8 @@ def _simulate(scenario, controllers, rows, params, on_tick, with_demand):
     rec, diverged = run_closed_loop(plant, stack, reference, timing, noise, duration_s,
                                     load=load, raise_on_divergence=False, on_tick=on_tick,
                                     fault_rng=fault_generator(scenario.seed),
-                                    recorders=() if demand is None else (demand,))
+                                    recorders=(() if demand is None else (demand,))
+                                    + tuple(recorders))
     return rec, diverged[:, 0], None if demand is None else demand.result()
 
 
@@ -111,8 +116,32 @@ class BenchmarkResult:
     diverged: Mapping[str, bool]
     wall_time_s: float
 
+    winding_temperature_c: np.ndarray | None = None
+    """Winding temperature per tick and row [°C], (n_tick, n_controller); ``None``: the
+    thermal model was off."""
+    thermal_limit_c: float = float("nan")
+    """The motor's winding limit [°C] (with the thermal model on)."""
+    thermal_conditions: Mapping[str, float] | None = None
+    """``ambient_c``, ``initial_temperature_c`` [°C] (with the thermal model on)."""
+
     def summary(self) -> dict:
-        """JSON-ready summary (``controllers.<name>.<metric>``)."""
+        """JSON-ready summary (``controllers.<name>.<metric>``; with the thermal model on
+        also ``controllers.<name>.peak_winding_temperature_c`` and ``thermal``)."""
+        out = self._summary()
+        temp = self.winding_temperature_c
+        if temp is None:
+            return out
+        joints = {}
+        for k, n in enumerate(self.names):
+            peak = float(temp[:, k].max())
+            out["controllers"][n]["peak_winding_temperature_c"] = peak
+            joints[n] = {"peak_winding_temperature_c": peak,
+                         "final_winding_temperature_c": float(temp[-1, k]),
+                         "max_winding_temperature_c": self.thermal_limit_c,
+                         "over_limit": peak > self.thermal_limit_c}
+        return {**out, "thermal": {"conditions": self.thermal_conditions, "joints": joints}}
+
+    def _summary(self) -> dict:
         s = self.scenario
         return {
             "scenario": s.name,
@@ -131,12 +160,15 @@ def run_benchmark(scenario: JointScenario, names: Sequence[str] | None = None, *
                   model: SecondOrderModel | None = None,
                   duration_s: float | None = None, pre_roll_s: float | None = None,
                   seed: int | None = None, params: JointFixtureParams = JointFixtureParams(),
-                  on_tick: Callable[[int, float], None] | None = None) -> BenchmarkResult:
+                  on_tick: Callable[[int, float], None] | None = None,
+                  thermal: ThermalConditions | None = None) -> BenchmarkResult:
     """Run the benchmark of ``scenario`` for controllers ``names`` (default: all registered).
 
     ``gains``: per-controller gains (default: the scenario's tuned-gains file);
     ``model``: PID+FF's model (default: the identified one in ``rh2_sim/data``);
-    ``duration_s``, ``pre_roll_s``, ``seed`` override the scenario's.
+    ``duration_s``, ``pre_roll_s``, ``seed`` override the scenario's. ``thermal``: the
+    winding-temperature model on (default: off), with the thermal data of ``params``' motor
+    or, when it has none, RH-2's RE 35 (``[thermal.re35_48v]``, Table 2's motor).
     """
     names = check_names(list(controller_names() if names is None else names))
     over: dict[str, Any] = {k: v for k, v in (("duration_s", duration_s),
@@ -147,8 +179,16 @@ def run_benchmark(scenario: JointScenario, names: Sequence[str] | None = None, *
     if model is None and uses_model(names):
         model = load_identified_model()
     controllers = build_controllers(names, gains, model)
+    windings = ()
+    if thermal is not None:
+        params = thermal_fixture_params(thermal, params)
+        windings = (WindingTemperatureRecorder(),)
     t0 = time.perf_counter()
-    rec, diverged = simulate_rows(scenario, controllers, params=params, on_tick=on_tick)
+    if thermal is None:
+        rec, diverged = simulate_rows(scenario, controllers, params=params, on_tick=on_tick)
+    else:
+        rec, diverged, _ = _simulate(scenario, controllers, None, params, on_tick, False,
+                                     thermal, windings)
     wall = time.perf_counter() - t0
     p = scenario.pre_roll_s
     main = window_metrics(rec, p, p + scenario.duration_s)
@@ -159,4 +199,25 @@ def run_benchmark(scenario: JointScenario, names: Sequence[str] | None = None, *
         gains={n: asdict(cast(Any, c).gains) for n, c in zip(names, controllers, strict=True)},
         recording=rec, metrics=dict(zip(names, main, strict=True)),
         pre_roll_metrics=dict(zip(names, pre, strict=False)),
-        diverged={n: bool(d) for n, d in zip(names, diverged, strict=True)}, wall_time_s=wall)
+        diverged={n: bool(d) for n, d in zip(names, diverged, strict=True)}, wall_time_s=wall,
+        **({} if thermal is None else {
+            "winding_temperature_c": windings[0].result()[:, :, 0],
+            "thermal_limit_c": params.actuator.motor.thermal.max_winding_temperature_c,
+            "thermal_conditions": {"ambient_c": thermal.ambient_c,
+                                   "initial_temperature_c": thermal.initial_temperature_c}}))
+
+
+def thermal_fixture_params(thermal: ThermalConditions,
+                           params: JointFixtureParams = JointFixtureParams()
+                           ) -> JointFixtureParams:
+    """``params`` with RH-2's RE 35 thermal data when its motor has none; raises a
+    :class:`~rh2_sim.errors.ParameterError` when the winding limit is not above the
+    ambient and the start of ``thermal`` (check it before any long work)."""
+    if params.actuator.motor.thermal is None:
+        from rh2_sim.robot import load_actuators
+
+        re35 = next(a for a in load_actuators().values() if a.motor_name == "re35_48v")
+        motor = replace(params.actuator.motor, thermal=re35.params.motor.thermal)
+        params = replace(params, actuator=replace(params.actuator, motor=motor))
+    thermal.check_limit("motor.thermal", params.actuator.motor.thermal)
+    return params

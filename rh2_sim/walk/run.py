@@ -13,7 +13,7 @@ from rh2_sim.planning import GaitPlan, plan_gait
 from rh2_sim.robot.registry import robot_entry
 from rh2_sim.simulation import fault_generator, run_closed_loop
 from rh2_sim.simulation.pushes import PushSchedule
-from rh2_sim.simulation.recorders import Recorder
+from rh2_sim.simulation.recorders import Recorder, WindingTemperatureRecorder
 from rh2_sim.simulation.recording import Recording
 from rh2_sim.walk.bodies import BodyRecorder, BodyRecording
 from rh2_sim.walk.config import WalkConfig
@@ -22,7 +22,6 @@ from rh2_sim.walk.legs import DEFAULT_SINK_M, LegPlant, build_leg_plant
 from rh2_sim.walk.phases import phase_windows_s
 from rh2_sim.walk.reference import PlanReference
 from rh2_sim.walk.sensors import SensorRecorder, SensorRecording, sensor_generator
-from rh2_sim.walk.thermal import WindingRecorder
 
 __all__ = ["WalkResult", "run_walk", "walk_recording_bytes"]
 
@@ -111,7 +110,7 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     sensors = SensorRecorder(sc.sensors, sensor_generator(config.seed))
     pushes = (PushSchedule(sc.disturbances, legs.model, config.physics_step_s)
               if sc.disturbances else None)
-    windings = (WindingRecorder(),) if config.thermal is not None else ()
+    windings = (WindingTemperatureRecorder(),) if config.thermal is not None else ()
     start = time.perf_counter()
     joints, diverged = run_closed_loop(legs.plant, controller, reference, timing, noise,
                                        duration_s,
@@ -124,4 +123,4 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     index = np.clip(np.arange(joints.time_s.size) - config.settle_ticks, 0, plan.n_samples - 1)
     return WalkResult(config, plan, gains, legs, joints, bodies.result(), sensors.result(),
                       index, wall, bool(diverged.any()),
-                      windings[0].result() if windings else None)
+                      windings[0].result()[:, 0, :] if windings else None)

@@ -1,28 +1,10 @@
-"""A walk's winding temperatures (the thermal model on, :mod:`rh2_sim.plant.thermal`):
-their recorder, the summary's entries and the over-limit warnings."""
+"""A walk's winding temperatures (the thermal model on, :mod:`rh2_sim.plant.thermal`;
+recorded by :class:`~rh2_sim.simulation.recorders.WindingTemperatureRecorder`): the
+summary's entries and the over-limit warnings."""
 
 from __future__ import annotations
 
-import numpy as np
-
-from rh2_sim.simulation.stepper import ClosedLoopStepper
-
-__all__ = ["WindingRecorder", "thermal_summary", "over_limit_warnings", "print_thermal"]
-
-
-class WindingRecorder:
-    """Winding temperature T_w [°C] of every joint at every tick, shape (n_tick, n_joint)
-    (a :class:`~rh2_sim.simulation.recorders.Recorder`)."""
-
-    def start(self, n_tick: int, stepper: ClosedLoopStepper) -> None:
-        self.plant = stepper.plant
-        self.temperature_c = np.empty((n_tick, stepper.shape[1]))
-
-    def record(self, k: int, stepper: ClosedLoopStepper) -> None:
-        self.temperature_c[k] = self.plant.winding_temperature_c()[0]
-
-    def result(self) -> np.ndarray:
-        return self.temperature_c
+__all__ = ["thermal_summary", "over_limit_warnings", "print_thermal"]
 
 
 def thermal_summary(result) -> dict | None:

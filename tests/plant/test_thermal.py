@@ -186,3 +186,4 @@ def test_copper_loss_is_integrated_at_every_physics_step():
                + np.sum(t_w[:-1] - t_h[:-1]) / FAST.winding_housing_k_per_w * dt)
     assert heat > 1.0  # joules: the loop really works
     assert balance == pytest.approx(heat, rel=1e-9)  # measured: 6e-16
+

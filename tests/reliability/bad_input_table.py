@@ -539,6 +539,9 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("walk: --thermal off with a temperature", ["walk", "--thermal", "off", "--ambient-c",
                                                 "30"],
      "--thermal off contradicts --ambient-c/--initial-temperature-c", 2),
+    ("joint: a start above the winding limit", ["joint", "--initial-temperature-c", "160"],
+     "motor.thermal.max_winding_temperature_c = 155.0 is invalid; allowed: a limit above "
+     "initial_temperature_c = 160 °C", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
