@@ -76,3 +76,32 @@ def test_knee_heating_matches_an_integration_of_its_recorded_current(hot_walk):
     rise = sol.y[0][-1] - START_C
     assert rise > 1.0
     assert result.winding_temperature_c[-1, j] - START_C == pytest.approx(rise, rel=0.03)
+
+
+def test_print_thermal_warns_on_stderr(hot_walk, capsys):
+    from rh2_sim.walk.thermal import print_thermal
+
+    _, s = hot_walk
+    print_thermal(s)
+    out, err = capsys.readouterr()
+    assert out.startswith("winding temperature (ambient 25 °C, start 154.9 °C), peak: ")
+    assert err.splitlines() == over_limit_warnings(s)
+
+
+@pytest.mark.parametrize("argv, expected", [
+    ([], None),
+    (["--thermal", "off"], None),
+    (["--thermal", "on"], ThermalConditions(25.0, 25.0)),
+    (["--ambient-c", "30"], ThermalConditions(30.0, 30.0)),
+    (["--initial-temperature-c", "60"], ThermalConditions(25.0, 60.0)),
+    (["--thermal", "on", "--ambient-c", "-5", "--initial-temperature-c", "10"],
+     ThermalConditions(-5.0, 10.0)),
+])
+def test_the_options_turn_the_model_on(argv, expected):
+    import argparse
+
+    from rh2_sim.commands.options import add_thermal_arguments, thermal_conditions
+
+    parser = argparse.ArgumentParser()
+    add_thermal_arguments(parser)
+    assert thermal_conditions(parser.parse_args(argv)) == expected
