@@ -24,6 +24,10 @@ Usage: ``PYTHONPATH=. python scripts/thermal_walk.py [--ambient-c 25]``
    the stride repeated for 10 steps.
 4. Extrapolate to 10, 50, 200 steps; the time and steps to each winding's limit; steady
    state (or thermal runaway when α I² R_m (R_th1 + R_th2) ≥ 1).
+5. The method on a long periodic full simulation, which the falling walk cannot give: the
+   joint benchmark (feasible, pidff, 5 Hz reference + 15 Hz load: a 0.2 s period) for
+   ``--fixture-s`` seconds with the thermal model on; the duty cycle taken from five
+   periods after 1 s predicts the winding at the end, against MuJoCo's thermal state.
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -140,6 +145,8 @@ def main() -> None:
     ap.add_argument("--ambient-c", type=float, default=25.0)
     ap.add_argument("--cache", type=Path, default=None, metavar="FILE.npz",
                     help="keep the simulated walk here and reuse it when it exists")
+    ap.add_argument("--fixture-s", type=float, default=100.0,
+                    help="length of the periodic fixture check [s] (0: skip it)")
     args = ap.parse_args()
     ta = args.ambient_c
     run = simulated_walk(ta, args.cache)
@@ -215,6 +222,8 @@ def main() -> None:
         if "knee" in n:
             print(f"  {n}: T_w tick-by-tick {x_tile[0]:.3f} °C, duty cycle {x_duty[0]:.3f} °C")
     print(f"  worst relative difference of the rise, all joints: {100 * worst:.2f} %")
+    if args.fixture_s > 0:
+        fixture_check(ta, args.fixture_s)
     extrapolate("A: the first step (complete)", ms, acts, names, ta, period)
     if ss1.sum() > 0:
         ds0 = (t >= s0["touchdown_s"] - 1e-9) & (t < stop - 1e-9)
@@ -224,6 +233,38 @@ def main() -> None:
                 for j, n in enumerate(names)}
         extrapolate("B: the second step's single support (its last before the fall) + the "
                     "first step's double support, mirrored", ms_b, acts, names, ta, period)
+
+def fixture_check(ambient_c: float, duration_s: float) -> None:
+    """Step 5 of the module docstring (the benchmark's private simulator, for the housing
+    recorder)."""
+    from rh2_sim.simulation import WindingTemperatureRecorder
+    from rh2_sim.studies.benchmark import _simulate, thermal_fixture_params
+    from rh2_sim.studies.gains import build_controllers, load_gains, load_identified_model
+    from rh2_sim.studies.scenario import load_scenario as load_joint_scenario
+
+    cond = ThermalConditions(ambient_c)
+    sc = replace(load_joint_scenario("feasible"), duration_s=duration_s, pre_roll_s=0.0)
+    params = thermal_fixture_params(cond)
+    controllers = build_controllers(["pidff"], load_gains(sc.gains), load_identified_model())
+    windings, housing = WindingTemperatureRecorder(), HousingRecorder()
+    rec, _, _ = _simulate(sc, controllers, None, params, None, False, cond, (windings, housing))
+    t, t_w, t_h = rec.time_s, windings.result()[:, :, 0], housing.result()
+    dt = float(t[1] - t[0])
+    motor = params.actuator.motor
+    i2 = effective_square_current(t_w, t_h, dt, [motor])[:, 0]
+    w = (t >= 1.0 - 1e-9) & (t < 2.0 - 1e-9)  # five periods of 0.2 s
+    k0 = int(np.flatnonzero(t >= 2.0 - 1e-9)[0])
+    x, _, _ = duty_cycle_temperature(motor.thermal, motor.resistance_ohm, float(i2[w].mean()),
+                                     ambient_c, (t_w[k0, 0], t_h[k0, 0]), t[-1] - t[k0])
+    sim = t_w[-1, 0]
+    print(f"\nmethod check on a periodic full simulation (joint benchmark, feasible, pidff, "
+          f"{duration_s:g} s = {duration_s / 0.2:.0f} periods of 0.2 s): duty cycle of "
+          f"t = 1–2 s, I_rms {math.sqrt(i2[w].mean()):.3f} A, from the state at 2 s: T_w at "
+          f"{t[-1]:.1f} s {x[0]:.3f} °C vs the simulation {sim:.3f} °C (rise "
+          f"{sim - t_w[k0, 0]:.3f} K, difference {100 * (x[0] - sim) / (sim - t_w[k0, 0]):.2f} "
+          f"% of it); the tick-sampled current would give I_rms "
+          f"{math.sqrt(np.mean(rec.current_a[w, 0, 0] ** 2)):.3f} A")
+
 
 def extrapolate(label, ms, acts, names, ta, period) -> None:
     """The duty-cycle table for the stride-mean square currents ``ms`` (joint → A²)."""
