@@ -73,7 +73,7 @@ def test_constant_current_rises_as_the_closed_form_to_p_times_r_th():
                   [1 / (r1 * c_h), -(1 / r1 + 1 / r2) / c_h]])
     steady = np.linalg.solve(a, [-p / c_w, 0.0])  # rise above ambient at t → ∞
     assert steady[0] == pytest.approx(p * (r1 + r2), rel=1e-12)
-    rise = np.array([(np.eye(2) - scipy.linalg.expm(a * tk)) @ steady for tk in t])[:, 0]
+    rise = ((np.eye(2) - scipy.linalg.expm(a * t[:, None, None])) @ steady)[:, 0]
     delta_t = p * (r1 + r2)
     np.testing.assert_allclose(temp - 25.0, rise, atol=0.01 * delta_t)
     assert temp[-1] - 25.0 == pytest.approx(delta_t, rel=0.01)
