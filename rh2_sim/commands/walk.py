@@ -10,7 +10,12 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from rh2_sim.commands.options import add_controllers, add_no_progress, add_scenario
+from rh2_sim.commands.options import (
+    add_controllers,
+    add_no_progress,
+    add_scenario,
+    add_thermal_arguments,
+)
 from rh2_sim.physics_steps import WALK_PHYSICS_STEP_S
 
 __all__ = ["add_arguments", "run", "EXIT_FELL"]
@@ -38,6 +43,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--rerun", type=Path, default=None, metavar="FILE.rrd",
                         help="also record the first controller's run for Rerun, open it with "
                              "`rh2-sim view` (default: none)")
+    add_thermal_arguments(parser)
     add_no_progress(parser)
 
 
@@ -69,7 +75,7 @@ def _ticker(bar, task):
 def run(args: argparse.Namespace) -> int:
     import sys
 
-    from rh2_sim.commands.options import controller_names, scenario_arg
+    from rh2_sim.commands.options import controller_names, scenario_arg, thermal_conditions
     from rh2_sim.errors import ConfigError
     from rh2_sim.memory import check_fits, format_seconds
     from rh2_sim.planning import load_scenario, plan_gait
@@ -82,14 +88,17 @@ def run(args: argparse.Namespace) -> int:
     from rh2_sim.walk.outputs import write_run_dir
     from rh2_sim.walk.report import print_comparison, print_walk
     from rh2_sim.walk.run import walk_recording_bytes
+    from rh2_sim.walk.thermal import print_thermal
 
     scenario = load_scenario(resolve_scenario_path(Path(scenario_arg(args))))
     names = controller_names(args.controllers or scenario.closed_loop.controller)
     # every input is checked before the (slow) planning and simulation
     if args.gains is not None and not args.gains.is_file():
         raise ConfigError(f"--gains: no gains file {str(args.gains)!r}")
+    thermal = thermal_conditions(args)
     configs = {name: WalkConfig(scenario=scenario, controller=name, noise_seed=args.seed,
-                                physics_step_s=args.physics_step, gains_path=args.gains)
+                                physics_step_s=args.physics_step, gains_path=args.gains,
+                                thermal=thermal)
                for name in names}
     for config in configs.values():  # the whole gains file, strictly (rh2_sim.gains_file)
         assert config.gains_path is not None  # WalkConfig.__post_init__ resolves it
@@ -111,6 +120,7 @@ def run(args: argparse.Namespace) -> int:
         summary = summarize(result)
         results[name] = (result, summary)
         print_walk(summary)
+        print_thermal(summary)
     comparison = None
     if len(names) > 1:
         comparison = {n: {"fell": s["fell"], "diverged": s["diverged"], "joints": s["joints"],

@@ -10,7 +10,8 @@ For a joint named ``j`` whose link hinge ``j`` already exists, :func:`add_joint_
   length: the flexible joint of Eq. 7 (the spring torque reaches the rotor divided by N);
 - actuator ``j_motor``: a ``<dcmotor>`` with inductance (current as activation state),
   voltage clamp, the driver's Siciliano loop as on-board controller (inputs ``pos vel ff``),
-  or a raw ``voltage`` input for open-loop use; its controls are delayed by T_ca;
+  or a raw ``voltage`` input for open-loop use; its controls are delayed by T_ca; with
+  ``thermal`` conditions also its winding-temperature state (:mod:`rh2_sim.plant.thermal`);
 - sensors ``j_link_pos`` (absolute encoder, delayed by T_sc) and ``j_motor_pos``.
 
 Encoder quantisation (``params.encoder``, :mod:`rh2_sim.params.encoder`) is applied by the
@@ -40,7 +41,9 @@ import numpy as np
 
 from rh2_sim.errors import ParameterError
 from rh2_sim.params import ActuatorParams, BusParams
+from rh2_sim.params.thermal import ThermalConditions
 from rh2_sim.plant.motor_map import MotorMap
+from rh2_sim.plant.thermal import DriveThermal, mujoco_thermal
 
 __all__ = ["DriveElements", "add_joint_drive", "delay_steps", "MAX_HISTORY_S"]
 
@@ -89,6 +92,8 @@ class DriveElements:
     Coulomb friction to C_t + μ |τ_fl| / (α_m N) before each physics step."""
     torque_transfer: float = 1.0
     """α_m [-], for the motor-side reflection of μ |τ_fl|."""
+    thermal: DriveThermal | None = None
+    """The winding-temperature model (:mod:`rh2_sim.plant.thermal`); ``None``: off."""
 
 
 def delay_steps(field: str, delay_s: float, timestep_s: float) -> int:
@@ -112,6 +117,7 @@ def add_joint_drive(
     axis: tuple[float, float, float] | np.ndarray = (0.0, 0.0, 1.0),
     design: ActuatorParams | None = None,
     closed_loop: bool = True,
+    thermal: ThermalConditions | None = None,
 ) -> DriveElements:
     """Add the drive of hinge ``link_joint`` to ``spec``.
 
@@ -126,6 +132,9 @@ def add_joint_drive(
         design: the parameters the driver's gains were designed for (default: ``params``).
         closed_loop: the driver's Siciliano loop with inputs ``(pos, vel, ff)`` [motor rad,
             rad/s, N·m]; ``False`` gives a raw terminal-voltage input instead [MuJoCo V].
+        thermal: the run's thermal conditions: the dcmotor gets its winding-temperature
+            state (R(T) in its electrics, :mod:`rh2_sim.plant.thermal`) from
+            ``params.motor.thermal``; ``None`` (the default): no thermal state.
     """
     dt = spec.option.timestep
     n_sc = delay_steps("bus.sensor_delay_s", bus.sensor_delay_s, dt)
@@ -139,6 +148,14 @@ def add_joint_drive(
     gear, fr, motor = params.gear, params.friction, params.motor
     mmap = MotorMap.build(params, design)
     name = link_joint
+    drive_thermal = None
+    if thermal is not None:
+        if motor.thermal is None:
+            raise ParameterError(f"{name}.motor.thermal", None,
+                                 "the motor's thermal data ([thermal.<motor>] in the "
+                                 "actuator file) when the thermal model is on")
+        thermal.check_limit(f"{name}.motor.thermal", motor.thermal)
+        drive_thermal = DriveThermal(motor.thermal, thermal)
 
     rotor = parent.add_body(name=f"{name}_rotor", pos=list(pos))
     rotor.explicitinertial = True
@@ -191,6 +208,9 @@ def add_joint_drive(
         inductance=[motor.inductance_h, 0.0],
         controller=controller,
         ctrlspec=ctrlspec,
+        **({} if drive_thermal is None else
+           {"thermal": mujoco_thermal(drive_thermal.params, drive_thermal.conditions,
+                                      mmap.scale)}),
     )
     if n_ca > 0 and not params.encoder.motor_counts_per_rev:
         act.nsample = n_ca
@@ -233,4 +253,5 @@ def add_joint_drive(
         motor_encoder_step_rad=params.encoder.motor_resolution_rad,
         load_friction_coefficient=fr.load_coefficient,
         torque_transfer=gear.torque_transfer,
+        thermal=drive_thermal,
     )

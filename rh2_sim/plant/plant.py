@@ -17,6 +17,7 @@ import numpy as np
 from rh2_sim.errors import ConfigError
 from rh2_sim.params.encoder import quantise_rad
 from rh2_sim.plant.drive import DriveElements
+from rh2_sim.plant.thermal import HousingNodes, has_thermal
 
 __all__ = ["Plant"]
 
@@ -83,10 +84,12 @@ class Plant:
         self.rotor_dof = m.jnt_dofadr[rotor_j]
         self.motor_actuator = motor_a
         self.ctrl_adr = m.actuator_ctrladr[motor_a]
-        # dcmotor activations: [integrator (if the driver has K_I), current]
+        # dcmotor activations: [integrator (if the driver has K_I), winding temperature
+        # (if thermal), current]
         actnum = m.actuator_actnum[motor_a]
+        thermal = has_thermal(m, motor_a)
         self.current_adr = m.actuator_actadr[motor_a] + actnum - 1
-        self.integrator_adr = np.where(actnum > 1, m.actuator_actadr[motor_a], -1)
+        self.integrator_adr = np.where(actnum - thermal > 1, m.actuator_actadr[motor_a], -1)
         self._has_integrator = self.integrator_adr >= 0
         self.link_sensor_adr = m.sensor_adr[sens]
         self.link_sensor_id = sens
@@ -136,6 +139,13 @@ class Plant:
         (attached by the closed loop), which says the command in effect at each step."""
         self._init_transmission(grid)
         self._apply_constant_forces()
+        self.thermal: HousingNodes | None = None
+        """The winding-temperature model's housings (``None``: the model is off)."""
+        if thermal.any():
+            if not thermal.all():
+                raise ValueError("the thermal model is on for some drives only")
+            self.thermal = HousingNodes(m, self.data, motor_a, self.current_adr - 1,
+                                        name(grid, "thermal"))
 
     # -- state -----------------------------------------------------------------------------
     def reset(self, link_position_rad: np.ndarray | float | None = None,
@@ -151,6 +161,8 @@ class Plant:
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)
         self._apply_constant_forces()
+        if self.thermal is not None:
+            self.thermal.reset()
         if qpos is not None:
             d.qpos[:] = qpos
         if link_position_rad is not None:
@@ -184,7 +196,7 @@ class Plant:
         self.data.qfrc_applied[self.rotor_dof] = -self.coulomb_asymmetry_nm
 
     def step(self, n_steps: int = 1) -> None:
-        """Advance the physics by ``n_steps`` steps."""
+        """Advance the physics by ``n_steps`` steps (then the housings, if thermal)."""
         if self._any_motor_quantised:
             self._quantised_steps(n_steps)
         elif self._load_friction:
@@ -193,6 +205,8 @@ class Plant:
                 mujoco.mj_step(self.model, self.data)
         else:
             mujoco.mj_step(self.model, self.data, n_steps)
+        if self.thermal is not None:
+            self.thermal.advance(n_steps * self.model.opt.timestep)
 
     def _quantised_steps(self, n_steps: int, load_forces: np.ndarray | None = None) -> None:
         """``n_steps`` physics steps with the quantised motor encoder in the drivers' loop
@@ -270,12 +284,14 @@ class Plant:
         m, d, qfrc, index = self.model, self.data, self.data.qfrc_applied, self._load_index
         if self._any_motor_quantised:
             self._quantised_steps(len(tau_nm), -np.reshape(tau_nm, (len(tau_nm), -1)))
-            return
-        for force in -np.reshape(tau_nm, (len(tau_nm), -1)):
-            qfrc[index] = force
-            if self._load_friction:
-                self._update_load_friction()
-            mujoco.mj_step(m, d)
+        else:
+            for force in -np.reshape(tau_nm, (len(tau_nm), -1)):
+                qfrc[index] = force
+                if self._load_friction:
+                    self._update_load_friction()
+                mujoco.mj_step(m, d)
+        if self.thermal is not None:
+            self.thermal.advance(len(tau_nm) * m.opt.timestep)
 
     # -- readings ---------------------------------------------------------------------------
     @property
@@ -356,6 +372,13 @@ class Plant:
     def current_a(self) -> np.ndarray:
         """Armature current i [A] (MuJoCo's current divided by the K_t/K_b scale)."""
         return self.data.act[self.current_adr] / self.scale
+
+    def winding_temperature_c(self) -> np.ndarray:
+        """Winding temperature T_w [°C] (:mod:`rh2_sim.plant.thermal`); raises when the
+        thermal model is off."""
+        if self.thermal is None:
+            raise ValueError("the plant has no thermal model")
+        return self.thermal.winding_c()
 
     def driver_integrator(self) -> np.ndarray:
         """The driver's integral state ∫(r − θ_m) dt [rad·s] (0 where it has none)."""

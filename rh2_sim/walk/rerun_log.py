@@ -4,7 +4,8 @@ Entities: ``world/robot/<body>`` (transform over time; its geoms as static shape
 ``world/com`` and ``world/<side>_sole`` (points over time) with planned paths as static
 line strips, ``joints/<joint>/{reference,actual}`` [deg], ``load/<joint>`` [N·m],
 ``current/<joint>`` [A], and the balance entities of :mod:`rh2_sim.walk.rerun_balance`
-(footsteps, support polygon, ZMP, DCM, contact forces, pushes, phases). Timeline ``time``
+(footsteps, support polygon, ZMP, DCM, contact forces, pushes, phases); with the thermal
+model on ``temperature/<joint>`` [°C] (winding) and a panel of them. Timeline ``time``
 (seconds of simulation). Rerun is imported here only, when a recording is asked for.
 """
 
@@ -25,13 +26,16 @@ __all__ = ["save_rerun"]
 _KEY_JOINTS = ("knee", "ankle_pitch", "ankle_roll")
 
 
-def _blueprint(rrb, swing: str):
+def _blueprint(rrb, swing: str, thermal: bool = False):
     """The default layout: the 3-D view (its eye follows the trunk from behind on the
     robot's right, so the robot stays in view however far it walks), the swing leg's
     joints and the loads, the balance series and the phase log."""
     series = [rrb.TimeSeriesView(origin=f"joints/{swing}_{j}", name=f"{swing} {j} [deg]")
               for j in _KEY_JOINTS]
     series.append(rrb.TimeSeriesView(origin="load", name="loads [N·m]"))
+    if thermal:
+        series.append(rrb.TimeSeriesView(origin="temperature",
+                                         name="winding temperature [°C]"))
     eye = rrb.EyeControls3D(position=[-1.2, -1.6, 1.3], look_target=[0.0, 0.0, 0.4],
                             eye_up=[0.0, 0.0, 1.0], tracking_entity="world/robot/trunk")
     return rrb.Blueprint(rrb.Horizontal(
@@ -81,7 +85,8 @@ def save_rerun(result: WalkResult, path: str | Path) -> Path:
 
     swing = swing_foot(result.plan.gait)
     rec = rr.RecordingStream("rh2_sim_walk")
-    rec.save(str(path), default_blueprint=_blueprint(rrb, swing))
+    thermal = result.winding_temperature_c
+    rec.save(str(path), default_blueprint=_blueprint(rrb, swing, thermal is not None))
     with rec:
         _static_geometry(rr, result)
         t = result.time_s
@@ -116,6 +121,9 @@ def save_rerun(result: WalkResult, path: str | Path) -> Path:
                             columns=rr.Scalars.columns(scalars=jr.current_a[:, 0, j]))
             rr.send_columns(f"error/{name}", indexes=times, columns=rr.Scalars.columns(
                 scalars=np.degrees(jr.error_rad[:, 0, j])))
+            if thermal is not None:
+                rr.send_columns(f"temperature/{name}", indexes=times,
+                                columns=rr.Scalars.columns(scalars=thermal[:, j]))
         rr.log("joints", rr.SeriesLines(widths=1.5), static=True)
         log_balance(rr, result)
     rec.flush()
