@@ -73,6 +73,8 @@ class WholeBodyIK:
         self._trunk.configure("trunk", "soft", TRUNK_WEIGHT)
         self.solver = solver
         self.max_iterations_used = 0
+        self.last_residuals = (0.0, 0.0)
+        """:meth:`residuals` of the last :meth:`solve`'s configuration and targets."""
 
     def residuals(self, q: np.ndarray, targets: IKTargets) -> tuple[float, float]:
         """Largest position error [m] and angle error [rad] of ``q`` (Pinocchio FK)."""
@@ -117,6 +119,7 @@ class WholeBodyIK:
         self.max_iterations_used = max(self.max_iterations_used, iteration)
         q = np.array(r.state.q)
         pos_err, ang_err = self.residuals(q, targets)
+        self.last_residuals = (pos_err, ang_err)
         if pos_err > POSITION_TOL_M or ang_err > ANGLE_TOL_RAD:
             joints = q[self.robot.q_index]
             at_limit = [

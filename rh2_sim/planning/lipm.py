@@ -37,3 +37,23 @@ class JerkBasis:
         d0 = np.maximum(t[:, None] - starts[None, :], 0.0)
         d1 = np.maximum(d0 - self.dt_s, 0.0)
         return (d0**3 - d1**3) / 6.0, (d0**2 - d1**2) / 2.0, d0 - d1
+
+    def evaluate(self, jerk: np.ndarray, t_s: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(P u, V u, A u)`` of :meth:`matrices` for jerks ``jerk`` (n_knot, k) [m/s³],
+        each (n_t, k) [m, m/s, m/s²], without forming the matrices: the state at each knot
+        by exact integration of the constant jerks, then the cubic from the knot before."""
+        u = np.asarray(jerk, dtype=float)
+        dt = self.dt_s
+        states = np.zeros((self.n_knot + 1, 3) + u.shape[1:])
+        for j in range(self.n_knot):
+            c, v, a = states[j]
+            states[j + 1] = (c + v * dt + a * dt**2 / 2 + u[j] * dt**3 / 6,
+                             v + a * dt + u[j] * dt**2 / 2, a + u[j] * dt)
+        t = np.clip(np.atleast_1d(np.asarray(t_s, dtype=float)), self.t0_s, self.t_end_s)
+        j = np.clip(np.floor((t - self.t0_s) / dt).astype(int), 0, max(self.n_knot - 1, 0))
+        tau = (t - self.t0_s - j * dt).reshape((-1,) + (1,) * (u.ndim - 1))
+        c, v, a = states[j, 0], states[j, 1], states[j, 2]
+        uj = u[j] if self.n_knot else np.zeros_like(c)
+        return (c + v * tau + a * tau**2 / 2 + uj * tau**3 / 6,
+                v + a * tau + uj * tau**2 / 2, a + uj * tau)

@@ -79,6 +79,15 @@ def _supports(schedule: ContactSchedule, phase: np.ndarray) -> tuple[np.ndarray,
     return padded[phase], counts[phase]
 
 
+def _margins_m(polygons: tuple, phase: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Distance [m] of each point (n, 2) inside the polygon of its phase, shape (n,)."""
+    out = np.empty(points.shape[0])
+    for k in np.unique(phase):
+        sel = phase == k
+        out[sel] = polygons[k].margin_m(points[sel])
+    return out
+
+
 def _check_velocity_limits(robot: HumanoidModel, t: np.ndarray, qd: np.ndarray,
                            gait: Gait) -> float:
     """The largest |θ̇| / limit of the plan; refuse a plan above 1, naming the joint, the time
@@ -112,7 +121,7 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
     zmp = com_plan.zmp_m(t)
     phase = schedule.phase_index(t)
     polygons = schedule.polygons()
-    margin = np.array([polygons[k].margin_m(p) for k, p in zip(phase, zmp, strict=True)])
+    margin = _margins_m(polygons, phase, zmp)
     soles = schedule.sole_states(t)
     left, right = soles["left"], soles["right"]
     yaws = schedule.sole_yaws(t)
@@ -129,7 +138,7 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
         targets = IKTargets(left[0][k], right[0][k], com[k], yaw_rotation(trunk_yaw),
                             float(yl[k]), float(yr[k]))
         q = ik.solve(targets, float(tk))
-        e_pos, e_ang = ik.residuals(q, targets)
+        e_pos, e_ang = ik.last_residuals
         pos_err, ang_err = max(pos_err, e_pos), max(ang_err, e_ang)
         task_vel = np.concatenate([left[1][k], zeros2, [wl[k]], right[1][k], zeros2, [wr[k]],
                                    com_vel[k], zeros2, [trunk_rate]])
@@ -141,9 +150,7 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
     velocity_ratio = _check_velocity_limits(robot, t, qd, gait)
     vertices, counts = _supports(schedule, phase)
     whole_body_zmp = multibody_zmp_m(robot.model, q_all, v_all, a_all)
-    whole_body_margin = np.array(
-        [polygons[k].margin_m(p) for k, p in zip(phase, whole_body_zmp, strict=True)]
-    )
+    whole_body_margin = _margins_m(polygons, phase, whole_body_zmp)
     timing = scenario.timing
     steps = gait.footsteps
     metadata = {

@@ -49,3 +49,58 @@ def test_jerk_basis_matches_integration():
             ]
         )
     np.testing.assert_allclose([p @ jerk, v @ jerk, a @ jerk], c[:, None], atol=1e-14)
+
+
+def test_jerk_basis_evaluates_without_matrices_as_with_them():
+    """``evaluate`` (knot states, then the cubic) equals the matrices' products at knots,
+    between knots and outside the window (clipped)."""
+    basis = JerkBasis(t0_s=0.5, dt_s=0.01, n_knot=20)
+    jerk = np.random.default_rng(2).normal(size=(20, 2))
+    t = np.concatenate([[0.0, 0.5, 0.7, 0.7 + 1e-12, 1.0], np.linspace(0.5, 0.7, 37)])
+    for mat, fast in zip(basis.matrices(t), basis.evaluate(jerk, t), strict=True):
+        np.testing.assert_allclose(fast, mat @ jerk, rtol=0, atol=1e-15)
+
+
+def test_sparse_qp_finds_the_constrained_optimum_exactly():
+    """min |z − c|² on the plane z₀ + z₁ + z₂ = 1 with z ≤ 0.4: the optimum (by hand,
+    KKT) has the two clipped coordinates at 0.4 and the third at 0.2."""
+    import scipy.sparse as sp
+
+    from rh2_sim.planning.sparse_qp import solve_sparse_qp
+
+    c = np.array([1.0, 0.9, 0.0])
+    z = solve_sparse_qp(2.0 * sp.eye(3), -2.0 * c, sp.csr_matrix(np.ones((1, 3))),
+                        np.array([1.0]), sp.eye(3), np.full(3, 0.4))
+    np.testing.assert_allclose(z, [0.4, 0.4, 0.2], rtol=0, atol=1e-14)
+
+
+def test_sparse_qp_refuses_constraints_that_admit_no_point():
+    import pytest
+    import scipy.sparse as sp
+
+    from rh2_sim.planning.sparse_qp import QPInfeasibleError, solve_sparse_qp
+
+    with pytest.raises(QPInfeasibleError):  # z₀ = 1 and z₀ ≤ 0.5
+        solve_sparse_qp(sp.eye(2), np.zeros(2), sp.csr_matrix([[1.0, 0.0]]), np.array([1.0]),
+                        sp.csr_matrix([[1.0, 0.0]]), np.array([0.5]))
+
+
+def test_a_margin_wider_than_the_sole_is_refused_naming_the_margin():
+    """No CoM plan keeps the ZMP 7 cm inside a 12 cm wide sole: the sparse QP's
+    divergence becomes the planner's one-line refusal."""
+    import dataclasses
+    from pathlib import Path
+
+    import pytest
+
+    from rh2_sim.planning import HumanoidModel, load_scenario
+    from rh2_sim.planning.infeasible import InfeasiblePlanError
+    from rh2_sim.planning.planner import schedule_and_com
+
+    here = Path(__file__).resolve().parent
+    sc = load_scenario(here.parents[1] / "gaits" / "acyclic_step.toml")
+    sc = dataclasses.replace(sc, robot=dataclasses.replace(sc.robot,
+                                                           urdf_path=here / "biped_test.urdf"),
+                             com=dataclasses.replace(sc.com, zmp_margin_m=0.07))
+    with pytest.raises(InfeasiblePlanError, match=r"no CoM plan keeps the ZMP 0\.07 m inside"):
+        schedule_and_com(sc, HumanoidModel(sc.robot))
