@@ -96,8 +96,10 @@ class WholeBodyIK:
         ang.append(np.linalg.norm(pin.log3(targets.trunk_rotation.T @ trunk)))
         return float(max(pos)), float(max(ang))
 
-    def solve(self, targets: IKTargets, time_s: float) -> np.ndarray:
-        """Configuration q (nq,) reaching ``targets``; raises if it cannot."""
+    def solve(self, targets: IKTargets, time_s: float,
+              initial_q: np.ndarray | None = None) -> np.ndarray:
+        """Configuration q (nq,) reaching ``targets``; raises if it cannot. The Newton
+        iterations start from ``initial_q`` (nq,) if given, else from the last solution."""
         left, right = np.eye(4), np.eye(4)
         left[:3, 3], right[:3, 3] = targets.left_sole_m, targets.right_sole_m
         if targets.left_yaw_rad != 0.0:
@@ -109,6 +111,9 @@ class WholeBodyIK:
         self._com.target_world = np.asarray(targets.com_m, dtype=float)
         self._trunk.R_world_frame = np.asarray(targets.trunk_rotation, dtype=float)
         r = self.robot.placo_robot
+        if initial_q is not None:
+            r.state.q = np.asarray(initial_q, dtype=float)
+            r.update_kinematics()
         iteration = 0
         while iteration < MAX_ITERATIONS:
             iteration += 1

@@ -13,6 +13,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from rh2_sim.errors import ParameterError
 from rh2_sim.planning.contact_schedule import ContactSchedule
@@ -131,13 +132,14 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
     nq, nv = robot.model.nq, robot.model.nv
     q_all, v_all, a_all = np.empty((t.size, nq)), np.empty((t.size, nv)), np.empty((t.size, nv))
     pos_err = ang_err = 0.0
+    guess = None
     for k, tk in enumerate(t):
         # the trunk heads midway between the soles (each hip yaws half their difference)
         trunk_yaw, trunk_rate, trunk_acc = (0.5 * (yl[k] + yr[k]), 0.5 * (wl[k] + wr[k]),
                                             0.5 * (al[k] + ar[k]))
         targets = IKTargets(left[0][k], right[0][k], com[k], yaw_rotation(trunk_yaw),
                             float(yl[k]), float(yr[k]))
-        q = ik.solve(targets, float(tk))
+        q = ik.solve(targets, float(tk), guess)
         e_pos, e_ang = ik.last_residuals
         pos_err, ang_err = max(pos_err, e_pos), max(ang_err, e_ang)
         task_vel = np.concatenate([left[1][k], zeros2, [wl[k]], right[1][k], zeros2, [wr[k]],
@@ -146,6 +148,9 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
                                    com_acc[k], zeros2, [trunk_acc]])
         q_all[k] = q
         v_all[k], a_all[k] = rates.solve(q, task_vel, task_acc)
+        if k + 1 < t.size:  # start the next sample's Newton iterations from the Taylor step
+            dt = t[k + 1] - tk
+            guess = pin.integrate(robot.model, q, v_all[k] * dt + 0.5 * a_all[k] * dt**2)
     qd = v_all[:, robot.v_index]
     velocity_ratio = _check_velocity_limits(robot, t, qd, gait)
     vertices, counts = _supports(schedule, phase)
