@@ -72,14 +72,15 @@ def _footstep(foot: str, xy, yaw: float, length: float, width: float) -> placo.F
     return step
 
 
-def plan_placo(scenario, robot_model: HumanoidModel, gait, com_start_xy):
+def plan_placo(scenario, gait, com_start_xy, dt: float | None = None):
     """placo's trajectory for ``gait``'s footsteps and phase durations: (trajectory,
-    seconds spent in ``plan``, [(time [s], phase)] of its ZMP constraints)."""
+    wall and CPU seconds spent in ``plan``, [(time [s], phase)] of its ZMP constraints);
+    ``dt`` its LIPM step [s], default ``timing.planning_dt_s``."""
     spec = scenario.robot
     text = placo_urdf_text(Path(spec.urdf_path), {"left": spec.left_sole_frame,
                                                   "right": spec.right_sole_frame})
     robot = placo.HumanoidRobot(str(Path(spec.urdf_path).parent), 0, text)
-    dt = scenario.timing.planning_dt_s
+    dt = dt or scenario.timing.planning_dt_s
     moving = [p for p in gait.phases[1:-1] if p.duration_s > 0.0]
     single = [p.duration_s for p in moving if p.kind == "single_support"]
     params = placo.HumanoidParameters()
@@ -117,28 +118,30 @@ def plan_placo(scenario, robot_model: HumanoidModel, gait, com_start_xy):
         n = wpg.support_default_timesteps(support)
         knots += [(phase.start_s + phase.duration_s * (i + 1) / n, phase) for i in range(n)]
     com0 = np.array([com_start_xy[0], com_start_xy[1], scenario.com.height_m])
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     trajectory = wpg.plan(supports, com0, t0)
-    return trajectory, time.perf_counter() - start, knots
+    return trajectory, time.perf_counter() - start, time.process_time() - cpu, knots
 
 
-def compare(path: Path, repeats: int) -> dict:
+def compare(path: Path, repeats: int, placo_dt_s: float | None = None) -> dict:
     scenario = load_scenario(path)
     robot = HumanoidModel(scenario.robot)
     gait = scenario_gait(scenario, robot.neutral_soles_m())
-    ours_s = []
+    ours_s, ours_cpu = [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         schedule, com_plan, _ = schedule_and_com(scenario, robot, gait)
         ours_s.append(time.perf_counter() - start)
+        ours_cpu.append(time.process_time() - cpu)
     t0, t1 = gait.moving_span_s
     t_all = _control_times_s(gait.duration_s, scenario.timing.control_dt_s)
     t = t_all[(t_all >= t0) & (t_all <= t1 - 1e-9)]
-    placo_s = []
+    placo_s, placo_cpu = [], []
     for _ in range(repeats):
-        trajectory, seconds, placo_knots = plan_placo(scenario, robot, gait,
-                                                      com_plan.start_xy_m)
+        trajectory, seconds, cpu, placo_knots = plan_placo(scenario, gait, com_plan.start_xy_m,
+                                                           placo_dt_s)
         placo_s.append(seconds)
+        placo_cpu.append(cpu)
     omega = np.sqrt(float(np.linalg.norm(robot.model.gravity.linear)) / scenario.com.height_m)
     schedule = ContactSchedule(gait, scenario.robot.sole_length_m, scenario.robot.sole_width_m)
     polygons, phase = schedule.polygons(), schedule.phase_index(t)
@@ -169,11 +172,11 @@ def compare(path: Path, repeats: int) -> dict:
         "ours": {"margin_mm": margin_mm(ours_zmp),
                  "knot_margin_mm": margin_mm(com_plan.zmp_m(knots - 1e-6), knot_phase),
                  "peak_jerk": float(np.linalg.norm(ours_jerk, axis=1).max()),
-                 "time_s": min(ours_s)},
+                 "time_s": min(ours_s), "cpu_s": min(ours_cpu)},
         "placo": {"margin_mm": margin_mm(placo_zmp),
                   "knot_margin_mm": margin_mm(placo_knot_zmp, placo_knot_phase),
                   "peak_jerk": float(np.linalg.norm(placo_jerk, axis=1).max()),
-                  "time_s": min(placo_s)},
+                  "time_s": min(placo_s), "cpu_s": min(placo_cpu)},
         "com_gap_mm": 1e3 * float(np.linalg.norm(ours_pos[:, :2] - placo_pos[:, :2],
                                                  axis=1).max()),
         "required_margin_mm": 1e3 * scenario.com.zmp_margin_m,
@@ -185,16 +188,20 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("gaits", nargs="*", type=Path,
                         default=[REPO / "gaits" / "walk_forward.toml"])
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--placo-dt", type=float, default=None,
+                        help="placo's LIPM step [s] (default: the scenario's planning_dt_s)")
     args = parser.parse_args(argv)
     print("| gait | planner | ZMP margin, control clock [mm] | at the planning knots [mm] | "
-          "peak CoM jerk [m/s³] | CoM planning [s] | CoM gap [mm] |")
+          "peak CoM jerk [m/s³] | CoM planning wall / CPU [s] | CoM gap [mm] |")
     print("|---|---|---|---|---|---|---|")
     for path in args.gaits:
-        r = compare(path, args.repeats)
-        for who, label in (("ours", "rh2-sim QP"), ("placo", "placo WPG")):
+        r = compare(path, args.repeats, args.placo_dt)
+        placo_label = "placo WPG" + (f" ({1e3 * args.placo_dt:g} ms)" if args.placo_dt else "")
+        for who, label in (("ours", "rh2-sim QP"), ("placo", placo_label)):
             m = r[who]
             print(f"| {r['gait']} ({r['steps']} steps) | {label} | {m['margin_mm']:.1f} | "
-                  f"{m['knot_margin_mm']:.1f} | {m['peak_jerk']:.1f} | {m['time_s']:.3f} | "
+                  f"{m['knot_margin_mm']:.1f} | {m['peak_jerk']:.1f} | {m['time_s']:.2f} / "
+                  f"{m['cpu_s']:.2f} | "
                   f"{r['com_gap_mm']:.1f} |", flush=True)
     print(f"required margin: {r['required_margin_mm']:g} mm", file=sys.stderr)
     with open("/proc/loadavg", encoding="ascii") as f:

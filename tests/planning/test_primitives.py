@@ -104,3 +104,63 @@ def test_a_margin_wider_than_the_sole_is_refused_naming_the_margin():
                              com=dataclasses.replace(sc.com, zmp_margin_m=0.07))
     with pytest.raises(InfeasiblePlanError, match=r"no CoM plan keeps the ZMP 0\.07 m inside"):
         schedule_and_com(sc, HumanoidModel(sc.robot))
+
+
+def test_the_sparse_com_qp_is_the_condensed_problems_optimum():
+    """The CoM plan equals the optimum of the same QP condensed on the jerks alone (dense
+    rows: ZMP = start + (P − h/g A) u) and solved by placo's dense solver, as the planner
+    did before: same cost (placo adds 1e-8 |u|²), same hard rows at every knot and control
+    sample, rest at both ends — on the acyclic step of the test biped."""
+    import dataclasses
+    from pathlib import Path
+
+    import placo
+
+    from rh2_sim.planning import HumanoidModel, load_scenario
+    from rh2_sim.planning.planner import schedule_and_com
+    from rh2_sim.planning.zmp_planner import JERK_WEIGHT, ZMP_WEIGHT, _constraint_times
+
+    here = Path(__file__).resolve().parent
+    sc = load_scenario(here.parents[1] / "gaits" / "acyclic_step.toml")
+    sc = dataclasses.replace(sc, robot=dataclasses.replace(sc.robot,
+                                                           urdf_path=here / "biped_test.urdf"))
+    robot = HumanoidModel(sc.robot)
+    schedule, plan, control = schedule_and_com(sc, robot)
+    basis, start = plan.basis, plan.start_xy_m
+    end = schedule.zmp_reference_m(np.array([basis.t_end_s]))[0]
+    t = _constraint_times(basis, control)
+    p, v, a = basis.matrices(t)
+    zmp = p - sc.com.height_m / plan.gravity_m_per_s2 * a
+    zero = np.zeros_like(zmp)
+    rows = {"x": np.hstack([zmp, zero]), "y": np.hstack([zero, zmp])}
+    problem = placo.Problem()
+    u = problem.add_variable(2 * basis.n_knot)
+
+    def affine(m, b):
+        e = u.expr()
+        e.A, e.b = np.ascontiguousarray(m), np.ascontiguousarray(b, dtype=float)
+        return e
+
+    polygons, phases = schedule.polygons(), schedule.phase_index(t)
+    g_rows, h_rows = [], []
+    for k in np.unique(phases):
+        sel = phases == k
+        for nrm, off in zip(*polygons[k].halfplanes(), strict=True):
+            g_rows.append(nrm[0] * rows["x"][sel] + nrm[1] * rows["y"][sel])
+            h_rows.append(np.full(sel.sum(), nrm @ start - off + sc.com.zmp_margin_m))
+    problem.add_constraint(affine(np.vstack(g_rows), np.concatenate(h_rows)) <= 0.0)
+    last = np.vstack([p[-1:], v[-1:], a[-1:]])
+    z3 = np.zeros_like(last)
+    goal = [end[0] - start[0], 0.0, 0.0, end[1] - start[1], 0.0, 0.0]
+    problem.add_constraint(affine(np.block([[last, z3], [z3, last]]), -np.array(goal)) == 0.0)
+    target = schedule.zmp_reference_m(t) - start
+    problem.add_constraint(affine(np.vstack([rows["x"], rows["y"]]),
+                                  -target.T.ravel()) == 0.0).configure("soft", ZMP_WEIGHT)
+    n2 = 2 * basis.n_knot
+    problem.add_constraint(affine(np.eye(n2), np.zeros(n2)) == 0.0).configure("soft",
+                                                                              JERK_WEIGHT)
+    problem.solve()
+    dense = np.asarray(u.value).reshape(2, -1).T
+    np.testing.assert_allclose(plan.jerk_m_per_s3, dense, rtol=0, atol=1e-7)  # [m/s³]
+    np.testing.assert_allclose(plan.evaluate(t)[0][:, :2], start + p @ dense, rtol=0,
+                               atol=1e-12)  # [m]
