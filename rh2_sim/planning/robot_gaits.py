@@ -79,7 +79,7 @@ def planned_gait_torques(path: Path):
     """:class:`~rh2_sim.robot.sizing.GaitTorques` of the gait file ``path``: its plan
     (:func:`~rh2_sim.planning.plan_gait`) by inverse dynamics on its URDF, contacts from the
     plan's gait. Kept per process for the same scenario and URDF bytes (a walk's plan takes
-    tens of seconds; the result is immutable)."""
+    seconds; the result is immutable)."""
     scenario = load_scenario(path)
     urdf = Path(scenario.robot.urdf_path)
     return _gait_torques(Path(path).resolve(), Path(path).read_bytes(), urdf.read_bytes())

@@ -5,9 +5,11 @@ moving span of the gait (every phase but the first and the last, where the robot
 Hard constraints: the ZMP lies inside the support polygon, shrunk by the margin, at every
 planning knot *and* every control-clock sample (so the plan's ZMP — not only the LIPM's
 knots — respects the sole, docs/paper-readings.md §16); the CoM starts and ends at rest. Cost: ZMP
-tracking of the support centres plus a small jerk regulariser. Solved with placo's QP
-(``placo.Problem``). A whole-step problem (not a receding-horizon preview) fits an acyclic
-half step: it starts and ends standing.
+tracking of the support centres plus a small jerk regulariser. Posed sparse (the CoM state
+at each knot is a variable too, :func:`plan_com`) and solved by
+:mod:`rh2_sim.planning.sparse_qp`. A whole-horizon problem (not a receding-horizon
+preview) fits an acyclic step or walk: it starts and ends standing; 40 steps plan in
+seconds.
 """
 
 from __future__ import annotations
@@ -32,7 +34,8 @@ JERK_WEIGHT = 1e-4
 control step; 1e-4 halves the peak CoM jerk (31 m/s³) and keeps ZMP steps below 6 mm."""
 _PLACO_REGULARIZATION = 1e-8
 """Added to the jerk weight [s⁶/m²]: the regularisation of placo's QP (``Problem``), which
-solved this problem before; kept so the plans stay the same."""
+solved this problem (condensed on the jerks, dense) before; kept so the plans stay the
+same."""
 
 
 @dataclass(frozen=True)
