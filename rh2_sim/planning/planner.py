@@ -13,6 +13,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from rh2_sim.errors import ParameterError
 from rh2_sim.planning.contact_schedule import ContactSchedule
@@ -79,6 +80,15 @@ def _supports(schedule: ContactSchedule, phase: np.ndarray) -> tuple[np.ndarray,
     return padded[phase], counts[phase]
 
 
+def _margins_m(polygons: tuple, phase: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Distance [m] of each point (n, 2) inside the polygon of its phase, shape (n,)."""
+    out = np.empty(points.shape[0])
+    for k in np.unique(phase):
+        sel = phase == k
+        out[sel] = polygons[k].margin_m(points[sel])
+    return out
+
+
 def _check_velocity_limits(robot: HumanoidModel, t: np.ndarray, qd: np.ndarray,
                            gait: Gait) -> float:
     """The largest |θ̇| / limit of the plan; refuse a plan above 1, naming the joint, the time
@@ -119,14 +129,15 @@ def _whole_body(robot: HumanoidModel, schedule: ContactSchedule, com_plan: ComPl
     nq, nv = robot.model.nq, robot.model.nv
     q_all, v_all, a_all = np.empty((t.size, nq)), np.empty((t.size, nv)), np.empty((t.size, nv))
     pos_err = ang_err = 0.0
+    guess = None
     for k, tk in enumerate(t):
         # the trunk heads midway between the soles (each hip yaws half their difference)
         trunk_yaw, trunk_rate, trunk_acc = (0.5 * (yl[k] + yr[k]), 0.5 * (wl[k] + wr[k]),
                                             0.5 * (al[k] + ar[k]))
         targets = IKTargets(left[0][k], right[0][k], com[k], yaw_rotation(trunk_yaw),
                             float(yl[k]), float(yr[k]))
-        q = ik.solve(targets, float(tk))
-        e_pos, e_ang = ik.residuals(q, targets)
+        q = ik.solve(targets, float(tk), guess)
+        e_pos, e_ang = ik.last_residuals
         pos_err, ang_err = max(pos_err, e_pos), max(ang_err, e_ang)
         task_vel = np.concatenate([left[1][k], zeros2, [wl[k]], right[1][k], zeros2, [wr[k]],
                                    com_vel[k], zeros2, [trunk_rate]])
@@ -134,6 +145,9 @@ def _whole_body(robot: HumanoidModel, schedule: ContactSchedule, com_plan: ComPl
                                    com_acc[k], zeros2, [trunk_acc]])
         q_all[k] = q
         v_all[k], a_all[k] = rates.solve(q, task_vel, task_acc)
+        if k + 1 < t.size:  # start the next sample's Newton iterations from the Taylor step
+            dt = t[k + 1] - tk
+            guess = pin.integrate(robot.model, q, v_all[k] * dt + 0.5 * a_all[k] * dt**2)
     return q_all, v_all, a_all, pos_err, ang_err, ik
 
 
@@ -164,16 +178,14 @@ def plan_gait(scenario: Scenario, robot: HumanoidModel | None = None,
     zmp = com_plan.zmp_m(t)
     phase = schedule.phase_index(t)
     polygons = schedule.polygons()
-    margin = np.array([polygons[k].margin_m(p) for k, p in zip(phase, zmp, strict=True)])
+    margin = _margins_m(polygons, phase, zmp)
     soles = schedule.sole_states(t)
     left, right = soles["left"], soles["right"]
     qd = v_all[:, robot.v_index]
     velocity_ratio = _check_velocity_limits(robot, t, qd, gait)
     vertices, counts = _supports(schedule, phase)
     whole_body_zmp = multibody_zmp_m(robot.model, q_all, v_all, a_all)
-    whole_body_margin = np.array(
-        [polygons[k].margin_m(p) for k, p in zip(phase, whole_body_zmp, strict=True)]
-    )
+    whole_body_margin = _margins_m(polygons, phase, whole_body_zmp)
     timing = scenario.timing
     steps = gait.footsteps
     metadata = {
