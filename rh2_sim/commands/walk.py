@@ -38,6 +38,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--rerun", type=Path, default=None, metavar="FILE.rrd",
                         help="also record the first controller's run for Rerun, open it with "
                              "`rh2-sim view` (default: none)")
+    parser.add_argument("--stabilizer", choices=("on", "off"), default=None,
+                        help="balance stabilizer on measured state (default: the scenario's "
+                             "[stabilizer] enabled; on for a walk, off for the paper's "
+                             "[step])")
     add_no_progress(parser)
 
 
@@ -56,6 +60,11 @@ def _check_rerun_path(path: Path | None) -> None:
     if not path.absolute().parent.is_dir():
         raise ConfigError(f"--rerun {str(path)!r}: directory {str(path.parent)!r} does not "
                           f"exist; create it or choose another FILE.rrd")
+
+
+def _stabilizer_switch(value: str | None) -> bool | None:
+    """``--stabilizer on|off`` → True/False; not given → None (the scenario's)."""
+    return None if value is None else value == "on"
 
 
 def _ticker(bar, task):
@@ -89,7 +98,9 @@ def run(args: argparse.Namespace) -> int:
     if args.gains is not None and not args.gains.is_file():
         raise ConfigError(f"--gains: no gains file {str(args.gains)!r}")
     configs = {name: WalkConfig(scenario=scenario, controller=name, noise_seed=args.seed,
-                                physics_step_s=args.physics_step, gains_path=args.gains)
+                                physics_step_s=args.physics_step, gains_path=args.gains,
+                                stabilizer=_stabilizer_switch(getattr(args, "stabilizer",
+                                                                      None)))
                for name in names}
     for config in configs.values():  # the whole gains file, strictly (rh2_sim.gains_file)
         assert config.gains_path is not None  # WalkConfig.__post_init__ resolves it

@@ -20,6 +20,7 @@ from rh2_sim.params.bus import BusParams
 from rh2_sim.params.disturbances import PlantErrors, Push
 from rh2_sim.params.faults import BusFaults
 from rh2_sim.params.sensors import SensorNoise
+from rh2_sim.params.stabilizer import StabilizerParams
 from rh2_sim.params.validation import (
     check_choice,
     check_nonnegative,
@@ -387,6 +388,8 @@ class Scenario:
     """How the simulated robot differs from the planned one (``[plant]``)."""
     sensors: SensorNoise = field(default_factory=SensorNoise)
     """Noise of the IMU and ankle force/torque readings (``[sensors]``)."""
+    stabilizer: StabilizerParams = field(default_factory=StabilizerParams)
+    """The balance stabilizer's switch, gains and limits (``[stabilizer]``)."""
 
     def __post_init__(self) -> None:
         check_run_name("name", self.name)
@@ -469,4 +472,6 @@ class Scenario:
             del out["step"]
         if not self.footsteps:
             del out["footsteps"]
+        if self.stabilizer == StabilizerParams():  # written when the scenario sets it
+            del out["stabilizer"]
         return out

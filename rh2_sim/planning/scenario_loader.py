@@ -33,7 +33,7 @@ MOVED_KEYS = {
 """Keys of older walk scenarios → where they are now (refused, naming the new place)."""
 
 _TABLES = ("step", "walk", "footsteps", "timing", "com", "robot", "closed_loop", "bus",
-           "faults", "plant", "sensors", "disturbances")
+           "faults", "plant", "sensors", "disturbances", "stabilizer")
 GAIT_SECTIONS = ("step", "walk", "footsteps")
 """A scenario has exactly one of these (none: the default ``[step]``)."""
 

@@ -35,6 +35,7 @@ def run_closed_loop(
     fault_rng: np.random.Generator | None = None,
     recorders: Sequence[Recorder] = (),
     pushes: PushSchedule | None = None,
+    before_control: Callable[[int, ClosedLoopStepper], None] | None = None,
 ) -> tuple[Recording, np.ndarray]:
     """Run ``duration_s`` of closed loop from rest at θ_d(0); return the joint recording and
     a boolean array (n_sim, n_joint) marking runaway drives.
@@ -50,11 +51,12 @@ def run_closed_loop(
     reset (free-floating robots); the links then start at θ_d(0). Bus faults configured in
     ``timing`` draw from ``fault_rng`` (default: a generator seeded with 0). ``pushes``
     apply external forces at their exact physics steps
-    (:class:`~rh2_sim.simulation.pushes.PushSchedule`).
+    (:class:`~rh2_sim.simulation.pushes.PushSchedule`). ``before_control(k, stepper)`` runs
+    at each tick before the controller (:class:`ClosedLoopStepper`).
     """
     stepper = ClosedLoopStepper(plant, controller, reference, timing, noise, load=load,
                                 raise_on_divergence=raise_on_divergence, fault_rng=fault_rng,
-                                pushes=pushes)
+                                pushes=pushes, before_control=before_control)
     n_tick = stepper.ticks_in(duration_s)
     stepper.reset(initial_qpos)
     joints = JointRecorder()

@@ -78,6 +78,9 @@ class ClosedLoopStepper:
     time, the drive and the quantity; otherwise the drive is flagged in :attr:`diverged` and
     the run goes on. Bus faults configured in ``timing`` draw from ``fault_rng`` (default: a
     generator seeded with 0 at :meth:`reset`, so runs are reproducible).
+    ``before_control(k, stepper)``, if given, runs in :meth:`send` after the encoder is read
+    and before the reference is evaluated and the controller steps (a balance stabilizer
+    reading this tick's sensors and correcting the reference).
     """
 
     t_s: float
@@ -108,7 +111,8 @@ class ClosedLoopStepper:
                  load: LoadSignal | None = None,
                  raise_on_divergence: bool = True,
                  fault_rng: np.random.Generator | None = None,
-                 pushes: PushSchedule | None = None):
+                 pushes: PushSchedule | None = None,
+                 before_control: Callable[[int, ClosedLoopStepper], None] | None = None):
         if not plant.closed_loop:
             raise ConfigError("the closed loop needs a plant built with closed_loop=True")
         if abs(plant.model.opt.timestep - timing.physics_step_s) > 1e-15:
@@ -118,6 +122,7 @@ class ClosedLoopStepper:
         if pushes is not None and load is not None:
             raise ConfigError("the closed loop applies a load signal or pushes, not both")
         self.pushes = pushes
+        self.before_control = before_control
         self.raise_on_divergence = raise_on_divergence
         self._fault_rng = fault_rng
         self.shape = plant.shape
@@ -169,6 +174,8 @@ class ClosedLoopStepper:
             encoder = self.noise(plant.encoder_delayed(faults.extra_sensor_steps()))
             self.sample_valid = faults.sensor_valid(t)
         self.encoder_rad = encoder
+        if self.before_control is not None:  # sees this tick's readings, may change the
+            self.before_control(k, self)     # reference (a balance stabilizer)
         reference = self.reference
         obs = Observation(t, encoder, self.sample_valid, reference(t - self._t_sc),
                           reference(t + self._t_ca))

@@ -36,6 +36,9 @@ class WalkConfig:
     other windows come from the plan's gait); a whole number of control cycles."""
     gains_path: Path | None = None
     """Per-joint gains file; ``None``: the robot's (``models/<robot>/gains.toml``)."""
+    stabilizer: bool | None = None
+    """Balance stabilizer on or off; ``None``: the scenario's (``[stabilizer] enabled``,
+    by default on for a walk, off for the paper's ``[step]``)."""
 
     def __post_init__(self) -> None:
         if not self.controller:
@@ -71,6 +74,8 @@ class WalkConfig:
                                  f"names that include the {len(robot.joint_names)} leg joints "
                                  "the walk drives; missing: " + ", ".join(missing))
         object.__setattr__(self, "gains_path", Path(self.gains_path or robot.gains_path))
+        if self.stabilizer is not None and not isinstance(self.stabilizer, bool):
+            raise ParameterError("stabilizer", self.stabilizer, "True, False or None")
         if self.scenario.disturbances or not self.scenario.plant.nominal:
             from rh2_sim.walk.plant_errors import check_walk_plant  # builds the model
 
@@ -81,6 +86,13 @@ class WalkConfig:
         """The robot the walk simulates: the scenario's ``robot.name`` (its MJCF,
         actuators and gains, :func:`rh2_sim.robot.robot_entry`)."""
         return self.scenario.robot.name
+
+    @property
+    def stabilizer_enabled(self) -> bool:
+        """Whether the balance stabilizer runs (:attr:`stabilizer`)."""
+        if self.stabilizer is not None:
+            return self.stabilizer
+        return self.scenario.stabilizer.enabled_for(self.scenario.kind)
 
     @property
     def seed(self) -> int:

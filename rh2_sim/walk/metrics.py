@@ -12,7 +12,7 @@ from rh2_sim.walk.phases import stance_masks, swing_foot
 from rh2_sim.walk.run import WalkResult
 
 __all__ = ["CURRENT_SATURATION_FRACTION", "joint_metrics", "foot_error_m", "summarize",
-           "divergence", "fault_record"]
+           "divergence", "fault_record", "stabilizer_summary"]
 
 CURRENT_SATURATION_FRACTION = 0.999
 """|i| at or above this fraction of the driver's clamp counts as current-saturated."""
@@ -138,7 +138,37 @@ def summarize(result: WalkResult, criteria: FallCriteria | None = None) -> dict:
         **_disturbances_and_zmp(result),
         "steps": step_landings(result),
         "base": base_summary(result),
+        "stabilizer": stabilizer_summary(result),
     }
+
+
+def stabilizer_summary(result: WalkResult) -> dict:
+    """``enabled``, the gains and limits, and (when on) the size of the corrections over the
+    whole run: CoM offset, sole roll/pitch offsets, joint offsets per joint, and the
+    estimated DCM error (max of the horizontal norm, and RMS)."""
+    params = result.config.scenario.stabilizer
+    out: dict = {"enabled": result.stabilizer is not None, "gains": params.gains()}
+    rec = result.stabilizer
+    if rec is None:
+        return out
+
+    def norm_stats(x: np.ndarray) -> dict:
+        n = np.linalg.norm(np.nan_to_num(x), axis=-1)
+        return {"max": float(n.max()), "rms": float(np.sqrt(np.mean(n ** 2)))}
+
+    joints = np.degrees(rec.joint_offset_rad)
+    out["corrections"] = {
+        "com_offset_m": norm_stats(rec.com_offset_m),
+        "ankle_offset_deg": {k: float(v) for k, v in (
+            ("max", np.degrees(np.abs(rec.ankle_offset_rad)).max()),
+            ("rms", np.degrees(np.sqrt(np.mean(rec.ankle_offset_rad ** 2)))))},
+        "joint_offset_deg": {name: {"max": float(np.abs(joints[:, j]).max()),
+                                    "rms": float(np.sqrt(np.mean(joints[:, j] ** 2)))}
+                             for j, name in enumerate(result.legs.joint_names)},
+    }
+    out["estimate"] = {"dcm_error_m": norm_stats(rec.dcm_error_m),
+                       "com_error_m": norm_stats(rec.com_error_m)}
+    return out
 
 
 def _disturbances_and_zmp(result: WalkResult) -> dict:

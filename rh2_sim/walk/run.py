@@ -5,6 +5,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -22,6 +23,9 @@ from rh2_sim.walk.legs import DEFAULT_SINK_M, LegPlant, build_leg_plant
 from rh2_sim.walk.phases import phase_windows_s
 from rh2_sim.walk.reference import PlanReference
 from rh2_sim.walk.sensors import SensorRecorder, SensorRecording, sensor_generator
+
+if TYPE_CHECKING:
+    from rh2_sim.balance.stabilizer import StabilizerRecording
 
 __all__ = ["WalkResult", "run_walk", "walk_recording_bytes"]
 
@@ -44,6 +48,10 @@ class WalkResult:
     wall_time_s: float
     """Wall time of the closed-loop simulation alone [s]."""
     diverged: bool
+    stabilizer: StabilizerRecording | None = None
+    """The balance stabilizer's estimates and corrections, ``None`` when it was off (the
+    joint recording's reference is then the plan's; with it on, the corrected reference
+    the controllers received)."""
 
     @property
     def time_s(self) -> np.ndarray:
@@ -106,14 +114,39 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     sensors = SensorRecorder(sc.sensors, sensor_generator(config.seed))
     pushes = (PushSchedule(sc.disturbances, legs.model, config.physics_step_s)
               if sc.disturbances else None)
+    stabilizer = (_stabilizer(config, plan, legs, reference, legs.plant.shape)
+                  if config.stabilizer_enabled else None)
     start = time.perf_counter()
-    joints, diverged = run_closed_loop(legs.plant, controller, reference, timing, noise,
-                                       duration_s, recorders=(bodies, sensors, *recorders),
-                                       on_tick=on_tick, initial_qpos=qpos,
-                                       raise_on_divergence=False,
-                                       fault_rng=fault_generator(config.seed),
-                                       pushes=pushes)
+    joints, diverged = run_closed_loop(
+        legs.plant, controller, reference if stabilizer is None else stabilizer.reference,
+        timing, noise, duration_s,
+        recorders=(bodies, sensors, *recorders, *([stabilizer] if stabilizer else [])),
+        on_tick=on_tick, initial_qpos=qpos, raise_on_divergence=False,
+        fault_rng=fault_generator(config.seed), pushes=pushes,
+        before_control=None if stabilizer is None else stabilizer.update)
     wall = time.perf_counter() - start
     index = np.clip(np.arange(joints.time_s.size) - config.settle_ticks, 0, plan.n_samples - 1)
+    record = None
+    if stabilizer is not None:  # errors against the reference the controllers received
+        record = stabilizer.result()
+        grid = np.broadcast_to(joints.time_s[:, None, None], joints.reference_rad.shape)
+        joints = replace(joints, reference_rad=reference(grid).position_rad
+                         + record.joint_offset_rad[:, None, :])
     return WalkResult(config, plan, gains, legs, joints, bodies.result(), sensors.result(),
-                      index, wall, bool(diverged.any()))
+                      index, wall, bool(diverged.any()), record)
+
+
+def _stabilizer(config: WalkConfig, plan: GaitPlan, legs: LegPlant, reference: PlanReference,
+                shape: tuple[int, int]):
+    """The walk's balance stabilizer (:mod:`rh2_sim.balance`): the plan linearised for the
+    plant's joints, reading the sensors with the sensor channel's noise stream."""
+    from rh2_sim.balance.linearisation import linearise_plan
+    from rh2_sim.balance.stabilizer import CorrectedReference, Stabilizer
+
+    sc = config.scenario
+    lin = linearise_plan(plan, config.robot, (sc.robot.left_sole_frame,
+                                              sc.robot.right_sole_frame), legs.joint_names)
+    return Stabilizer(sc.stabilizer, lin, CorrectedReference(reference, shape), sc.sensors,
+                      sensor_generator(config.seed), plan_start_s=config.settle_s,
+                      plan_dt_s=float(plan.time_s[1] - plan.time_s[0]),
+                      cycle_s=sc.bus.cycle_s, sensor_delay_s=sc.bus.sensor_delay_s)

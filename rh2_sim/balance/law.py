@@ -1,0 +1,110 @@
+"""The stabilizer's control law, array-shaped over a batch of walks (leading axis ``n``).
+
+Horizontal quantities are (x, y) in world axes, relative to the plan; ``ω = √(g/z_c)``.
+Per control tick of length dt (equations in ``docs/walking.md``, "Stabilizer"):
+
+1. filters (first order, cut-off f_c): ê_c ← ê_c + α(e_c − ê_c), ė ← ė + α((ê_c − ê_c⁻)/dt − ė),
+   α = 1 − exp(−2π f_c dt); the DCM error e_ξ = ê_c + ė/ω (Englsberger's capture point);
+   the measured ZMP error Δp_meas through the same filter.
+2. DCM tracking (Englsberger 2015, Kajita 2010): ξ̇ = ω(ξ − p), so the desired ZMP
+   Δp_d = (1 + k_ξ/ω) e_ξ makes ė_ξ = −k_ξ e_ξ (clipped to ±max_zmp_shift).
+3. CoM correction with ZMP feedback (Choi et al. 2007 / Kajita 2010's CoM–ZMP law):
+   Δċ = k_p (Δp_meas − Δp_d) − k_c ê_c − Δc/T_leak, Δc clipped to ±max_com_offset.
+4. Ankle CoP admittance (damping control, Caron et al. 2019): per loaded foot, the CoP error
+   in the sole frame d = R(−ψ)(Δp_d − Δp_meas) times F_z gives the ankle torque error;
+   pitch rate = +A F_z d_x (toes down moves the CoP forward), roll rate = −A F_z d_y, minus
+   the leak; unloaded feet only leak back.
+
+Nothing here knows MuJoCo, the robot or where the inputs come from.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from rh2_sim.params.stabilizer import StabilizerParams
+
+__all__ = ["StabilizerLaw", "desired_zmp_shift_m"]
+
+
+def desired_zmp_shift_m(dcm_error_m: np.ndarray, omega_per_s: float,
+                        dcm_gain_per_s: float) -> np.ndarray:
+    """Δp_d = (1 + k_ξ/ω) e_ξ [m]: the ZMP shift making the DCM error decay at k_ξ."""
+    return (1.0 + dcm_gain_per_s / omega_per_s) * np.asarray(dcm_error_m)
+
+
+class StabilizerLaw:
+    """State and update of the law for ``n`` walks at once (module docstring).
+
+    Attributes after :meth:`step` (shapes for n walks): ``com_error_m`` (n, 2) filtered
+    ê_c, ``com_rate_m_s`` (n, 2), ``dcm_error_m`` (n, 2), ``zmp_shift_m`` (n, 2) Δp_d,
+    ``com_offset_m`` (n, 2) Δc and ``com_offset_rate_m_s``, ``ankle_offset_rad`` (n, 2
+    feet, 2: roll, pitch) and ``ankle_rate_rad_s``.
+    """
+
+    def __init__(self, params: StabilizerParams, omega_per_s: float, dt_s: float, n: int = 1):
+        if not (omega_per_s > 0 and dt_s > 0):
+            raise ValueError("omega_per_s and dt_s must be > 0")
+        self.params, self.omega, self.dt = params, float(omega_per_s), float(dt_s)
+        self.alpha = 1.0 - math.exp(-2.0 * math.pi * params.velocity_cutoff_hz * dt_s)
+        self.n = n
+        self.reset()
+
+    def reset(self) -> None:
+        n = self.n
+        self.com_error_m = np.zeros((n, 2))
+        self.com_rate_m_s = np.zeros((n, 2))
+        self.dcm_error_m = np.zeros((n, 2))
+        self.zmp_shift_m = np.zeros((n, 2))
+        self.com_offset_m = np.zeros((n, 2))
+        self.com_offset_rate_m_s = np.zeros((n, 2))
+        self.ankle_offset_rad = np.zeros((n, 2, 2))
+        self.ankle_rate_rad_s = np.zeros((n, 2, 2))
+        self.zmp_error_m = np.zeros((n, 2))
+        self._started = False
+
+    def step(self, com_error_m: np.ndarray, zmp_error_m: np.ndarray, normal_force_n: np.ndarray,
+             foot_yaw_rad: np.ndarray) -> None:
+        """One tick. ``com_error_m`` (n, 2): estimated CoM − planned CoM (relative to the
+        feet); ``zmp_error_m`` (n, 2): measured − planned ZMP (NaN: no contact measured);
+        ``normal_force_n`` (n, 2 feet) measured; ``foot_yaw_rad`` (n, 2 feet) the soles'
+        planned headings."""
+        p, a, dt, w = self.params, self.alpha, self.dt, self.omega
+        raw = np.asarray(com_error_m, dtype=float)
+        if not self._started:  # start the filters at the first reading, at rest
+            self.com_error_m[:] = raw
+            self._started = True
+        previous = self.com_error_m.copy()
+        self.com_error_m += a * (raw - self.com_error_m)
+        self.com_rate_m_s += a * ((self.com_error_m - previous) / dt - self.com_rate_m_s)
+        self.dcm_error_m = self.com_error_m + self.com_rate_m_s / w
+        limit = p.max_zmp_shift_m
+        self.zmp_shift_m = np.clip(desired_zmp_shift_m(self.dcm_error_m, w, p.dcm_gain_per_s),
+                                   -limit, limit)
+        zmp = np.asarray(zmp_error_m, dtype=float)
+        measured = np.isfinite(zmp).all(axis=-1, keepdims=True)
+        # the measured ZMP error through the same filter (held while unmeasured)
+        self.zmp_error_m = np.where(measured, self.zmp_error_m
+                                    + a * (np.nan_to_num(zmp) - self.zmp_error_m),
+                                    self.zmp_error_m)
+        tracking = np.where(measured, self.zmp_error_m - self.zmp_shift_m, 0.0)
+        leak = 1.0 / p.leak_time_s
+        rate = (p.zmp_gain_per_s * tracking - p.com_gain_per_s * self.com_error_m
+                - leak * self.com_offset_m)
+        new = np.clip(self.com_offset_m + rate * dt, -p.max_com_offset_m, p.max_com_offset_m)
+        self.com_offset_rate_m_s = (new - self.com_offset_m) / dt
+        self.com_offset_m = new
+        # ankle CoP admittance: the same ZMP error at each loaded foot, in its sole frame
+        fz = np.clip(np.nan_to_num(np.asarray(normal_force_n, dtype=float)), 0.0, None)
+        c, s = np.cos(foot_yaw_rad), np.sin(foot_yaw_rad)
+        dx, dy = -tracking[:, None, 0], -tracking[:, None, 1]  # desired − measured
+        local_x, local_y = c * dx + s * dy, -s * dx + c * dy
+        gain = p.ankle_admittance_rad_per_n_m_s * fz
+        ankle_rate = np.stack([-gain * local_y, gain * local_x], axis=-1)  # roll, pitch
+        ankle_rate -= leak * self.ankle_offset_rad
+        limit = p.max_ankle_offset_rad
+        new_ankle = np.clip(self.ankle_offset_rad + ankle_rate * dt, -limit, limit)
+        self.ankle_rate_rad_s = (new_ankle - self.ankle_offset_rad) / dt
+        self.ankle_offset_rad = new_ankle

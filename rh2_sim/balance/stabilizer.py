@@ -1,0 +1,179 @@
+"""The stabilizer in the closed loop: before each control tick it reads what the robot
+measures — the encoders as the controllers get them (``ClosedLoopStepper.encoder_rad``:
+delayed by T_sc, with noise), the trunk IMU's orientation and the ankles' force/torque
+(:class:`~rh2_sim.simulation.sensors.RobotSensors`, delayed by T_sc, with noise) — and
+writes joint corrections into the :class:`CorrectedReference` the controllers read.
+
+Estimator (at the measurement instant t − T_sc, plan sample s): for each foot f the CoM
+relative to its sole is R_IMU (r_f + J_f (θ_enc − θ_plan)) (the linearisation of
+:mod:`rh2_sim.balance.linearisation`); its error against the plan's R r_f, averaged over the
+feet weighted by their measured normal forces, is the CoM error e_c fed to
+:mod:`rh2_sim.balance.law`. Measured ZMP: the feet's F/T centres of pressure
+(:func:`rh2_sim.walk.sensors.foot_cop`) placed at the planned soles, weighted by their
+normal forces. Nothing here reads MuJoCo's state: only the sensors and the encoders.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from rh2_sim.balance.law import StabilizerLaw
+from rh2_sim.balance.linearisation import PlanLinearisation
+from rh2_sim.control.base import Reference
+from rh2_sim.params.sensors import SensorNoise
+from rh2_sim.params.stabilizer import StabilizerParams
+from rh2_sim.robot.contact import STANDARD_GRAVITY_M_S2
+from rh2_sim.simulation.sensors import RobotSensors
+from rh2_sim.simulation.signals import ReferenceSignal
+from rh2_sim.simulation.stepper import ClosedLoopStepper
+from rh2_sim.walk.sensors import MIN_NORMAL_FORCE_N, FootGeometry, foot_cop
+
+__all__ = ["CorrectedReference", "Stabilizer", "StabilizerRecording", "rotation_wxyz"]
+
+
+def rotation_wxyz(q: np.ndarray) -> np.ndarray:
+    """Rotation matrices (…, 3, 3) of unit quaternions (…, 4) (w, x, y, z)."""
+    q = np.asarray(q, dtype=float)
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    w, x, y, z = np.moveaxis(q, -1, 0)
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1)],
+        -2)
+
+
+class CorrectedReference:
+    """``base`` plus a joint offset that the stabilizer sets at each tick: position
+    θ_d(t) + Δθ_k, velocity θ̇_d(t) + Δθ̇_k, acceleration θ̈_d(t), for every instant the
+    controller asks at tick k (t − T_sc and t + T_ca). ``shape``: (n_sim, n_joint)."""
+
+    def __init__(self, base: ReferenceSignal, shape: tuple[int, int]):
+        self.base = base
+        self.offset_rad = np.zeros(shape)
+        self.offset_rate_rad_s = np.zeros(shape)
+
+    def __call__(self, t_s: np.ndarray) -> Reference:
+        r = self.base(t_s)
+        return Reference(r.position_rad + self.offset_rad,
+                         r.velocity_rad_s + self.offset_rate_rad_s, r.acceleration_rad_s2)
+
+
+@dataclass(frozen=True)
+class StabilizerRecording:
+    """The stabilizer's per-tick estimates and corrections (n_tick first)."""
+
+    com_error_m: np.ndarray
+    """Filtered estimated CoM error (world x, y) [m], (n_tick, 2)."""
+    dcm_error_m: np.ndarray
+    """Estimated DCM error ξ − ξ_ref [m], (n_tick, 2)."""
+    measured_zmp_m: np.ndarray
+    """Measured ZMP from the ankle F/T at the planned soles [m], (n_tick, 2) (NaN: feet
+    unloaded)."""
+    zmp_shift_m: np.ndarray
+    """Desired ZMP − planned ZMP Δp_d [m], (n_tick, 2)."""
+    com_offset_m: np.ndarray
+    """CoM correction Δc [m], (n_tick, 2)."""
+    ankle_offset_rad: np.ndarray
+    """Sole roll/pitch corrections [rad], (n_tick, 2 feet, 2)."""
+    joint_offset_rad: np.ndarray
+    """Joint corrections added to the reference [rad], (n_tick, n_joint)."""
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            getattr(self, f.name).setflags(write=False)
+
+
+class Stabilizer:
+    """The pre-control hook (:meth:`update`, ``ClosedLoopStepper(before_control=…)``) and a
+    closed-loop recorder (``start``/``record``/``result``) of one walk (n_sim = 1).
+
+    ``noise``/``rng``: the IMU and F/T noise and its generator (the sensor channel's own
+    stream, :func:`rh2_sim.walk.sensors.sensor_generator`: the recorded readings are then
+    exactly those the stabilizer used). ``plan_start_s``: simulation time of plan sample 0;
+    ``sensor_delay_s``: T_sc. Before ``plan_start_s`` (the walk's settle on its springs)
+    it reads and logs, and corrects nothing; the law starts at the plan's first sample.
+    """
+
+    def __init__(self, params: StabilizerParams, lin: PlanLinearisation,
+                 reference: CorrectedReference, noise: SensorNoise, rng: np.random.Generator,
+                 *, plan_start_s: float, plan_dt_s: float, cycle_s: float,
+                 sensor_delay_s: float):
+        self.params, self.lin, self.reference = params, lin, reference
+        self.noise, self.rng = noise, rng
+        self.plan_start_s, self.plan_dt_s, self.t_sc = plan_start_s, plan_dt_s, sensor_delay_s
+        self.omega_per_s = float(np.sqrt(STANDARD_GRAVITY_M_S2 / lin.com_height_m))
+        self.law = StabilizerLaw(params, self.omega_per_s, cycle_s, n=1)
+
+    def _sample(self, t_s: float) -> int:
+        k = int(round((t_s - self.plan_start_s) / self.plan_dt_s))
+        return min(max(k, 0), self.lin.n_samples - 1)
+
+    def start(self, n_tick: int, stepper: ClosedLoopStepper) -> None:
+        model, data = stepper.plant.model, stepper.plant.data
+        self.sensors = RobotSensors(model, data, self.noise, self.rng,
+                                    ("left_ankle", "right_ankle"))
+        self.sensors.reset()
+        self.feet = FootGeometry.of(model)
+        self.law.reset()
+        self.log = {f.name: np.full((n_tick, *shape), np.nan) for f, shape in zip(
+            fields(StabilizerRecording),
+            ((2,), (2,), (2,), (2,), (2,), (2, 2), (self.lin.q_rad.shape[1],)), strict=True)}
+        self.n = 0
+
+    def update(self, k: int, stepper: ClosedLoopStepper) -> None:
+        """Tick ``k``: estimate, run the law, write the reference's offset."""
+        lin, t = self.lin, stepper.t_s
+        values = self.sensors.with_noise(self.sensors.raw())[0]
+        sample = self.sensors.sample(values)
+        fz, cop = foot_cop(sample.ankle_force_n[None], sample.ankle_torque_nm[None], self.feet)
+        s = self._sample(t - self.t_sc)  # what the readings are of
+        rot = rotation_wxyz(sample.orientation_wxyz)[None]  # (1, 3, 3)
+        dq = stepper.encoder_rad - lin.q_rad[s]  # (1, n_joint)
+        local = lin.com_from_sole_m[s] + np.einsum("fij,nj->nfi", lin.com_jacobian_m_per_rad[s],
+                                                   dq)
+        world = np.einsum("nab,nfb->nfa", rot, local)
+        error = (world - lin.planned_com_from_sole_m[s])[..., :2]  # (1, 2 feet, 2)
+        loaded = np.where(np.isfinite(fz) & (fz >= MIN_NORMAL_FORCE_N), fz, 0.0)
+        total = loaded.sum(-1, keepdims=True)
+        weight = np.where(total > 0, loaded / np.where(total > 0, total, 1.0), 0.5)
+        com_error = np.einsum("nf,nfi->ni", weight, error)
+        yaw = lin.sole_yaw_rad[s]
+        c, sn = np.cos(yaw), np.sin(yaw)
+        cop0 = np.nan_to_num(cop)
+        at = lin.sole_xy_m[s] + np.stack([c * cop0[..., 0] - sn * cop0[..., 1],
+                                          sn * cop0[..., 0] + c * cop0[..., 1]], -1)
+        with np.errstate(invalid="ignore"):
+            zmp = np.where(total > 0, np.einsum("nf,nfi->ni", weight, at), np.nan)
+        law = self.law
+        if t < self.plan_start_s - 1e-9:  # the robot settles on its springs: no correction
+            self._log(k, law, zmp)
+            return
+        law.step(com_error, zmp - lin.zmp_m[s], loaded, yaw[None])
+        s_now = self._sample(t)
+        g, h = lin.com_correction_rad_per_m[s_now], lin.ankle_correction[s_now]
+        ref = self.reference
+        ref.offset_rad[:] = (np.einsum("jc,nc->nj", g, law.com_offset_m)
+                             + np.einsum("fjc,nfc->nj", h, law.ankle_offset_rad))
+        ref.offset_rate_rad_s[:] = (np.einsum("jc,nc->nj", g, law.com_offset_rate_m_s)
+                                    + np.einsum("fjc,nfc->nj", h, law.ankle_rate_rad_s))
+        self._log(k, law, zmp)
+
+    def _log(self, k: int, law: StabilizerLaw, zmp: np.ndarray) -> None:
+        log, ref = self.log, self.reference
+        log["com_error_m"][k] = law.com_error_m[0]
+        log["dcm_error_m"][k] = law.dcm_error_m[0]
+        log["measured_zmp_m"][k] = zmp[0]
+        log["zmp_shift_m"][k] = law.zmp_shift_m[0]
+        log["com_offset_m"][k] = law.com_offset_m[0]
+        log["ankle_offset_rad"][k] = law.ankle_offset_rad[0]
+        log["joint_offset_rad"][k] = ref.offset_rad[0]
+        self.n = k + 1
+
+    def record(self, k: int, stepper: ClosedLoopStepper) -> None:
+        """Nothing: :meth:`update` logs the tick."""
+
+    def result(self) -> StabilizerRecording:
+        return StabilizerRecording(**{k: v[:self.n].copy() for k, v in self.log.items()})

@@ -1,0 +1,66 @@
+"""Gains and limits of the walk's balance stabilizer (a walk scenario's ``[stabilizer]``).
+
+The law they parametrise is :mod:`rh2_sim.balance.law` (equations in ``docs/walking.md``,
+"Stabilizer"). Every gain is in SI units named in its key.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from rh2_sim.errors import ParameterError
+from rh2_sim.params.validation import check_nonnegative, check_positive, check_range
+
+__all__ = ["StabilizerParams"]
+
+
+@dataclass(frozen=True)
+class StabilizerParams:
+    """DCM tracking with ZMP feedback, CoM correction and ankle CoP admittance."""
+
+    enabled: bool | None = None
+    """On or off; ``None`` (the default): on for a ``[walk]`` or ``[[footsteps]]``
+    scenario, off for the paper's ``[step]`` (``rh2-sim walk --stabilizer`` overrides)."""
+    dcm_gain_per_s: float = 2.0
+    """k_ξ: the DCM error's commanded decay rate [1/s]; the desired ZMP moves by
+    (1 + k_ξ/ω)·(ξ − ξ_ref)."""
+    zmp_gain_per_s: float = 1.0
+    """k_p: CoM velocity correction per metre of ZMP error (measured − desired) [1/s];
+    0 ≤ k_p < ω for the CoM–ZMP loop to be stable."""
+    com_gain_per_s: float = 1.0
+    """k_c: CoM velocity correction per metre of estimated CoM error [1/s]."""
+    ankle_admittance_rad_per_n_m_s: float = 0.01
+    """A: ankle rate per N·m of CoP torque error, F_z·(CoP_desired − CoP_measured)
+    [rad/(N·m·s)]."""
+    leak_time_s: float = 1.0
+    """Time constant of the corrections' leak back to the plan [s]."""
+    max_com_offset_m: float = 0.03
+    """Largest CoM correction per horizontal axis [m]."""
+    max_ankle_offset_rad: float = 0.05
+    """Largest ankle roll/pitch correction per foot [rad]."""
+    max_zmp_shift_m: float = 0.05
+    """Largest shift of the desired ZMP from the plan's per axis [m]."""
+    velocity_cutoff_hz: float = 5.0
+    """Cut-off of the first-order filters on the estimated CoM error and its rate [Hz]."""
+
+    def __post_init__(self) -> None:
+        if self.enabled is not None and not isinstance(self.enabled, bool):
+            raise ParameterError("stabilizer.enabled", self.enabled, "true or false")
+        for name in ("dcm_gain_per_s", "zmp_gain_per_s", "com_gain_per_s",
+                     "ankle_admittance_rad_per_n_m_s"):
+            check_nonnegative(f"stabilizer.{name}", getattr(self, name))
+        check_range("stabilizer.dcm_gain_per_s", self.dcm_gain_per_s, 0.0, 50.0)
+        check_positive("stabilizer.leak_time_s", self.leak_time_s)
+        check_range("stabilizer.max_com_offset_m", self.max_com_offset_m, 0.0, 0.1)
+        check_range("stabilizer.max_ankle_offset_rad", self.max_ankle_offset_rad, 0.0, 0.3)
+        check_range("stabilizer.max_zmp_shift_m", self.max_zmp_shift_m, 0.0, 0.2)
+        check_range("stabilizer.velocity_cutoff_hz", self.velocity_cutoff_hz, 0.1, 100.0)
+
+    def enabled_for(self, kind: str) -> bool:
+        """Whether the stabilizer runs for a scenario of ``kind`` (``"step"``, ``"walk"``,
+        ``"footsteps"``) when the command line does not say."""
+        return (kind != "step") if self.enabled is None else self.enabled
+
+    def gains(self) -> dict[str, float]:
+        """The gains and limits (every field but ``enabled``), for the summary."""
+        return {k: float(getattr(self, k)) for k in self.__dataclass_fields__ if k != "enabled"}
