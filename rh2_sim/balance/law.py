@@ -66,11 +66,12 @@ class StabilizerLaw:
         self._started = False
 
     def step(self, com_error_m: np.ndarray, zmp_error_m: np.ndarray, normal_force_n: np.ndarray,
-             foot_yaw_rad: np.ndarray) -> None:
+             foot_yaw_rad: np.ndarray, correct: bool = True) -> None:
         """One tick. ``com_error_m`` (n, 2): estimated CoM − planned CoM (relative to the
         feet); ``zmp_error_m`` (n, 2): measured − planned ZMP (NaN: no contact measured);
         ``normal_force_n`` (n, 2 feet) measured; ``foot_yaw_rad`` (n, 2 feet) the soles'
-        planned headings."""
+        planned headings. ``correct=False``: run the filters only (the corrections stay
+        zero)."""
         p, a, dt, w = self.params, self.alpha, self.dt, self.omega
         raw = np.asarray(com_error_m, dtype=float)
         if not self._started:  # start the filters at the first reading, at rest
@@ -90,6 +91,8 @@ class StabilizerLaw:
                                     + a * (np.nan_to_num(zmp) - self.zmp_error_m),
                                     self.zmp_error_m)
         tracking = np.where(measured, self.zmp_error_m - self.zmp_shift_m, 0.0)
+        if not correct:
+            return
         leak = 1.0 / p.leak_time_s
         rate = (p.zmp_gain_per_s * tracking - p.com_gain_per_s * self.com_error_m
                 - leak * self.com_offset_m)

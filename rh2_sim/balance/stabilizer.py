@@ -94,7 +94,7 @@ class Stabilizer:
     stream, :func:`rh2_sim.walk.sensors.sensor_generator`: the recorded readings are then
     exactly those the stabilizer used). ``plan_start_s``: simulation time of plan sample 0;
     ``sensor_delay_s``: T_sc. Before ``plan_start_s`` (the walk's settle on its springs)
-    it reads and logs, and corrects nothing; the law starts at the plan's first sample.
+    it estimates (its filters run) and corrects nothing.
     """
 
     def __init__(self, params: StabilizerParams, lin: PlanLinearisation,
@@ -148,10 +148,9 @@ class Stabilizer:
         with np.errstate(invalid="ignore"):
             zmp = np.where(total > 0, np.einsum("nf,nfi->ni", weight, at), np.nan)
         law = self.law
-        if t < self.plan_start_s - 1e-9:  # the robot settles on its springs: no correction
-            self._log(k, law, zmp)
-            return
-        law.step(com_error, zmp - lin.zmp_m[s], loaded, yaw[None])
+        # before the plan starts the robot settles on its springs: estimate, correct nothing
+        law.step(com_error, zmp - lin.zmp_m[s], loaded, yaw[None],
+                 correct=t >= self.plan_start_s - 1e-9)
         s_now = self._sample(t)
         g, h = lin.com_correction_rad_per_m[s_now], lin.ankle_correction[s_now]
         ref = self.reference

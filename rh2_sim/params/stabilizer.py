@@ -21,15 +21,15 @@ class StabilizerParams:
     enabled: bool | None = None
     """On or off; ``None`` (the default): on for a ``[walk]`` or ``[[footsteps]]``
     scenario, off for the paper's ``[step]`` (``rh2-sim walk --stabilizer`` overrides)."""
-    dcm_gain_per_s: float = 2.0
+    dcm_gain_per_s: float = 1.0
     """k_ξ: the DCM error's commanded decay rate [1/s]; the desired ZMP moves by
     (1 + k_ξ/ω)·(ξ − ξ_ref)."""
-    zmp_gain_per_s: float = 1.0
+    zmp_gain_per_s: float = 0.5
     """k_p: CoM velocity correction per metre of ZMP error (measured − desired) [1/s];
     0 ≤ k_p < ω for the CoM–ZMP loop to be stable."""
-    com_gain_per_s: float = 1.0
+    com_gain_per_s: float = 0.5
     """k_c: CoM velocity correction per metre of estimated CoM error [1/s]."""
-    ankle_admittance_rad_per_n_m_s: float = 0.01
+    ankle_admittance_rad_per_n_m_s: float = 0.002
     """A: ankle rate per N·m of CoP torque error, F_z·(CoP_desired − CoP_measured)
     [rad/(N·m·s)]."""
     leak_time_s: float = 1.0
@@ -40,7 +40,7 @@ class StabilizerParams:
     """Largest ankle roll/pitch correction per foot [rad]."""
     max_zmp_shift_m: float = 0.05
     """Largest shift of the desired ZMP from the plan's per axis [m]."""
-    velocity_cutoff_hz: float = 5.0
+    velocity_cutoff_hz: float = 2.0
     """Cut-off of the first-order filters on the estimated CoM error and its rate [Hz]."""
 
     def __post_init__(self) -> None:

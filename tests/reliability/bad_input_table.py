@@ -121,6 +121,11 @@ FILES: dict[str, str | bytes] = {
     "gait_nan_duration": "[[footsteps]]\nfoot = \"left\"\nx_m = 0.1\ny_m = 0.145\n"
                          "double_support_s = nan\n",
     "gait_off_grid": "[walk]\nsteps = 4\ndouble_support_s = 0.405\n",
+    # -- balance stabilizer (issue 13) --
+    "stab_unknown_key": "[stabilizer]\ndcm_gain = 2.0\n",
+    "stab_negative_gain": "[stabilizer]\nzmp_gain_per_s = -1.0\n",
+    "stab_enabled_type": "[stabilizer]\nenabled = \"yes\"\n",
+    "stab_nan_leak": "[stabilizer]\nleak_time_s = nan\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -506,6 +511,17 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("plan: a double support off the planning grid", ["plan", "{gait_off_grid}"],
      "walk.double_support_s = 0.405 is invalid; allowed: a whole multiple of "
      "timing.planning_dt_s = 0.01 s", 2),
+    # -- balance stabilizer (issue 13) --
+    ("walk: misspelt [stabilizer] key", ["walk", "{stab_unknown_key}"],
+     "unknown key 'dcm_gain' in [stabilizer]", 2),
+    ("walk: a negative stabilizer gain", ["walk", "{stab_negative_gain}"],
+     "stabilizer.zmp_gain_per_s = -1.0 is invalid; allowed: a finite number >= 0", 2),
+    ("walk: stabilizer enabled not a boolean", ["walk", "{stab_enabled_type}"],
+     "stabilizer.enabled", 2),
+    ("walk: a NaN stabilizer leak time", ["walk", "{stab_nan_leak}"],
+     "stabilizer.leak_time_s = nan is invalid; allowed: a finite real number", 2),
+    ("walk: --stabilizer neither on nor off", ["walk", "--stabilizer", "maybe"],
+     "argument --stabilizer: invalid choice: 'maybe'", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 

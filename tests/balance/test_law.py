@@ -1,0 +1,90 @@
+"""The stabilizer's control law on synthetic inputs: signs and analytic magnitudes."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from rh2_sim.balance.law import StabilizerLaw, desired_zmp_shift_m
+from rh2_sim.params.stabilizer import StabilizerParams
+
+OMEGA = math.sqrt(9.81 / 0.7)
+DT = 0.0024
+
+
+def _law(**gains) -> StabilizerLaw:
+    return StabilizerLaw(StabilizerParams(**gains), OMEGA, DT, n=1)
+
+
+def test_a_dcm_error_shifts_the_desired_zmp_the_same_way_by_one_plus_k_over_omega():
+    for k in (0.0, 1.0, 3.0):
+        shift = desired_zmp_shift_m(np.array([[0.01, -0.004]]), OMEGA, k)
+        np.testing.assert_allclose(shift, (1 + k / OMEGA) * np.array([[0.01, -0.004]]))
+    law = _law(dcm_gain_per_s=2.0)
+    for _ in range(3):  # a constant CoM error: rate 0, DCM error = CoM error
+        law.step(np.array([[0.01, -0.004]]), np.zeros((1, 2)), np.zeros((1, 2)),
+                 np.zeros((1, 2)))
+    np.testing.assert_allclose(law.dcm_error_m, [[0.01, -0.004]], atol=1e-12)
+    np.testing.assert_allclose(law.zmp_shift_m, (1 + 2.0 / OMEGA) * np.array([[0.01, -0.004]]))
+
+
+def test_the_desired_zmp_makes_the_lipm_dcm_error_decay_at_the_gain():
+    """ξ̇ = ω(ξ − p) with p = p_ref + Δp_d: the error obeys ė_ξ = −k e_ξ."""
+    k, e = 2.0, 0.01
+    de = OMEGA * (e - desired_zmp_shift_m(e, OMEGA, k))
+    assert de == pytest.approx(-k * e)
+
+
+def test_the_zmp_shift_is_clipped():
+    law = _law(max_zmp_shift_m=0.02)
+    law.step(np.array([[0.5, -0.5]]), np.zeros((1, 2)), np.zeros((1, 2)), np.zeros((1, 2)))
+    np.testing.assert_allclose(law.zmp_shift_m, [[0.02, -0.02]])
+
+
+def test_com_correction_follows_the_zmp_error_and_opposes_the_com_error():
+    """Δċ = k_p (Δp_meas − Δp_d) − k_c ê_c (− leak): one tick from rest."""
+    law = _law(zmp_gain_per_s=0.5, com_gain_per_s=0.0, dcm_gain_per_s=0.0)
+    law.step(np.zeros((1, 2)), np.array([[0.02, -0.01]]), np.full((1, 2), 300.0),
+             np.zeros((1, 2)))
+    a = law.alpha  # the measured ZMP error goes through the filter
+    np.testing.assert_allclose(law.com_offset_rate_m_s, 0.5 * a * np.array([[0.02, -0.01]]))
+    law = _law(zmp_gain_per_s=0.0, com_gain_per_s=1.0, dcm_gain_per_s=0.0)
+    law.step(np.array([[0.01, 0.0]]), np.full((1, 2), np.nan), np.zeros((1, 2)),
+             np.zeros((1, 2)))
+    np.testing.assert_allclose(law.com_offset_rate_m_s, [[-0.01, 0.0]])
+
+
+def test_ankle_admittance_moves_the_cop_toward_the_desired_one():
+    """The measured ZMP behind the desired: pitch the loaded sole toes-down (+pitch), at
+    A·F_z·error; a ZMP to the right of the desired: roll left side down (−roll); an
+    unloaded foot does nothing."""
+    law = _law(ankle_admittance_rad_per_n_m_s=0.01, dcm_gain_per_s=0.0, zmp_gain_per_s=0.0,
+               com_gain_per_s=0.0, velocity_cutoff_hz=100.0)
+    law.step(np.zeros((1, 2)), np.array([[-0.01, -0.02]]), np.array([[400.0, 0.0]]),
+             np.zeros((1, 2)))
+    a = law.alpha
+    roll, pitch = law.ankle_rate_rad_s[0, 0]
+    assert pitch == pytest.approx(0.01 * 400 * 0.01 * a)
+    assert roll == pytest.approx(-0.01 * 400 * 0.02 * a)
+    np.testing.assert_array_equal(law.ankle_rate_rad_s[0, 1], 0.0)
+
+
+def test_ankle_admittance_works_in_the_sole_frame():
+    """A sole turned by 90°: a world-x CoP error is its −y (roll), not its pitch."""
+    law = _law(ankle_admittance_rad_per_n_m_s=0.01, dcm_gain_per_s=0.0, zmp_gain_per_s=0.0,
+               com_gain_per_s=0.0)
+    law.step(np.zeros((1, 2)), np.array([[-0.01, 0.0]]), np.array([[400.0, 400.0]]),
+             np.array([[math.pi / 2, 0.0]]))
+    roll, pitch = law.ankle_rate_rad_s[0, 0]
+    assert abs(pitch) < 1e-12 and roll > 0  # desired − measured = +x world = −y of the sole
+    assert law.ankle_rate_rad_s[0, 1, 1] > 0
+
+
+def test_the_law_is_batched():
+    law = StabilizerLaw(StabilizerParams(), OMEGA, DT, n=3)
+    e = np.array([[0.01, 0.0], [0.0, 0.0], [-0.01, 0.0]])
+    law.step(e, np.zeros((3, 2)), np.full((3, 2), 300.0), np.zeros((3, 2)))
+    assert law.zmp_shift_m[0, 0] > 0 and law.zmp_shift_m[1, 0] == 0 and law.zmp_shift_m[2, 0] < 0
+    np.testing.assert_allclose(law.com_offset_m[0], -law.com_offset_m[2])

@@ -1,0 +1,99 @@
+"""The stabilizer in the loop on a short recorded run: its estimate against MuJoCo's true
+state (allowed here, in a test, only), the hook's neutrality, the corrected reference."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+
+from rh2_sim.planning import load_scenario, plan_gait
+from rh2_sim.walk import WalkConfig, run_walk
+from rh2_sim.walk.metrics import stabilizer_summary
+
+RUN_S = 0.5
+"""Plan time simulated after the settle [s] (the first weight shift)."""
+
+
+@dataclass(frozen=True)
+class ShortWalk(WalkConfig):
+    """A walk cut after :data:`RUN_S` of its plan."""
+
+    def duration_for_s(self, plan_duration_s: float) -> float:
+        return self.settle_s + RUN_S
+
+
+@pytest.fixture(scope="module")
+def step():
+    scenario = load_scenario("gaits/acyclic_step.toml")
+    return scenario, plan_gait(scenario)
+
+
+@pytest.fixture(scope="module")
+def stabilized(step):
+    scenario, plan = step
+    return run_walk(ShortWalk(scenario=scenario, stabilizer=True), plan)
+
+
+def test_estimated_com_error_matches_mujocos_true_state(stabilized):
+    """ê_c (encoders + IMU, filtered) vs the true CoM − sole error (MuJoCo's subtree CoM
+    and sole sites, weighted by the true normal forces, the same filter and delay)."""
+    r = stabilized
+    st = r.stabilizer
+    lin_stab = r.config.scenario.stabilizer
+    from rh2_sim.balance.linearisation import linearise_plan
+
+    lin = linearise_plan(r.plan, r.config.robot, ("left_sole", "right_sole"),
+                         r.legs.joint_names)
+    b = r.bodies
+    fz = np.stack([b.left_normal_force_n, b.right_normal_force_n], -1)
+    w = fz / fz.sum(-1, keepdims=True)
+    rel = b.com_m[:, None, :2] - np.stack([b.left_sole_m, b.right_sole_m], 1)[..., :2]
+    t = r.time_s
+    dt = r.config.scenario.timing.control_dt_s
+    delay = r.config.scenario.bus.sensor_delay_s
+    sample = np.clip(np.round((t - delay - r.config.settle_s) / dt).astype(int), 0,
+                     lin.n_samples - 1)
+    true = np.einsum("nf,nfi->ni", w, rel - lin.planned_com_from_sole_m[sample][..., :2])
+    alpha = 1.0 - np.exp(-2 * np.pi * lin_stab.velocity_cutoff_hz * dt)
+    start = r.config.settle_ticks
+    filt = np.empty_like(true)
+    filt[start] = true[start]
+    for k in range(start + 1, t.size):
+        filt[k] = filt[k - 1] + alpha * (true[k] - filt[k - 1])
+    est = st.com_error_m
+    diff = np.abs(est[start + 20:] - filt[start + 20 - 1:-1])  # T_sc: one tick older
+    assert diff.max() < 1.5e-3, diff.max()
+    assert np.abs(filt[start:]).max() > 1e-3  # the robot moved: the test can fail
+
+
+def test_corrections_are_in_the_reference_the_errors_are_measured_against(stabilized, step):
+    r = stabilized
+    off = run_walk(ShortWalk(scenario=step[0], stabilizer=False), step[1])
+    plan_ref = off.joints.reference_rad
+    np.testing.assert_allclose(r.joints.reference_rad[:, 0] - plan_ref[:, 0],
+                               r.stabilizer.joint_offset_rad, atol=1e-12)
+    assert np.abs(r.stabilizer.joint_offset_rad).max() > 0
+    np.testing.assert_array_equal(r.stabilizer.joint_offset_rad[:r.config.settle_ticks], 0.0)
+    s = stabilizer_summary(r)
+    assert s["enabled"] and s["corrections"]["com_offset_m"]["max"] > 0
+    assert stabilizer_summary(off) == {"enabled": False, "gains": s["gains"]}
+
+
+def test_stabilizer_off_is_the_replay_bit_for_bit(step):
+    """--stabilizer off on a walk and the default on the [step] run the same loop (no
+    hook, the plan's reference): identical arrays."""
+    scenario, plan = step
+    a = run_walk(ShortWalk(scenario=scenario), plan)  # [step]: off by default
+    b = run_walk(ShortWalk(scenario=scenario, stabilizer=False), plan)
+    assert a.stabilizer is None and b.stabilizer is None
+    for name in ("link_rad", "setpoint_rad", "reference_rad", "current_a"):
+        np.testing.assert_array_equal(getattr(a.joints, name), getattr(b.joints, name))
+
+
+def test_default_is_on_for_walks_off_for_the_step():
+    assert not WalkConfig(scenario=load_scenario("gaits/acyclic_step.toml")).stabilizer_enabled
+    walk = load_scenario("gaits/walk_forward.toml")
+    assert WalkConfig(scenario=walk).stabilizer_enabled
+    assert not WalkConfig(scenario=walk, stabilizer=False).stabilizer_enabled
