@@ -1,16 +1,11 @@
 """The stabilizer in the closed loop: before each control tick it reads what the robot
 measures — the encoders as the controllers get them (``ClosedLoopStepper.encoder_rad``:
 delayed by T_sc, with noise), the trunk IMU's orientation and the ankles' force/torque
-(:class:`~rh2_sim.simulation.sensors.RobotSensors`, delayed by T_sc, with noise) — and
-writes joint corrections into the :class:`CorrectedReference` the controllers read.
-
-Estimator (at the measurement instant t − T_sc, plan sample s): for each foot f the CoM
-relative to its sole is R_IMU (r_f + J_f (θ_enc − θ_plan)) (the linearisation of
-:mod:`rh2_sim.balance.linearisation`); its error against the plan's R r_f, averaged over the
-feet weighted by their measured normal forces, is the CoM error e_c fed to
-:mod:`rh2_sim.balance.law`. Measured ZMP: the feet's F/T centres of pressure
-(:func:`rh2_sim.walk.sensors.foot_cop`) placed at the planned soles, weighted by their
-normal forces. Nothing here reads MuJoCo's state: only the sensors and the encoders.
+(:class:`~rh2_sim.simulation.sensors.RobotSensors`, delayed by T_sc, with noise) — estimates
+the CoM error and the measured ZMP (:mod:`rh2_sim.balance.estimator`, at the plan sample of
+the measurement instant t − T_sc), runs the law (:mod:`rh2_sim.balance.law`) and writes joint
+corrections into the :class:`CorrectedReference` the controllers read. Nothing here reads
+MuJoCo's state: only the sensors and the encoders.
 """
 
 from __future__ import annotations
@@ -19,6 +14,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from rh2_sim.balance.estimator import estimate
 from rh2_sim.balance.law import StabilizerLaw
 from rh2_sim.balance.linearisation import PlanLinearisation
 from rh2_sim.control.base import Reference
@@ -28,21 +24,9 @@ from rh2_sim.robot.contact import STANDARD_GRAVITY_M_S2
 from rh2_sim.simulation.sensors import RobotSensors
 from rh2_sim.simulation.signals import ReferenceSignal
 from rh2_sim.simulation.stepper import ClosedLoopStepper
-from rh2_sim.walk.sensors import MIN_NORMAL_FORCE_N, FootGeometry, foot_cop
+from rh2_sim.walk.sensors import FootGeometry, foot_cop
 
-__all__ = ["CorrectedReference", "Stabilizer", "StabilizerRecording", "rotation_wxyz"]
-
-
-def rotation_wxyz(q: np.ndarray) -> np.ndarray:
-    """Rotation matrices (…, 3, 3) of unit quaternions (…, 4) (w, x, y, z)."""
-    q = np.asarray(q, dtype=float)
-    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
-    w, x, y, z = np.moveaxis(q, -1, 0)
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1)],
-        -2)
+__all__ = ["CorrectedReference", "Stabilizer", "StabilizerRecording"]
 
 
 class CorrectedReference:
@@ -130,23 +114,9 @@ class Stabilizer:
         sample = self.sensors.sample(values)
         fz, cop = foot_cop(sample.ankle_force_n[None], sample.ankle_torque_nm[None], self.feet)
         s = self._sample(t - self.t_sc)  # what the readings are of
-        rot = rotation_wxyz(sample.orientation_wxyz)[None]  # (1, 3, 3)
-        dq = stepper.encoder_rad - lin.q_rad[s]  # (1, n_joint)
-        local = lin.com_from_sole_m[s] + np.einsum("fij,nj->nfi", lin.com_jacobian_m_per_rad[s],
-                                                   dq)
-        world = np.einsum("nab,nfb->nfa", rot, local)
-        error = (world - lin.planned_com_from_sole_m[s])[..., :2]  # (1, 2 feet, 2)
-        loaded = np.where(np.isfinite(fz) & (fz >= MIN_NORMAL_FORCE_N), fz, 0.0)
-        total = loaded.sum(-1, keepdims=True)
-        weight = np.where(total > 0, loaded / np.where(total > 0, total, 1.0), 0.5)
-        com_error = np.einsum("nf,nfi->ni", weight, error)
+        com_error, zmp, loaded = estimate(lin, np.array([s]), stepper.encoder_rad,
+                                          sample.orientation_wxyz[None], fz, cop)
         yaw = lin.sole_yaw_rad[s]
-        c, sn = np.cos(yaw), np.sin(yaw)
-        cop0 = np.nan_to_num(cop)
-        at = lin.sole_xy_m[s] + np.stack([c * cop0[..., 0] - sn * cop0[..., 1],
-                                          sn * cop0[..., 0] + c * cop0[..., 1]], -1)
-        with np.errstate(invalid="ignore"):
-            zmp = np.where(total > 0, np.einsum("nf,nfi->ni", weight, at), np.nan)
         law = self.law
         # before the plan starts the robot settles on its springs: estimate, correct nothing
         law.step(com_error, zmp - lin.zmp_m[s], loaded, yaw[None],

@@ -46,6 +46,7 @@ def print_walk(summary: Mapping) -> None:
                 f"{100 * zmp['single_support_inside_fraction']:.1f} % of single support, "
                 f"min margin {1e3 * zmp['min_margin_m']:.1f} mm")
     _print_steps(c, summary.get("steps", []))
+    _print_stabilizer(c, summary.get("stabilizer"))
     base = summary.get("base")
     if base is not None:
         x, y, z = base["final_position_m"]
@@ -124,3 +125,16 @@ def print_comparison(summaries: Mapping[str, Mapping]) -> None:
                     f"{1e3 * f['x']:.2f}", f"{1e3 * f['z']:.2f}",
                     "yes" if s["fell"] else "no", f"{s['timing']['realtime_factor']:.2f}")
     _console().print(tab)
+
+
+def _print_stabilizer(c, stab: Mapping | None) -> None:
+    """One line: the stabilizer off, or on with the size of its corrections."""
+    if stab is None:
+        return
+    if not stab["enabled"]:
+        c.print("stabilizer: off (joint references replayed)")
+        return
+    cor, est = stab["corrections"], stab["estimate"]
+    c.print(f"stabilizer: on; max CoM correction {1e3 * cor['com_offset_m']['max']:.2f} mm, "
+            f"max ankle correction {cor['ankle_offset_deg']['max']:.3f} deg, "
+            f"max estimated DCM error {1e3 * est['dcm_error_m']['max']:.2f} mm")

@@ -97,3 +97,13 @@ def test_default_is_on_for_walks_off_for_the_step():
     walk = load_scenario("gaits/walk_forward.toml")
     assert WalkConfig(scenario=walk).stabilizer_enabled
     assert not WalkConfig(scenario=walk, stabilizer=False).stabilizer_enabled
+
+
+def test_the_recorded_sensors_are_what_the_stabilizer_read(stabilized):
+    """The offline estimate from joints.npz/sensors.npz equals the online one: the sensor
+    channel's noise stream is the stabilizer's."""
+    from rh2_sim.balance.offline import estimated_errors
+
+    com, dcm = estimated_errors(stabilized)
+    np.testing.assert_allclose(com, stabilized.stabilizer.com_error_m, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(dcm, stabilized.stabilizer.dcm_error_m, rtol=0, atol=1e-12)

@@ -1,0 +1,45 @@
+"""The stabilizer's estimate of a recorded walk, computed afterwards from its recordings
+(the encoders of ``joints.npz``, the IMU and F/T of ``sensors.npz``: with the stabilizer on,
+exactly the readings it used). For a replay (stabilizer off) this is the DCM error the
+stabilizer would have measured: the comparison of the two runs on the same estimator."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rh2_sim.balance.estimator import estimate
+from rh2_sim.balance.law import StabilizerLaw
+from rh2_sim.balance.linearisation import linearise_plan
+from rh2_sim.robot.contact import STANDARD_GRAVITY_M_S2
+from rh2_sim.walk.run import WalkResult
+
+__all__ = ["estimated_errors"]
+
+
+def estimated_errors(result: WalkResult) -> tuple[np.ndarray, np.ndarray]:
+    """(filtered CoM error, DCM error) [m], each (n_tick, 2), of ``result`` as the
+    stabilizer estimates them (:mod:`rh2_sim.balance.stabilizer`)."""
+    cfg = result.config
+    sc = cfg.scenario
+    lin = linearise_plan(result.plan, cfg.robot, (sc.robot.left_sole_frame,
+                                                  sc.robot.right_sole_frame),
+                         result.legs.joint_names)
+    t = result.time_s
+    dt_plan = float(result.plan.time_s[1] - result.plan.time_s[0])
+    sample = np.clip(np.round((t - sc.bus.sensor_delay_s - cfg.settle_s) / dt_plan)
+                     .astype(int), 0, lin.n_samples - 1)
+    sens = result.sensors
+    com_error, zmp, loaded = estimate(lin, sample, result.joints.encoder_rad[:, 0],
+                                      sens.imu_orientation_wxyz, sens.foot_normal_force_n,
+                                      sens.foot_cop_m)
+    law = StabilizerLaw(sc.stabilizer, float(np.sqrt(STANDARD_GRAVITY_M_S2
+                                                     / lin.com_height_m)),
+                        sc.bus.cycle_s, n=1)
+    com, dcm = np.empty_like(com_error), np.empty_like(com_error)
+    zmp_error = zmp - lin.zmp_m[sample]
+    yaw = lin.sole_yaw_rad[sample]
+    for k in range(t.size):
+        law.step(com_error[k:k + 1], zmp_error[k:k + 1], loaded[k:k + 1], yaw[k:k + 1],
+                 correct=False)
+        com[k], dcm[k] = law.com_error_m[0], law.dcm_error_m[0]
+    return com, dcm
