@@ -29,7 +29,7 @@ class StabilizerParams:
     0 ≤ k_p < ω for the CoM–ZMP loop to be stable."""
     com_gain_per_s: float = 0.5
     """k_c: CoM velocity correction per metre of estimated CoM error [1/s]."""
-    ankle_admittance_rad_per_n_m_s: float = 0.002
+    ankle_admittance_rad_per_n_m_s: float = 0.0005
     """A: ankle rate per N·m of CoP torque error, F_z·(CoP_desired − CoP_measured)
     [rad/(N·m·s)]."""
     leak_time_s: float = 1.0
