@@ -102,6 +102,7 @@ class Stabilizer:
         self.sensors.reset()
         self.feet = FootGeometry.of(model)
         self.law.reset()
+        self._encoder = np.array(stepper.plant.encoder(), dtype=float)  # the rest state's
         self.log = {f.name: np.full((n_tick, *shape), np.nan) for f, shape in zip(
             fields(StabilizerRecording),
             ((2,), (2,), (2,), (2,), (2,), (2, 2), (self.lin.q_rad.shape[1],)), strict=True)}
@@ -114,7 +115,9 @@ class Stabilizer:
         sample = self.sensors.sample(values)
         fz, cop = foot_cop(sample.ankle_force_n[None], sample.ankle_torque_nm[None], self.feet)
         s = self._sample(t - self.t_sc)  # what the readings are of
-        com_error, zmp, loaded = estimate(lin, np.array([s]), stepper.encoder_rad,
+        # a lost encoder frame: the last valid sample, as the controllers hold theirs
+        self._encoder = np.where(stepper.sample_valid, stepper.encoder_rad, self._encoder)
+        com_error, zmp, loaded = estimate(lin, np.array([s]), self._encoder,
                                           sample.orientation_wxyz[None], fz, cop)
         yaw = lin.sole_yaw_rad[s]
         law = self.law

@@ -85,6 +85,9 @@ def walk_recording_bytes(config: WalkConfig, n_runs: int = 1) -> float:
     plan_floats = (n_joint + 7) + 2 * (n_joint + 6) + 3 * n_joint  # q, v, a; q, qd, qdd
     body_floats = 7 * (n_joint + 1) + 6 + 3 + 1 + 2 + 1  # pose per body, soles, CoM, ...
     body_floats += (4 + 3 + 3 + 12) + 2 + 4  # sensors: readings, feet's Fz and CoP
+    if config.stabilizer_enabled:  # its linearisation per plan sample, its log per tick
+        plan_floats += n_joint * (1 + 2 * 3 + 2 + 2 * 2) + 2 * 3 * 2 + 2 * 2 + 2 + 2
+        body_floats += 5 * 2 + 4 + n_joint
     return 8 * n_plan * plan_floats + n_runs * (8 * n_tick * body_floats
                                                 + Recording.bytes_for(n_tick, n_joint))
 
