@@ -40,6 +40,9 @@ class WalkConfig:
     thermal: ThermalConditions | None = None
     """The winding-temperature model's conditions (ambient, initial temperature); ``None``
     (the default): the model is off, today's numbers (docs/plant.md)."""
+    stabilizer: bool | None = None
+    """Balance stabilizer on or off; ``None``: the scenario's (``[stabilizer] enabled``,
+    by default on for a walk, off for the paper's ``[step]``)."""
 
     def __post_init__(self) -> None:
         if not self.controller:
@@ -77,6 +80,8 @@ class WalkConfig:
         object.__setattr__(self, "gains_path", Path(self.gains_path or robot.gains_path))
         if self.thermal is not None:
             _check_thermal(self.thermal, robot.actuators_path)
+        if self.stabilizer is not None and not isinstance(self.stabilizer, bool):
+            raise ParameterError("stabilizer", self.stabilizer, "True, False or None")
         if self.scenario.disturbances or not self.scenario.plant.nominal:
             from rh2_sim.walk.plant_errors import check_walk_plant  # builds the model
 
@@ -87,6 +92,13 @@ class WalkConfig:
         """The robot the walk simulates: the scenario's ``robot.name`` (its MJCF,
         actuators and gains, :func:`rh2_sim.robot.robot_entry`)."""
         return self.scenario.robot.name
+
+    @property
+    def stabilizer_enabled(self) -> bool:
+        """Whether the balance stabilizer runs (:attr:`stabilizer`)."""
+        if self.stabilizer is not None:
+            return self.stabilizer
+        return self.scenario.stabilizer.enabled_for(self.scenario.kind)
 
     @property
     def seed(self) -> int:

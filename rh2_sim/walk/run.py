@@ -5,11 +5,13 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from rh2_sim.bus import BusTiming, EncoderNoise
 from rh2_sim.errors import ParameterError
+from rh2_sim.params import BusFaults
 from rh2_sim.planning import GaitPlan, plan_gait
 from rh2_sim.robot.registry import robot_entry
 from rh2_sim.simulation import fault_generator, run_closed_loop
@@ -28,6 +30,9 @@ from rh2_sim.walk.sensors import (
     sensor_fault_generator,
     sensor_generator,
 )
+
+if TYPE_CHECKING:
+    from rh2_sim.balance.stabilizer import StabilizerRecording
 
 __all__ = ["WalkResult", "run_walk", "walk_recording_bytes"]
 
@@ -53,6 +58,10 @@ class WalkResult:
     winding_temperature_c: np.ndarray | None = None
     """Winding temperature per tick and joint [°C], (n_tick, 12); ``None``: the thermal
     model was off (:mod:`rh2_sim.walk.thermal`)."""
+    stabilizer: StabilizerRecording | None = None
+    """The balance stabilizer's estimates and corrections, ``None`` when it was off (the
+    joint recording's reference is then the plan's; with it on, the corrected reference
+    the controllers received)."""
 
     @property
     def time_s(self) -> np.ndarray:
@@ -86,6 +95,9 @@ def walk_recording_bytes(config: WalkConfig, n_runs: int = 1) -> float:
     plan_floats = (n_joint + 7) + 2 * (n_joint + 6) + 3 * n_joint  # q, v, a; q, qd, qdd
     body_floats = 7 * (n_joint + 1) + 6 + 3 + 1 + 2 + 1  # pose per body, soles, CoM, ...
     body_floats += (4 + 3 + 3 + 12) + 2 + 4  # sensors: readings, feet's Fz and CoP
+    if config.stabilizer_enabled:  # its linearisation per plan sample, its log per tick
+        plan_floats += n_joint * (1 + 2 * 3 + 2 + 2 * 2) + 2 * 3 * 2 + 2 * 2 + 2 + 2
+        body_floats += 5 * 2 + 4 + n_joint
     return 8 * n_plan * plan_floats + n_runs * (8 * n_tick * body_floats
                                                 + Recording.bytes_for(n_tick, n_joint))
 
@@ -129,16 +141,44 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     pushes = (PushSchedule(sc.disturbances, legs.model, config.physics_step_s)
               if sc.disturbances else None)
     windings = (WindingTemperatureRecorder(),) if config.thermal is not None else ()
+    stabilizer = (_stabilizer(config, plan, legs, reference, legs.plant.shape,
+                              bus.faults if faulty else None)
+                  if config.stabilizer_enabled else None)
     start = time.perf_counter()
-    joints, diverged = run_closed_loop(legs.plant, controller, reference, timing, noise,
-                                       duration_s,
-                                       recorders=(bodies, sensors, *windings, *recorders),
-                                       on_tick=on_tick, initial_qpos=qpos,
-                                       raise_on_divergence=False,
-                                       fault_rng=fault_generator(config.seed),
-                                       pushes=pushes)
+    joints, diverged = run_closed_loop(
+        legs.plant, controller, reference if stabilizer is None else stabilizer.reference,
+        timing, noise, duration_s,
+        recorders=(bodies, sensors, *windings, *recorders,
+                   *([stabilizer] if stabilizer else [])),
+        on_tick=on_tick, initial_qpos=qpos, raise_on_divergence=False,
+        fault_rng=fault_generator(config.seed), pushes=pushes,
+        before_control=None if stabilizer is None else stabilizer.update)
     wall = time.perf_counter() - start
     index = np.clip(np.arange(joints.time_s.size) - config.settle_ticks, 0, plan.n_samples - 1)
+    record = None
+    if stabilizer is not None:  # errors against the reference the controllers received
+        record = stabilizer.result()
+        grid = np.broadcast_to(joints.time_s[:, None, None], joints.reference_rad.shape)
+        joints = replace(joints, reference_rad=reference(grid).position_rad
+                         + record.joint_offset_rad[:, None, :])
     return WalkResult(config, plan, gains, legs, joints, bodies.result(), sensors.result(),
                       index, wall, bool(diverged.any()),
-                      windings[0].result()[:, 0, :] if windings else None)
+                      winding_temperature_c=windings[0].result()[:, 0, :] if windings else None,
+                      stabilizer=record)
+
+
+def _stabilizer(config: WalkConfig, plan: GaitPlan, legs: LegPlant, reference: PlanReference,
+                shape: tuple[int, int], frame_faults: BusFaults | None):
+    """The walk's balance stabilizer (:mod:`rh2_sim.balance`): the plan linearised for the
+    plant's joints, reading the sensors with the sensor channel's noise stream."""
+    from rh2_sim.balance.linearisation import linearise_plan
+    from rh2_sim.balance.stabilizer import CorrectedReference, Stabilizer
+
+    sc = config.scenario
+    lin = linearise_plan(plan, config.robot, (sc.robot.left_sole_frame,
+                                              sc.robot.right_sole_frame), legs.joint_names)
+    return Stabilizer(sc.stabilizer, lin, CorrectedReference(reference, shape), sc.sensors,
+                      sensor_generator(config.seed), plan_start_s=config.settle_s,
+                      plan_dt_s=float(plan.time_s[1] - plan.time_s[0]),
+                      cycle_s=sc.bus.cycle_s, sensor_delay_s=sc.bus.sensor_delay_s,
+                      faults=frame_faults, fault_rng=sensor_fault_generator(config.seed))

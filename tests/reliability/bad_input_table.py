@@ -142,6 +142,11 @@ FILES: dict[str, str | bytes] = {
     "actuators_thermal_nan": _RH2_ACTUATORS.replace(
         "housing_time_constant_s = 1120.0", "housing_time_constant_s = nan"),
     "actuators_thermal_motor": _RH2_ACTUATORS + "\n[thermal.re45_48v]\n",
+    # -- balance stabilizer (issue 13) --
+    "stab_unknown_key": "[stabilizer]\ndcm_gain = 2.0\n",
+    "stab_negative_gain": "[stabilizer]\nzmp_gain_per_s = -1.0\n",
+    "stab_enabled_type": "[stabilizer]\nenabled = \"yes\"\n",
+    "stab_nan_leak": "[stabilizer]\nleak_time_s = nan\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -568,6 +573,17 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("joint: a start above the winding limit", ["joint", "--initial-temperature-c", "160"],
      "motor.thermal.max_winding_temperature_c = 155.0 is invalid; allowed: a limit above "
      "initial_temperature_c = 160 °C", 2),
+    # -- balance stabilizer (issue 13) --
+    ("walk: misspelt [stabilizer] key", ["walk", "{stab_unknown_key}"],
+     "unknown key 'dcm_gain' in [stabilizer]", 2),
+    ("walk: a negative stabilizer gain", ["walk", "{stab_negative_gain}"],
+     "stabilizer.zmp_gain_per_s = -1.0 is invalid; allowed: a finite number >= 0", 2),
+    ("walk: stabilizer enabled not a boolean", ["walk", "{stab_enabled_type}"],
+     "stabilizer.enabled", 2),
+    ("walk: a NaN stabilizer leak time", ["walk", "{stab_nan_leak}"],
+     "stabilizer.leak_time_s = nan is invalid; allowed: a finite real number", 2),
+    ("walk: --stabilizer neither on nor off", ["walk", "--stabilizer", "maybe"],
+     "argument --stabilizer: invalid choice: 'maybe'", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
