@@ -10,6 +10,14 @@ Sections (``bench.json`` keys):
   steps, in the same chunks (one ``mj_step(m, d, n)`` per control tick) with constant
   controls (the reset command): the physical limit of this design. Wall and CPU time,
   median over repeats of the per-repeat ratio; every controller's walk too.
+- ``walk_batch``: many paper steps (i-PID), each with its own draw (bus delays and noise,
+  payload, floor friction, spring and friction scales), simulated together
+  (:func:`rh2_sim.walk.batch.run_walk_batch`) against bare MuJoCo stepping the same models
+  from the same initial states for the same ticks in the same threads with held controls:
+  ``throughput_vs_bare`` (walk-seconds per CPU-second over the same for bare MuJoCo, both
+  on 2 threads), ``thread_scaling`` (walk-seconds per wall-second, 2 threads over 1),
+  ``speedup_vs_one_at_a_time`` (the batch on 2 threads against ``run_walk`` one by one
+  on a subset, planning excluded, wall time), ``peak_memory_gb`` (the process's peak RSS).
 - ``profile``: cProfile of one walk; the closed loop's time split by what it calls
   (MuJoCo, controllers, reference, bus/recording, loop overhead).
 - ``steps``: walk time and tracking metrics against the physics step (convergence table).
@@ -153,6 +161,136 @@ def bench_walk(repeats: int) -> dict:
                      "overhead_vs_bare_cpu": cpu / bare_cpu}
     out["controllers"] = per
     return out
+
+
+WALK_BATCH_THROUGHPUT_TARGET = 0.75
+WALK_BATCH_SCALING_TARGET = 1.7
+
+
+def _walk_batch_configs(scenario, n: int, seed: int = 0):
+    """``n`` paper steps with their own draws (uniform): T_sc, T_ca within ±20 % (rounded
+    to the physics step by the walk), encoder noise σ within ±50 %, payload 0–3 kg at a
+    random trunk offset (±5 cm), floor friction 0.6–1.0, spring stiffness and friction
+    scales within ±10 % and ±30 %, and a noise seed each."""
+    from dataclasses import replace
+
+    from rh2_sim.params.disturbances import PlantErrors
+    from rh2_sim.walk import WalkConfig
+
+    rng = np.random.default_rng(seed)
+    step = 0.0002
+    bus = scenario.bus
+    configs = []
+    for i in range(n):
+        sc_s = round(bus.sensor_delay_s * rng.uniform(0.8, 1.2) / step) * step
+        ca_s = round(bus.actuator_delay_s * rng.uniform(0.8, 1.2) / step) * step
+        errors = PlantErrors(payload_kg=float(rng.uniform(0.0, 3.0)),
+                             payload_offset_m=tuple(float(x) for x in
+                                                    rng.uniform(-0.05, 0.05, 3)),
+                             floor_friction=float(rng.uniform(0.6, 1.0)),
+                             stiffness_scale=float(rng.uniform(0.9, 1.1)),
+                             friction_scale=float(rng.uniform(0.7, 1.3)))
+        sc = replace(scenario, plant=errors, bus=replace(
+            bus, sensor_delay_s=sc_s, actuator_delay_s=ca_s,
+            encoder_noise_rad=bus.encoder_noise_rad * float(rng.uniform(0.5, 1.5))))
+        configs.append(WalkConfig(scenario=sc, noise_seed=1000 + i))
+    return configs
+
+
+def _bare_batch(results, plan, threads: int) -> tuple[float, float]:
+    """Bare MuJoCo on the batch's models: each from its walk's initial state, for the
+    ticks its walk ran, one ``mj_step(m, d, n)`` per tick and model, the models split into
+    ``threads`` contiguous chunks stepped on native threads, controls held at the reset
+    command. Returns (wall_s, cpu_s)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from rh2_sim.walk.legs import DEFAULT_SINK_M
+
+    plants, ticks = [], []
+    for r in results:
+        legs = r.legs
+        cols = [plan.joint_names.index(n) for n in legs.joint_names]
+        qpos = legs.qpos_from_plan(plan.configuration[0], plan.q_rad[0, cols], DEFAULT_SINK_M)
+        legs.plant.reset(plan.q_rad[0, cols][None], qpos=qpos)
+        plants.append(legs.plant)
+        ticks.append(r.time_s.size)
+    cyc = round(results[0].config.scenario.timing.control_dt_s
+                / plants[0].model.opt.timestep)
+    ticks = np.array(ticks)
+
+    def chunk(members):
+        for i in members:
+            mujoco.mj_step(plants[i].model, plants[i].data, cyc)
+
+    pool = ThreadPoolExecutor(threads - 1) if threads > 1 else None
+    w0, c0 = time.perf_counter(), time.process_time()
+    for k in range(int(ticks.max())):
+        members = [int(i) for i in np.flatnonzero(ticks > k)]
+        n = min(threads, len(members))
+        bounds = [round(j * len(members) / n) for j in range(n + 1)]
+        parts = [members[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+        futures = [pool.submit(chunk, p) for p in parts[1:]] if pool else []
+        chunk(parts[0])
+        for f in futures:
+            f.result()
+    out = time.perf_counter() - w0, time.process_time() - c0
+    if pool:
+        pool.shutdown()
+    return out
+
+
+def bench_walk_batch(walks: int, subset: int) -> dict:
+    import resource
+
+    from rh2_sim.walk import run_walk
+    from rh2_sim.walk.batch import run_walk_batch
+
+    scenario, plan = _plan()
+    configs = _walk_batch_configs(scenario, walks)
+    rows = {}
+    for threads in (1, 2):
+        stamp = []
+
+        def first_tick(k, t, stamp=stamp):
+            if k == 0:
+                stamp.append(time.process_time())
+
+        results = run_walk_batch(configs, plan, threads=threads, on_tick=first_tick)
+        loop_cpu = time.process_time() - stamp[0]  # the closed loop (and the results)
+        loop_wall = results[0].wall_time_s
+        walk_s = float(sum(r.sim_time_s for r in results))
+        bare_wall, bare_cpu = _bare_batch(results, plan, threads)
+        full = max(r.time_s.size for r in results)
+        rows[threads] = dict(loop_cpu_s=loop_cpu, loop_wall_s=loop_wall, walk_s=walk_s,
+                             bare_wall_s=bare_wall, bare_cpu_s=bare_cpu,
+                             stopped=sum(r.time_s.size < full for r in results))
+        print(f"  {threads} thread(s): loop {loop_wall:.1f} s wall / {loop_cpu:.1f} s CPU, "
+              f"bare {bare_wall:.1f} s wall / {bare_cpu:.1f} s CPU", flush=True)
+    one = []
+    for c in configs[:subset]:
+        r = run_walk(c, plan)
+        one.append((r.sim_time_s, r.wall_time_s))
+    one_walk_s_per_s = sum(a for a, _ in one) / sum(b for _, b in one)
+    r1, r2 = rows[1], rows[2]
+    thr = {t: r["walk_s"] / r["loop_cpu_s"] for t, r in rows.items()}
+    bare_thr = {t: r["walk_s"] / r["bare_cpu_s"] for t, r in rows.items()}
+    wall_thr = {t: r["walk_s"] / r["loop_wall_s"] for t, r in rows.items()}
+    return {
+        "walks": walks, "controller": configs[0].controller,
+        "walk_seconds": r2["walk_s"],
+        "threads": {str(t): {k: round(v, 3) for k, v in r.items()} for t, r in rows.items()},
+        "walk_s_per_cpu_s": thr[2], "bare_walk_s_per_cpu_s": bare_thr[2],
+        "throughput_vs_bare": thr[2] / bare_thr[2],
+        "throughput_vs_bare_1_thread": thr[1] / bare_thr[1],
+        "walk_s_per_wall_s": {str(t): v for t, v in wall_thr.items()},
+        "thread_scaling": wall_thr[2] / wall_thr[1],
+        "bare_thread_scaling": r1["bare_wall_s"] / r2["bare_wall_s"],
+        "one_at_a_time": {"walks": len(one), "walk_s_per_wall_s": one_walk_s_per_s},
+        "speedup_vs_one_at_a_time": wall_thr[2] / one_walk_s_per_s,
+        "peak_memory_gb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6,
+        "targets": {"throughput_vs_bare_min": WALK_BATCH_THROUGHPUT_TARGET,
+                    "thread_scaling_min": WALK_BATCH_SCALING_TARGET},
+    }
 
 
 _CATEGORIES = (
@@ -355,7 +493,7 @@ def _machine() -> dict:
             "date": time.strftime("%Y-%m-%d %H:%M:%S")}
 
 
-SECTIONS = ("walk", "profile", "steps", "joint", "mc", "scaling", "mc_steps")
+SECTIONS = ("walk", "walk_batch", "profile", "steps", "joint", "mc", "scaling", "mc_steps")
 
 
 def main() -> None:
@@ -365,6 +503,10 @@ def main() -> None:
     ap.add_argument("--json", type=Path, default=ROOT / "bench.json")
     ap.add_argument("--scaling-duration", type=float, default=1.0, metavar="S",
                     help="simulated seconds per Monte Carlo run in the scaling curve")
+    ap.add_argument("--walk-batch-walks", type=int, default=64, metavar="N",
+                    help="walks of the walk_batch section (default: 64)")
+    ap.add_argument("--walk-batch-subset", type=int, default=4, metavar="N",
+                    help="walks run one at a time for walk_batch's speed-up (default: 4)")
     ap.add_argument("--mc-steps-samples", type=int, default=100, metavar="N",
                     help="samples of the Monte Carlo numerics table (mc_steps)")
     args = ap.parse_args()
@@ -373,7 +515,10 @@ def main() -> None:
     if bad:
         ap.error(f"unknown section(s) {bad}; choose from: {', '.join(SECTIONS)}")
     doc = json.loads(args.json.read_text()) if args.json.is_file() else {}
-    runners = {"walk": lambda: bench_walk(args.repeats), "profile": bench_profile,
+    runners = {"walk": lambda: bench_walk(args.repeats),
+               "walk_batch": lambda: bench_walk_batch(args.walk_batch_walks,
+                                                      args.walk_batch_subset),
+               "profile": bench_profile,
                "steps": lambda: bench_steps(max(1, args.repeats // 2)),
                "joint": lambda: bench_joint(max(1, args.repeats // 2)), "mc": bench_mc,
                "scaling": lambda: bench_scaling(args.scaling_duration),

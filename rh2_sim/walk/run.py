@@ -9,6 +9,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from rh2_sim.bus import BusTiming, EncoderNoise
+from rh2_sim.params import BusParams
 from rh2_sim.planning import GaitPlan, plan_gait
 from rh2_sim.robot.registry import robot_entry
 from rh2_sim.simulation import fault_generator, run_closed_loop
@@ -23,7 +24,7 @@ from rh2_sim.walk.phases import phase_windows_s
 from rh2_sim.walk.reference import PlanReference
 from rh2_sim.walk.sensors import SensorRecorder, SensorRecording, sensor_generator
 
-__all__ = ["WalkResult", "run_walk", "walk_recording_bytes"]
+__all__ = ["WalkResult", "WalkSetup", "run_walk", "walk_recording_bytes", "walk_setup"]
 
 
 @dataclass(frozen=True)
@@ -81,14 +82,29 @@ def walk_recording_bytes(config: WalkConfig, n_runs: int = 1) -> float:
                                                 + Recording.bytes_for(n_tick, n_joint))
 
 
-def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
-             on_tick: Callable[[int, float], None] | None = None,
-             recorders: Sequence[Recorder] = ()) -> WalkResult:
-    """Simulate ``config``; ``plan`` (the scenario's) is computed when not given.
-    ``on_tick(k, t)`` is called at every control tick (progress); ``recorders`` record
-    more channels (read their ``result()`` afterwards)."""
+@dataclass(frozen=True)
+class WalkSetup:
+    """What one walk of ``config`` simulates, built before its closed loop
+    (:func:`walk_setup`): shared by the single walk and the batched walks
+    (:mod:`rh2_sim.walk.batch`)."""
+
+    bus: BusParams
+    """The scenario's bus with its faults."""
+    legs: LegPlant
+    reference: PlanReference
+    gains: LegGains
+    timing: BusTiming
+    noise: EncoderNoise
+    initial_qpos: np.ndarray
+    duration_s: float
+    """Simulated time [s] (:meth:`WalkConfig.duration_for_s` of the plan)."""
+    pushes: PushSchedule | None
+
+
+def walk_setup(config: WalkConfig, plan: GaitPlan) -> WalkSetup:
+    """Build the plant, reference, gains, bus timing, encoder noise, initial pose, duration
+    and pushes of one walk of ``config`` on ``plan``."""
     sc = config.scenario
-    plan = plan_gait(sc) if plan is None else plan
     bus = replace(sc.bus, faults=sc.faults.bus_faults(robot_entry(config.robot).joint_names,
                                                       config.settle_s))
     assert config.gains_path is not None  # WalkConfig.__post_init__ resolves it
@@ -97,15 +113,33 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     reference = PlanReference(plan.time_s, plan.q_rad[:, cols], plan.qd_rad_per_s[:, cols],
                               plan.qdd_rad_per_s2[:, cols], time_offset_s=config.settle_s)
     gains = load_leg_gains(config.controller, config.gains_path)
-    controller = gains.build(legs.joint_names)
     timing = BusTiming.build(bus, legs.plant.shape, config.physics_step_s)
     noise = EncoderNoise(bus.encoder_noise_rad, np.random.default_rng(config.seed))
     qpos = legs.qpos_from_plan(plan.configuration[0], plan.q_rad[0, cols], DEFAULT_SINK_M)
     duration_s = config.duration_for_s(plan.gait.duration_s)  # the plan's, whatever its gait
-    bodies = BodyRecorder()
-    sensors = SensorRecorder(sc.sensors, sensor_generator(config.seed))
     pushes = (PushSchedule(sc.disturbances, legs.model, config.physics_step_s)
               if sc.disturbances else None)
+    return WalkSetup(bus, legs, reference, gains, timing, noise, qpos, duration_s, pushes)
+
+
+def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
+             on_tick: Callable[[int, float], None] | None = None,
+             recorders: Sequence[Recorder] = (),
+             max_duration_s: float | None = None) -> WalkResult:
+    """Simulate ``config``; ``plan`` (the scenario's) is computed when not given.
+    ``on_tick(k, t)`` is called at every control tick (progress); ``recorders`` record
+    more channels (read their ``result()`` afterwards). ``max_duration_s``: simulate at
+    most this long [s] (the walk's first ticks: tests, benchmarks; default: all of it)."""
+    plan = plan_gait(config.scenario) if plan is None else plan
+    setup = walk_setup(config, plan)
+    legs, reference, timing, noise = setup.legs, setup.reference, setup.timing, setup.noise
+    qpos, duration_s, pushes = setup.initial_qpos, setup.duration_s, setup.pushes
+    if max_duration_s is not None:
+        duration_s = min(duration_s, max_duration_s)
+    gains = setup.gains
+    controller = gains.build(legs.joint_names)
+    bodies = BodyRecorder()
+    sensors = SensorRecorder(config.scenario.sensors, sensor_generator(config.seed))
     start = time.perf_counter()
     joints, diverged = run_closed_loop(legs.plant, controller, reference, timing, noise,
                                        duration_s, recorders=(bodies, sensors, *recorders),

@@ -1,0 +1,330 @@
+"""Many closed loops advanced together: one :class:`~rh2_sim.plant.Plant` (one MuJoCo model
+and data) per member, the bus, the controller and the drivers' voltage law vectorised over
+``(n_member, n_joint)``.
+
+The single-loop :class:`~rh2_sim.simulation.stepper.ClosedLoopStepper` runs one plant whose
+rows share a model (the fixture's copies, one walk's 12 joints). Walks that differ in their
+plant (drawn springs, friction, payloads, floors) need one model each; this stepper gathers
+each member's 1 × n_joint readings into one ``(n_member, n_joint)`` array per tick, runs
+the controller, the command buffer and the voltage law once for all of them, writes each
+member's controls back, and steps every member's physics over the control period on
+``threads`` native threads (``mj_step(m, d, n)`` releases the GIL; each thread steps a
+contiguous chunk of members).
+
+Bit identity: every per-tick operation is element-wise (or a copy), so member i's numbers
+are those of the single-loop stepper on its plant alone; the reference is evaluated once
+per distinct sensor (actuator) delay, at the one instant the single loop evaluates it for
+that delay (:class:`~rh2_sim.walk.reference.PlanReference` has a faster, differently
+rounded path for one instant), and the encoder noise of member i comes from its own
+generator, drawing the single loop's blocks (:class:`~rh2_sim.bus.PerRowNoise`).
+
+Members that are :meth:`stop`\\ ped keep their last state and readings, are neither
+gathered, written nor stepped, and cost nothing but their rows of the controller's
+vectorised arithmetic.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+
+import mujoco
+import numpy as np
+
+from rh2_sim.bus import BusTiming, CommandBuffer
+from rh2_sim.control.base import JointController, Observation, Reference
+from rh2_sim.errors import ConfigError
+from rh2_sim.plant.plant import Plant
+from rh2_sim.simulation.pushes import PushSchedule
+from rh2_sim.simulation.signals import ReferenceSignal
+from rh2_sim.simulation.stepper import (
+    _BAD_QACC,
+    RUNAWAY_LINK_RAD,
+    RUNAWAY_LINK_RAD_S,
+)
+
+__all__ = ["BatchStepper", "MemberView"]
+
+
+class MemberView:
+    """Member ``index`` of a :class:`BatchStepper` seen as a single-loop stepper by the
+    recorders that read only the member's model and data (``plant``, ``shape``, ``t_s``,
+    ``cycle_s``), e.g. :class:`rh2_sim.walk.bodies.BodyRecorder`."""
+
+    def __init__(self, batch: BatchStepper, index: int):
+        self.batch, self.index = batch, index
+        self.plant = batch.plants[index]
+        self.shape = self.plant.shape
+        self.cycle_s = batch.cycle_s
+        self.reference = batch.reference
+
+    @property
+    def t_s(self) -> float:
+        return self.batch.t_s
+
+
+def _stacked(plants: Sequence[Plant], attr: str) -> np.ndarray:
+    return np.concatenate([getattr(p, attr) for p in plants], axis=0)
+
+
+class BatchStepper:
+    """``plants`` (each laid out (1, n_joint), same joint order) + one bus per member + one
+    controller over all members, advanced one control tick at a time (:meth:`send`, then
+    :meth:`advance`, as :class:`~rh2_sim.simulation.stepper.ClosedLoopStepper`; the
+    attributes below are the tick's, shape (n_member, n_joint)).
+
+    Args:
+        plants: one closed-loop plant per member.
+        controller: vectorised over the members' rows (reset with (n_member, n_joint)).
+        reference: the reference every member tracks (one plan).
+        timing: the members' bus timing, one row per member
+            (:meth:`BusTiming.build` with one ``BusParams`` per member); no faults.
+        noise: encoder noise over (n_member, n_joint), one generator per member.
+        pushes: per member, its push schedule or None.
+        threads: native threads stepping the physics (1: the calling thread alone).
+
+    Divergence is flagged (``diverged``), never raised, as in a walk.
+    """
+
+    def __init__(self, plants: Sequence[Plant], controller: JointController,
+                 reference: ReferenceSignal, timing: BusTiming,
+                 noise: Callable[[np.ndarray], np.ndarray], *,
+                 pushes: Sequence[PushSchedule | None] | None = None, threads: int = 1):
+        self.plants = tuple(plants)
+        n = len(self.plants)
+        if n < 1:
+            raise ConfigError("a batch needs at least one member")
+        shapes = {p.shape for p in self.plants}
+        if shapes != {(1, self.plants[0].shape[1])}:
+            raise ConfigError(f"every member's plant must be laid out (1, n_joint); got "
+                              f"{sorted(shapes)}")
+        if not all(p.closed_loop for p in self.plants):
+            raise ConfigError("the closed loop needs plants built with closed_loop=True")
+        if any(abs(p.model.opt.timestep - timing.physics_step_s) > 1e-15 for p in self.plants):
+            raise ConfigError("bus timing and plants use different physics steps")
+        if timing.has_faults:
+            raise ConfigError("the batched closed loop does not simulate bus faults; run "
+                              "such walks one at a time")
+        if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
+            raise ConfigError(f"threads = {threads!r} is invalid; allowed: an integer >= 1")
+        self.n_member = n
+        self.shape = (n, self.plants[0].shape[1])
+        if timing.sensor_delay_steps.shape != self.shape:
+            raise ConfigError(f"bus timing has shape {timing.sensor_delay_steps.shape}, "
+                              f"the batch {self.shape}")
+        self.controller, self.reference, self.timing, self.noise = (controller, reference,
+                                                                    timing, noise)
+        self.pushes = tuple(pushes) if pushes is not None else (None,) * n
+        if len(self.pushes) != n:
+            raise ConfigError("one push schedule (or None) per member")
+        self.threads = threads
+        self.cycle_steps = timing.cycle_steps
+        self.physics_step_s = timing.physics_step_s
+        self.cycle_s = timing.cycle_s
+        ps = self.plants
+        self.gear_ratio = _stacked(ps, "gear_ratio")
+        self._ff_a, self._ff_v = _stacked(ps, "ff_accel_gain"), _stacked(ps, "ff_velocity_gain")
+        self._kp, self._ki, self._kd = (_stacked(ps, a) for a in ("kp", "ki", "kd"))
+        self._r_over_k, self._k = _stacked(ps, "_r_over_k"), _stacked(ps, "motor_constant")
+        self.voltage_limit = _stacked(ps, "voltage_limit")
+        self._neg_voltage_limit = -self.voltage_limit
+        self._supply_scaled = _stacked(ps, "supply_scaled")
+        self._scale, self._stiffness = _stacked(ps, "scale"), _stacked(ps, "stiffness")
+        self._has_integrator = _stacked(ps, "_has_integrator")
+        # per member: one gather of qpos, qvel, act, ten_length, (sensordata) per tick
+        nj = self.shape[1]
+        self._qpos_idx = [np.concatenate([p.link_qpos[0], p.rotor_qpos[0]]) for p in ps]
+        self._qvel_idx = [np.concatenate([p.link_dof[0], p.rotor_dof[0]]) for p in ps]
+        self._act_idx = [np.concatenate([p.current_adr[0], np.maximum(p.integrator_adr[0], 0)])
+                         for p in ps]
+        self._sensor = [p._encoder_source != "state" for p in ps]
+        if any(p._encoder_source == "mixed" for p in ps):
+            raise ConfigError("the batched closed loop needs every joint's encoder delayed "
+                              "alike (all or none)")
+        self._nj = nj
+        # the reference's instants: one group of members per distinct delay
+        self._sc_groups = self._groups(timing.sensor_delay_s)
+        self._ca_groups = self._groups(timing.actuator_delay_s)
+        self._pool = ThreadPoolExecutor(threads - 1) if threads > 1 else None
+
+    @staticmethod
+    def _groups(delay_s: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+        """(delay row (1, n_joint) [s], members having it) per distinct row."""
+        rows, inverse = np.unique(delay_s, axis=0, return_inverse=True)
+        return [(rows[g][None, :], np.flatnonzero(inverse.reshape(-1) == g))
+                for g in range(len(rows))]
+
+    def close(self) -> None:
+        """End the stepping threads."""
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
+
+    def ticks_in(self, duration_s: float) -> int:
+        """Number of control ticks in ``duration_s`` [s] (rounded)."""
+        return int(round(duration_s / self.cycle_s))
+
+    # -- state -------------------------------------------------------------------------------
+    def reset(self, initial_qpos: Sequence[np.ndarray | None] | None = None) -> None:
+        """Every member at rest at θ_d(0) (``initial_qpos[i]``: member i's full
+        configuration first), as :meth:`ClosedLoopStepper.reset` does for one."""
+        shape, n = self.shape, self.n_member
+        qpos = list(initial_qpos) if initial_qpos is not None else [None] * n
+        start = self.reference(np.zeros((1, shape[1]))).position_rad
+        for p, q in zip(self.plants, qpos, strict=True):
+            p.reset(start, qpos=q)
+        self.controller.reset(shape, self.timing.cycle_s)
+        self.commands = CommandBuffer(self.timing, np.concatenate(
+            [p.command_triplets() for p in self.plants], axis=1))
+        self.sample_valid = np.ones(shape, dtype=bool)
+        self.command_delivered = np.ones(shape, dtype=bool)
+        self.diverged = np.zeros(shape, dtype=bool)
+        self.active = np.ones(n, dtype=bool)
+        self.active_members = list(range(n))
+        self.setpoint = np.empty((3, *shape))
+        self._qpos = np.empty((n, 2 * shape[1]))
+        self._qvel = np.empty((n, 2 * shape[1]))
+        self._act = np.empty((n, 2 * shape[1]))
+        self._tendon = np.empty(shape)
+        self._encoder = np.empty(shape)
+        self._resets = [int(p.data.warning[_BAD_QACC].number) for p in self.plants]
+        self._step = 0
+        self.t_s = 0.0
+        self._gather(range(n))
+
+    def stop(self, members: Sequence[int]) -> None:
+        """Stop ``members``: from now on they keep their state and last readings."""
+        self.active[list(members)] = False
+        self.active_members = [int(i) for i in np.flatnonzero(self.active)]
+
+    # -- readings ----------------------------------------------------------------------------
+    def _gather(self, members) -> None:
+        """Copy each listed member's state into the batch arrays."""
+        qpos, qvel, act, ten, enc = self._qpos, self._qvel, self._act, self._tendon, \
+            self._encoder
+        for i in members:
+            p = self.plants[i]
+            d = p.data
+            np.take(d.qpos, self._qpos_idx[i], out=qpos[i])
+            np.take(d.qvel, self._qvel_idx[i], out=qvel[i])
+            np.take(d.act, self._act_idx[i], out=act[i])
+            np.take(d.ten_length, p.tendon[0], out=ten[i])
+            if self._sensor[i]:
+                np.take(d.sensordata, p.link_sensor_adr[0], out=enc[i])
+        nj = self._nj
+        self.link_rad = qpos[:, :nj].copy()
+        self._motor = qpos[:, nj:]
+        self._link_velocity = qvel[:, :nj]
+        self._motor_velocity = qvel[:, nj:]
+        for i in members:
+            if not self._sensor[i]:
+                enc[i] = qpos[i, :nj]
+
+    def motor_position(self) -> np.ndarray:
+        """θ_m at the tick [rad, motor side]."""
+        return self._motor
+
+    def current_a(self) -> np.ndarray:
+        """Armature current at the tick [A]."""
+        return self._act[:, :self._nj] / self._scale
+
+    def spring_torque_nm(self) -> np.ndarray:
+        """τ_fl = c (θ_m/N − θ_l) at the tick [N·m]."""
+        return self._stiffness * self._tendon
+
+    def _driver_integrator(self) -> np.ndarray:
+        x = self._act[:, self._nj:]
+        if self._has_integrator.all():
+            return x
+        return np.where(self._has_integrator, x, 0.0)
+
+    def _reference_at(self, t: float, groups) -> Reference:
+        """The reference at t − delay per member group, laid out (n_member, n_joint)."""
+        if len(groups) == 1:
+            delay, _ = groups[0]
+            ref = self.reference(t + delay)
+            return Reference(*(np.broadcast_to(a, self.shape) for a in
+                               (ref.position_rad, ref.velocity_rad_s, ref.acceleration_rad_s2)))
+        out = [np.empty(self.shape) for _ in range(3)]
+        for delay, members in groups:
+            ref = self.reference(t + delay)
+            for o, a in zip(out, (ref.position_rad, ref.velocity_rad_s,
+                                  ref.acceleration_rad_s2), strict=True):
+                o[members] = a
+        return Reference(*out)
+
+    # -- one tick ----------------------------------------------------------------------------
+    def send(self, k: int) -> None:
+        """At t_k: sense, control, send, evaluate the voltage law (the physics stays)."""
+        step = k * self.cycle_steps
+        t = step * self.physics_step_s
+        self._step, self.t_s = step, t
+        if k > 0:
+            self._gather(self.active_members)
+        encoder = self.encoder_rad = self.noise(self._encoder)
+        obs = Observation(t, encoder, self.sample_valid,
+                          self._reference_at(t, [(-d, m) for d, m in self._sc_groups]),
+                          self._reference_at(t, self._ca_groups))
+        cmd = self.controller.step(obs)
+        parts = self.setpoint
+        parts[0] = cmd.position_rad
+        parts[1] = cmd.velocity_rad_s
+        parts[2] = cmd.acceleration_rad_s2
+        if not np.isfinite(parts).all():
+            bad = ~np.all(np.isfinite(parts), axis=0)
+            self.diverged |= bad
+            parts[:] = np.where(bad, 0.0, parts)
+            parts[0] = np.where(bad, obs.ref_actuated.position_rad, parts[0])
+        # the drivers' controls, as Plant.set_command computes them
+        n = self.gear_ratio
+        triplets = np.empty((3, *self.shape))
+        vel = n * parts[1]
+        triplets[0] = n * parts[0]
+        triplets[1] = vel
+        triplets[2] = self._ff_a * n * parts[2] + self._ff_v * vel
+        for i in self.active_members:
+            p = self.plants[i]
+            p.data.ctrl[p._triplet_adr[:, 0]] = triplets[:, i]
+        self.commands.push(step, triplets)
+        controls = self.commands.in_effect(step)
+        th, w = self._motor, self._motor_velocity
+        tau = (self._kp * (controls[0] - th) + self._kd * (controls[1] - w)
+               + self._ki * self._driver_integrator() + controls[2])
+        demand = self.voltage_demand = self._r_over_k * tau + self._k * w
+        self.saturated = np.abs(demand) >= self.voltage_limit
+        v = np.minimum(np.maximum(demand, self._neg_voltage_limit), self.voltage_limit)
+        self.voltage_modulation = v / self._supply_scaled
+        for values, limit in ((self.link_rad, RUNAWAY_LINK_RAD),
+                              (self._link_velocity, RUNAWAY_LINK_RAD_S)):
+            if not np.abs(values).max() <= limit:
+                self.diverged |= ~np.isfinite(values) | (np.abs(values) > limit)
+
+    def _step_members(self, members: Sequence[int]) -> None:
+        cyc, step = self.cycle_steps, self._step
+        for i in members:
+            p, pushes = self.plants[i], self.pushes[i]
+            if pushes is not None and pushes.touches(step, cyc):
+                pushes.step(p, step, cyc)
+            else:
+                mujoco.mj_step(p.model, p.data, cyc)
+
+    def advance(self) -> None:
+        """Step every active member's physics over the control period (on the threads);
+        flag a member whose MuJoCo data was reset (a divergence) in every joint."""
+        members = self.active_members
+        pool = self._pool
+        if pool is None or len(members) < 2:
+            self._step_members(members)
+        else:
+            n = min(self.threads, len(members))
+            bounds = [round(j * len(members) / n) for j in range(n + 1)]
+            chunks = [members[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
+            futures = [pool.submit(self._step_members, c) for c in chunks[1:]]
+            self._step_members(chunks[0])
+            for f in futures:
+                f.result()
+        for i in members:
+            number = self.plants[i].data.warning[_BAD_QACC].number
+            if number > self._resets[i]:
+                self._resets[i] = int(number)
+                self.diverged[i] = True
