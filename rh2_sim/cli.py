@@ -32,15 +32,17 @@ COMMANDS: dict[str, str] = {
     "tune": "SQP-tune the controllers' gains on a benchmark scenario; identify PID+FF's model",
     "domain": "Stable domain of each Table 2 parameter per controller (paper Table 2)",
     "montecarlo": "Monte Carlo robustness study of the joint controllers (paper Fig. 6)",
+    "walk-study": "Many walks of one scenario over actuator, bus and robot spread, batched",
 }
-"""Subcommand name -> one-line help; the module is ``rh2_sim.commands.<name>``."""
+"""Subcommand name -> one-line help; the module is ``rh2_sim.commands.<name>`` (``-`` read as
+``_``)."""
 
 
 _DEBUG_HELP = "show the traceback on errors instead of one line"
 
 
 def _module(name: str):
-    return importlib.import_module(f"rh2_sim.commands.{name}")
+    return importlib.import_module(f"rh2_sim.commands.{name.replace('-', '_')}")
 
 
 def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:

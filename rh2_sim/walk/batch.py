@@ -12,7 +12,7 @@ recordings end there (and cost nothing afterwards).
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -94,17 +94,23 @@ def run_walk_batch(configs: Sequence[WalkConfig], plan: GaitPlan | None = None, 
                    threads: int = 1, stop_on_fall: bool = True,
                    criteria: FallCriteria | None = None,
                    on_tick: Callable[[int, float], None] | None = None,
-                   max_duration_s: float | None = None) -> list[WalkResult]:
+                   max_duration_s: float | None = None,
+                   drive_scales: Sequence[Mapping[str, Mapping[str, float]] | None] | None
+                   = None) -> list[WalkResult]:
     """Simulate the walks ``configs`` together on one ``plan`` (default: the first
     config's scenario's, which every walk then follows: the walks may differ in their
     ``[plant]``, ``[bus]`` delays and noise, disturbances and noise seed, not in their
     plan, controller, robot, gains, physics step or settle). ``threads``: native threads
     stepping the physics; ``max_duration_s`` as in :func:`~rh2_sim.walk.run_walk`.
+    ``drive_scales[i]``: walk i's per-joint drive factors (as :func:`run_walk`'s).
     Returns one :class:`WalkResult` per config (``wall_time_s``: the whole batch's
     closed-loop time)."""
     _check_batch(configs)
     plan = plan_gait(configs[0].scenario) if plan is None else plan
-    setups = [walk_setup(c, plan) for c in configs]
+    scales = list(drive_scales) if drive_scales is not None else [None] * len(configs)
+    if len(scales) != len(configs):
+        raise ConfigError(f"{len(scales)} drive scales for {len(configs)} walks")
+    setups = [walk_setup(c, plan, s) for c, s in zip(configs, scales, strict=True)]
     first = setups[0]
     controller = first.gains.build(first.legs.joint_names)
     n_joint = first.legs.plant.shape[1]

@@ -3,12 +3,14 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
 
-from rh2_sim.params import BusParams
+from rh2_sim.errors import ParameterError
+from rh2_sim.params import ActuatorParams, BusParams, friction_bias_on_purpose
 from rh2_sim.params.disturbances import PlantErrors
 from rh2_sim.physics_steps import WALK_PHYSICS_STEP_S
 from rh2_sim.plant import DriveElements, Plant, add_joint_drive
@@ -16,12 +18,45 @@ from rh2_sim.robot import ContactParams, build_spec, load_actuators
 from rh2_sim.robot.mjcf import ROOT_JOINT_NAME
 from rh2_sim.robot.registry import DEFAULT_ROBOT, robot_entry
 
-__all__ = ["LegPlant", "build_leg_plant", "PAYLOAD_BODY", "PAYLOAD_RADIUS_M"]
+__all__ = ["LegPlant", "build_leg_plant", "PAYLOAD_BODY", "PAYLOAD_RADIUS_M", "DRIVE_SCALES",
+           "scaled_drive"]
 
 PAYLOAD_BODY = "payload"
 """The body a ``[plant]`` payload adds to the simulated model (welded to the trunk)."""
 PAYLOAD_RADIUS_M = 0.05
 """The payload's inertia is a solid sphere's of this radius [m] (2/5 m r²)."""
+
+DRIVE_SCALES: dict[str, str] = {
+    "c": "spring stiffness c",
+    "C_t": "Coulomb friction C_t",
+    "f_t": "viscous friction f_t",
+    "dC_t": "Coulomb friction difference ΔC_t",
+    "J_m": "rotor inertia J_m",
+    "R_m": "terminal resistance R",
+    "L_m": "terminal inductance L",
+    "K_t": "torque constant K_t",
+}
+"""The drive parameters a per-joint scale may multiply (Table 2 symbols)."""
+
+
+def scaled_drive(params: ActuatorParams, scales: Mapping[str, float]) -> ActuatorParams:
+    """``params`` with each parameter named in ``scales`` (a key of :data:`DRIVE_SCALES`)
+    multiplied by its factor [-]."""
+    unknown = sorted(set(scales) - set(DRIVE_SCALES))
+    if unknown:
+        raise ParameterError("drive scale", unknown[0], "one of " + ", ".join(DRIVE_SCALES))
+    f = {k: float(scales.get(k, 1.0)) for k in DRIVE_SCALES}
+    m, fr = params.motor, params.friction
+    motor = replace(m, resistance_ohm=m.resistance_ohm * f["R_m"],
+                    inductance_h=m.inductance_h * f["L_m"],
+                    torque_constant_nm_per_a=m.torque_constant_nm_per_a * f["K_t"],
+                    rotor_inertia_kg_m2=m.rotor_inertia_kg_m2 * f["J_m"])
+    with friction_bias_on_purpose():  # a drawn |ΔC_t| > C_t is what the draw says
+        friction = replace(fr, coulomb_nm=fr.coulomb_nm * f["C_t"],
+                           viscous_nm_s_per_rad=fr.viscous_nm_s_per_rad * f["f_t"],
+                           coulomb_asymmetry_nm=fr.coulomb_asymmetry_nm * f["dC_t"])
+    return replace(params, motor=motor, friction=friction,
+                   stiffness_nm_per_rad=params.stiffness_nm_per_rad * f["c"])
 
 
 @dataclass(frozen=True)
@@ -58,7 +93,8 @@ class LegPlant:
 
 def build_leg_plant(bus: BusParams, physics_step_s: float = WALK_PHYSICS_STEP_S,
                     robot: str = DEFAULT_ROBOT,
-                    errors: PlantErrors | None = None) -> LegPlant:
+                    errors: PlantErrors | None = None,
+                    drive_scales: Mapping[str, Mapping[str, float]] | None = None) -> LegPlant:
     """Compile the registered ``robot`` standing on the floor with every joint's drive
     (``models/<robot>`` actuators), bus delays ``bus`` and physics step ``physics_step_s``
     [s]. The trunk IMU and ankle force/torque sensors are delayed by the bus's T_sc like
@@ -67,7 +103,9 @@ def build_leg_plant(bus: BusParams, physics_step_s: float = WALK_PHYSICS_STEP_S,
     ``errors`` (default: none) makes the simulated robot differ from the nominal one the
     planner and the controllers know: a payload body welded to the trunk, the sole–floor
     friction, every spring's stiffness and every drive's Coulomb and viscous friction
-    scaled. The returned ``stiffness_nm_per_rad``, ``peak_*`` stay the nominal ratings."""
+    scaled. ``drive_scales`` (default: none) multiplies, per joint name, the drive
+    parameters it names (:func:`scaled_drive`; the walk study's draws). The returned
+    ``stiffness_nm_per_rad``, ``peak_*`` stay the nominal ratings."""
     selected = robot_entry(robot)
     actuators = load_actuators(selected.actuators_path)
     elements: dict[str, DriveElements] = {}
@@ -77,8 +115,13 @@ def build_leg_plant(bus: BusParams, physics_step_s: float = WALK_PHYSICS_STEP_S,
         elements[el.joint] = el
         return el
 
+    drives = {n: a.params for n, a in actuators.items()}
+    for joint, scales in (drive_scales or {}).items():
+        if joint not in drives:
+            raise ParameterError("drive scale joint", joint, "a joint of " + ", ".join(drives))
+        drives[joint] = scaled_drive(drives[joint], scales)
     spec = build_spec(selected.description(),
-                      drives={n: a.params for n, a in actuators.items()},
+                      drives=drives,
                       add_drive=record, bus=bus, timestep_s=physics_step_s,
                       root_height_m=selected.root_height_m())
     errors = errors or PlantErrors()

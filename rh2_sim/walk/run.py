@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -101,14 +101,17 @@ class WalkSetup:
     pushes: PushSchedule | None
 
 
-def walk_setup(config: WalkConfig, plan: GaitPlan) -> WalkSetup:
+def walk_setup(config: WalkConfig, plan: GaitPlan,
+               drive_scales: Mapping[str, Mapping[str, float]] | None = None) -> WalkSetup:
     """Build the plant, reference, gains, bus timing, encoder noise, initial pose, duration
-    and pushes of one walk of ``config`` on ``plan``."""
+    and pushes of one walk of ``config`` on ``plan``; ``drive_scales``: per-joint factors
+    of drive parameters (:func:`rh2_sim.walk.legs.build_leg_plant`)."""
     sc = config.scenario
     bus = replace(sc.bus, faults=sc.faults.bus_faults(robot_entry(config.robot).joint_names,
                                                       config.settle_s))
     assert config.gains_path is not None  # WalkConfig.__post_init__ resolves it
-    legs = build_leg_plant(bus, config.physics_step_s, config.robot, sc.plant)
+    legs = build_leg_plant(bus, config.physics_step_s, config.robot, sc.plant,
+                           drive_scales=drive_scales)
     cols = [plan.joint_names.index(n) for n in legs.joint_names]
     reference = PlanReference(plan.time_s, plan.q_rad[:, cols], plan.qd_rad_per_s[:, cols],
                               plan.qdd_rad_per_s2[:, cols], time_offset_s=config.settle_s)
@@ -125,13 +128,16 @@ def walk_setup(config: WalkConfig, plan: GaitPlan) -> WalkSetup:
 def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
              on_tick: Callable[[int, float], None] | None = None,
              recorders: Sequence[Recorder] = (),
-             max_duration_s: float | None = None) -> WalkResult:
+             max_duration_s: float | None = None,
+             drive_scales: Mapping[str, Mapping[str, float]] | None = None) -> WalkResult:
     """Simulate ``config``; ``plan`` (the scenario's) is computed when not given.
     ``on_tick(k, t)`` is called at every control tick (progress); ``recorders`` record
     more channels (read their ``result()`` afterwards). ``max_duration_s``: simulate at
-    most this long [s] (the walk's first ticks: tests, benchmarks; default: all of it)."""
+    most this long [s] (the walk's first ticks: tests, benchmarks; default: all of it).
+    ``drive_scales``: per-joint factors of drive parameters (default: none; the walk
+    study's draws, :func:`rh2_sim.walk.legs.build_leg_plant`)."""
     plan = plan_gait(config.scenario) if plan is None else plan
-    setup = walk_setup(config, plan)
+    setup = walk_setup(config, plan, drive_scales)
     legs, reference, timing, noise = setup.legs, setup.reference, setup.timing, setup.noise
     qpos, duration_s, pushes = setup.initial_qpos, setup.duration_s, setup.pushes
     if max_duration_s is not None:

@@ -1,0 +1,134 @@
+"""Walk study (issue 14): draws, rows whatever their batch, a row is its walk alone, resume,
+replay (short walks: bookkeeping, not control quality)."""
+
+from __future__ import annotations
+
+import json
+import math
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+from rh2_sim.cli import main
+from rh2_sim.errors import ConfigError
+from rh2_sim.planning import load_scenario
+from rh2_sim.studies.walk_study import (
+    WalkDistribution,
+    WalkStudy,
+    draw_walk,
+    run_batch,
+    run_walk_study,
+    walk_configs,
+)
+from rh2_sim.studies.walk_study.metrics import walk_row
+from rh2_sim.studies.walk_study.study import study_plan
+from rh2_sim.walk import run_walk
+from rh2_sim.walk.legs import DRIVE_SCALES
+
+SCENARIO = "gaits/acyclic_step.toml"
+SHORT_S = 0.36
+"""Simulated seconds per walk here (150 ticks)."""
+JOINTS = ("a", "b")
+
+
+@pytest.fixture(scope="module")
+def scenario():
+    return load_scenario(SCENARIO)
+
+
+def _study(scenario, **kw):
+    return WalkStudy(**{**dict(scenario=scenario, samples=3, batch_size=2,
+                               max_duration_s=SHORT_S, scenario_path=SCENARIO,
+                               distribution=WalkDistribution(push_n=(10.0, 20.0))), **kw})
+
+
+def _draw(index, dist=None, seed=0):
+    dist = WalkDistribution() if dist is None else dist
+    return draw_walk(seed, index, dist, JOINTS, (0.002, 0.004), 5e-5, 0.0002,
+                     [(1.0, 1.5), (2.0, 2.2)])
+
+
+def test_draws_depend_on_seed_and_index_only_and_respect_their_ranges():
+    assert _draw(3).values() == _draw(3).values()
+    assert _draw(3).values() != _draw(4).values()
+    assert _draw(3).values() != _draw(3, seed=1).values()
+    for i in range(20):
+        d = _draw(i, WalkDistribution(spread_percent=10.0, push_n=(5.0, 8.0)))
+        for scales in d.drive_scales.values():
+            assert set(scales) == set(DRIVE_SCALES)
+            assert all(0.9 <= f <= 1.1 for f in scales.values())
+        for delay in (d.sensor_delay_s, d.actuator_delay_s):  # on the physics-step grid
+            assert abs(delay / 0.0002 - round(delay / 0.0002)) < 1e-9
+        assert 5.0 <= abs(d.push_force_n) <= 8.0
+        assert 1.0 <= d.push_start_s <= 1.5 or 2.0 <= d.push_start_s <= 2.2
+        assert 0 <= d.payload_kg <= 3.0 and 0.5 <= d.floor_friction <= 1.0
+    # Table 2 spreads: f_t's nominal sits on its bound, so it stays nominal
+    assert all(s["f_t"] == 1.0 for s in _draw(0).drive_scales.values())
+    assert _draw(0).push_force_n == 0.0  # no push asked
+
+
+def test_rows_do_not_depend_on_the_batch_and_a_row_is_its_walk_alone(scenario):
+    study = _study(scenario)
+    parts = [run_batch(study, k) for k in range(study.n_batches)]
+    whole = run_batch(_study(scenario, batch_size=3), 0)
+    for name in whole.column_names:
+        if name == "batch":
+            continue
+        joined = np.concatenate([p.column(name).to_numpy(zero_copy_only=False) for p in parts])
+        got = whole.column(name).to_numpy(zero_copy_only=False)
+        if got.dtype.kind == "f":
+            np.testing.assert_array_equal(joined, got, err_msg=name)
+        else:
+            assert list(joined) == list(got), name
+    assert set(whole.column("error").to_pylist()) == {""}
+    plan = study_plan(study)
+    config, draw = walk_configs(study, 2, "ipid", plan)
+    alone = walk_row(run_walk(config, plan, drive_scales=draw.drive_scales,
+                              max_duration_s=SHORT_S))
+    row = {k: v[2] for k, v in whole.to_pydict().items()}
+    for key, value in alone.items():
+        assert row[key] == value or (math.isnan(value) and math.isnan(row[key])), key
+    assert row["push_force_n"] != 0.0 and row["noise_seed"] == config.seed
+
+
+class _Interrupt(Exception):
+    pass
+
+
+def test_resume_after_an_interrupt_gives_the_same_results_and_replay(scenario, tmp_path):
+    study = _study(scenario, samples=2, batch_size=1)
+
+    def stop(k):
+        raise _Interrupt
+
+    with pytest.raises(_Interrupt), ThreadPoolExecutor(1) as ex:
+        run_walk_study(study, tmp_path / "s", ex, on_batch=stop, max_in_flight=1,
+                       progress=False)
+    assert not (tmp_path / "s").exists() and (tmp_path / "s.partial").exists()
+    with pytest.raises(ConfigError, match="differs in"), ThreadPoolExecutor(1) as ex:
+        run_walk_study(_study(scenario, seed=5), tmp_path / "s", ex, resume=True)
+    with ThreadPoolExecutor(1) as ex:
+        summary = run_walk_study(study, tmp_path / "s", ex, resume=True, progress=False)
+    assert summary["timing"]["batches_resumed"] == 1
+    table = pq.read_table(tmp_path / "s" / "results.parquet")
+    direct = [run_batch(study, k) for k in range(study.n_batches)]
+    for name in ("walk", "noise_seed", "worst_knee_deg", "peak_current_a.left_knee"):
+        joined = np.concatenate([p.column(name).to_numpy() for p in direct])
+        np.testing.assert_array_equal(table.column(name).to_numpy(), joined, err_msg=name)
+    written = json.loads((tmp_path / "s" / "summary.json").read_text())
+    assert set(written["controllers"]["ipid"]) >= {"walks", "fell_fraction",
+                                                   "sub_degree_fraction",
+                                                   "median_worst_ankle_deg",
+                                                   "p95_worst_ankle_deg"}
+    for fig in ("success.png", "worst_ankle.png", "pairs.png"):
+        assert (tmp_path / "s" / fig).is_file()
+    # --replay: walk 1 alone, as a walk run directory
+    out = tmp_path / "replay"
+    assert main(["walk-study", "--replay", str(tmp_path / "s"), "1", "--out", str(out)]) == 0
+    replayed = json.loads((out / "summary.json").read_text())
+    assert replayed["noise_seed"] == table.column("noise_seed").to_pylist()[1]
+    drawn = replayed["walk_study_draw"]["values"]
+    assert drawn["T_ca"] == table.column("T_ca").to_pylist()[1]
+    assert drawn["c.left_knee"] == table.column("c.left_knee").to_pylist()[1]
