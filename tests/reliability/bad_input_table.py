@@ -506,6 +506,32 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("plan: a double support off the planning grid", ["plan", "{gait_off_grid}"],
      "walk.double_support_s = 0.405 is invalid; allowed: a whole multiple of "
      "timing.planning_dt_s = 0.01 s", 2),
+    # -- walk-study (issue 14) --
+    ("walk-study: unknown controller", ["walk-study", "--controllers", "ipd"],
+     "unknown controller 'ipd'", 2),
+    ("walk-study: zero samples", ["walk-study", "--samples", "0"],
+     "samples = 0 is invalid; allowed: an integer >= 1", 2),
+    ("walk-study: zero batch size", ["walk-study", "--batch-size", "0"],
+     "batch_size = 0 is invalid; allowed: an integer >= 1", 2),
+    ("walk-study: zero threads", ["walk-study", "--threads", "0"],
+     "threads = 0 is invalid; allowed: an integer >= 1", 2),
+    ("walk-study: zero workers", ["walk-study", "--workers", "0"],
+     "--workers 0 is invalid; allowed: an integer >= 1", 2),
+    ("walk-study: negative seed", ["walk-study", "--seed", "-1"], "seed = -1 is invalid", 2),
+    ("walk-study: spread beyond 100 %", ["walk-study", "--spread-percent", "150"],
+     "--spread-percent 150.0 is invalid; allowed: a number in [0, 100)", 2),
+    ("walk-study: one push bound", ["walk-study", "--push-n", "5"],
+     "--push-n '5' is invalid; allowed: MIN,MAX in N", 2),
+    ("walk-study: push bounds reversed", ["walk-study", "--push-n", "60,20"],
+     "push_n = 60.0,20.0 is invalid; allowed: MIN,MAX with 0 <= MIN <= MAX (N)", 2),
+    ("walk-study: negative duration", ["walk-study", "--duration", "-1"],
+     "max_duration_s = -1.0 is invalid; allowed: a number > 0 (s)", 2),
+    ("walk-study: resume without --out", ["walk-study", "--resume"],
+     "--resume needs the --out directory of the interrupted study", 2),
+    ("walk-study: replay of no study", ["walk-study", "--replay", "{tmp}/none", "0"],
+     "is no finished walk study (it needs summary.json and manifest.json)", 2),
+    ("walk-study: --rerun without --replay", ["walk-study", "--rerun", "{tmp}/a.rrd"],
+     "--rerun goes with --replay RUN_DIR INDEX", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
