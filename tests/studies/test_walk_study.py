@@ -113,6 +113,8 @@ def test_resume_after_an_interrupt_gives_the_same_results_and_replay(scenario, t
         summary = run_walk_study(study, tmp_path / "s", ex, resume=True, progress=False)
     assert summary["timing"]["batches_resumed"] == 1
     table = pq.read_table(tmp_path / "s" / "results.parquet")
+    for f in table.schema:  # every column says its unit
+        assert f.metadata and f.metadata[b"unit"], f.name
     direct = [run_batch(study, k) for k in range(study.n_batches)]
     for name in ("walk", "noise_seed", "worst_knee_deg", "peak_current_a.left_knee"):
         joined = np.concatenate([p.column(name).to_numpy() for p in direct])

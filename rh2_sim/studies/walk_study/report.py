@@ -22,11 +22,61 @@ from scipy.stats import spearmanr
 
 from rh2_sim.walk.legs import DRIVE_SCALES
 
-__all__ = ["summarize", "parameter_columns", "plot_figures", "rank_effects"]
+__all__ = ["summarize", "parameter_columns", "plot_figures", "rank_effects", "results_units"]
 
 SCALAR_PARAMETERS = ("T_sc", "T_ca", "encoder_noise_rad", "payload_kg", "payload_offset_x_m",
                      "payload_offset_y_m", "payload_offset_z_m", "floor_friction",
                      "push_force_n")
+
+
+_UNITS = {
+    "walk": ("index", "walk index (its draw: default_rng([seed, walk]))"),
+    "controller": ("name", "joint controller on every joint"),
+    "batch": ("index", "batch the walk ran in"),
+    "noise_seed": ("seed", "encoder-noise seed of the walk"),
+    "T_sc": ("s", "sensor-controller delay simulated (rounded to the physics step)"),
+    "T_ca": ("s", "controller-actuator delay simulated (rounded to the physics step)"),
+    "encoder_noise_rad": ("rad", "encoder noise sigma"),
+    "payload_kg": ("kg", "payload welded to the trunk"),
+    "payload_offset_x_m": ("m", "payload centre of mass, trunk frame x"),
+    "payload_offset_y_m": ("m", "payload centre of mass, trunk frame y"),
+    "payload_offset_z_m": ("m", "payload centre of mass, trunk frame z"),
+    "floor_friction": ("1", "sole-floor sliding friction coefficient"),
+    "push_force_n": ("N", "lateral (world y) push on the trunk, 0: none"),
+    "push_start_s": ("s", "push start, simulation time (meaningless without a push)"),
+    "fell": ("bool", "a fall criterion violated (rh2_sim.walk.falls)"),
+    "fall_time_s": ("s", "time of the first violated fall criterion, NaN if none"),
+    "diverged": ("bool", "a runaway or non-finite drive"),
+    "worst_ankle_deg": ("deg", "largest ankle max |error| over the maneuver"),
+    "worst_knee_deg": ("deg", "largest knee max |error| over the maneuver"),
+    "sub_degree": ("bool", "did not fall and every ankle max |error| < 1 deg"),
+    "max_landing_error_m": ("m", "largest footstep landing error (NaN: not all measured)"),
+    "zmp_min_margin_m": ("m", "smallest measured ZMP margin in single support"),
+    "zmp_inside_fraction": ("1", "fraction of single-support ticks with the ZMP inside"),
+    "simulated_s": ("s", "simulated time recorded (a fallen walk stops)"),
+    "error": ("text", "why the walk could not be simulated or measured, empty if it was"),
+}
+_PREFIX_UNITS = {
+    "max_abs_error_deg": ("deg", "max |error| over the maneuver"),
+    "rms_error_deg": ("deg", "RMS error over the maneuver"),
+    "peak_current_a": ("A", "peak |armature current|"),
+    "peak_spring_torque_nm": ("N*m", "peak |spring torque|"),
+    **{s: ("1", f"factor on the joint's {d}") for s, d in DRIVE_SCALES.items()},
+}
+
+
+def results_units(columns) -> dict[str, tuple[str, str]]:
+    """Column of ``results.parquet`` → (unit, description) (per-joint columns are
+    ``<quantity>.<joint>``)."""
+    out = {}
+    for c in columns:
+        if c in _UNITS:
+            out[c] = _UNITS[c]
+        else:
+            head, _, joint = c.partition(".")
+            unit, text = _PREFIX_UNITS[head]
+            out[c] = (unit, f"{text}, {joint}")
+    return out
 
 
 def _column(table: pa.Table, name: str) -> np.ndarray:

@@ -16,7 +16,8 @@ import pyarrow.parquet as pq
 from rh2_sim.progress import progress_bar
 from rh2_sim.provenance import provenance as take_provenance
 from rh2_sim.studies.batch_store import BatchStore
-from rh2_sim.studies.walk_study.report import plot_figures, summarize
+from rh2_sim.studies.robustness.report import with_units
+from rh2_sim.studies.walk_study.report import plot_figures, results_units, summarize
 from rh2_sim.studies.walk_study.study import WalkStudy, run_batch
 
 __all__ = ["run_walk_study"]
@@ -53,7 +54,8 @@ def run_walk_study(study: WalkStudy, out: str | Path, executor: Executor, *,
                         on_batch(k)
         wall_s = time.perf_counter() - t0
         table = rd.read_batches(range(study.n_batches))
-        pq.write_table(table, rd.partial / "results.parquet")
+        pq.write_table(with_units(table, results_units(table.column_names)),
+                       rd.partial / "results.parquet")
         per = summarize(table, study.controllers)
         summary = {"controllers": per, "walks": study.samples, "seed": study.seed,
                    "scenario": study.scenario.name, "scenario_path": study.scenario_path,
@@ -70,6 +72,8 @@ def run_walk_study(study: WalkStudy, out: str | Path, executor: Executor, *,
                    "timing": {"wall_time_s": wall_s, "batches_run": len(todo),
                               "batches_resumed": len(done)}}
         rd.write_text("summary.json", json.dumps(summary, indent=2) + "\n")
+        run_info = {"provenance": provenance, "timing": summary["timing"]}
+        rd.write_text("run.json", json.dumps(run_info, indent=2) + "\n")
         plot_figures(table, study.controllers, rd.partial)
         rd.finish()
         return summary
