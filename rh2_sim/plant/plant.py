@@ -14,6 +14,7 @@ import mujoco
 import numpy as np
 
 from rh2_sim.plant.drive import DriveElements
+from rh2_sim.plant.driver_law import DriverLaw
 
 __all__ = ["Plant"]
 
@@ -106,6 +107,10 @@ class Plant:
         self.coulomb_asymmetry_nm = np.vectorize(lambda el: el.coulomb_asymmetry_nm,
                                                  otypes=[float])(grid)
         self._load_index = _as_slice(self.link_dof)
+        self.law = DriverLaw(self.gear_ratio, self.ff_accel_gain, self.ff_velocity_gain,
+                             self.kp, self.ki, self.kd, self._r_over_k, self.motor_constant,
+                             self.voltage_limit, self.supply_scaled, self._has_integrator)
+        """The drivers' law on this plant's rows (:mod:`rh2_sim.plant.driver_law`)."""
         self._apply_constant_forces()
 
     # -- state -----------------------------------------------------------------------------
@@ -164,13 +169,11 @@ class Plant:
 
         The driver tracks r = N v on the motor encoder with N dv/dt, N d²v/dt² feedforward.
         """
-        n = self.gear_ratio
+        r, r_dot, u_ff = self.law.controls(position_rad, velocity_rad_s, acceleration_rad_s2)
         ctrl = self.data.ctrl
-        vel = n * velocity_rad_s
-        ctrl[self.ctrl_adr] = n * position_rad
-        ctrl[self.ctrl_adr + 1] = vel
-        ctrl[self.ctrl_adr + 2] = (self.ff_accel_gain * n * acceleration_rad_s2
-                                   + self.ff_velocity_gain * vel)
+        ctrl[self.ctrl_adr] = r
+        ctrl[self.ctrl_adr + 1] = r_dot
+        ctrl[self.ctrl_adr + 2] = u_ff
 
     def set_voltage_modulation(self, u_m: np.ndarray) -> None:
         """Open-loop drivers: terminal voltage E·u_m, u_m clipped to the modulation limit."""
@@ -255,9 +258,7 @@ class Plant:
 
     def driver_integrator(self) -> np.ndarray:
         """The driver's integral state ∫(r − θ_m) dt [rad·s] (0 where it has none)."""
-        if self._has_integrator.all():
-            return self.data.act[self.integrator_adr]
-        return np.where(self._has_integrator, self.data.act[self.integrator_adr], 0.0)
+        return self.law.integrator(self.data.act[self.integrator_adr])
 
     def spring_torque_nm(self) -> np.ndarray:
         """Flexible torque τ_fl = c (θ_m/N − θ_l) at the joint [N·m]."""
@@ -274,17 +275,11 @@ class Plant:
         voltage], shape (n_sim, n_joint); ``V' / voltage_limit`` is the demand relative to
         the clamp.
         """
-        th, w = self.motor_position(), self.motor_velocity()
-        x_i = self.driver_integrator()
-        tau = (self.kp * (controls[0] - th) + self.kd * (controls[1] - w) + self.ki * x_i
-               + controls[2])
-        return self._r_over_k * tau + self.motor_constant * w
+        return self.law.voltage_demand(controls, self.motor_position(), self.motor_velocity(),
+                                       self.driver_integrator())
 
     def driver_modulation(self, demand_v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The driver's output for the demand ``demand_v`` [V, MuJoCo side]: the voltage
         modulation u_m = V'/(s E) after the clamp |V'| ≤ ``voltage_limit`` [-], and a
         boolean array, true where it clamps."""
-        clamped = np.abs(demand_v) >= self.voltage_limit
-        v = np.minimum(np.maximum(demand_v, self._neg_voltage_limit),
-                       self.voltage_limit)  # np.clip, less overhead
-        return v / self.supply_scaled, clamped
+        return self.law.modulation(demand_v)

@@ -34,6 +34,7 @@ import numpy as np
 from rh2_sim.bus import BusTiming, CommandBuffer
 from rh2_sim.control.base import JointController, Observation, Reference
 from rh2_sim.errors import ConfigError
+from rh2_sim.plant.driver_law import DriverLaw
 from rh2_sim.plant.plant import Plant
 from rh2_sim.simulation.pushes import PushSchedule
 from rh2_sim.simulation.signals import ReferenceSignal
@@ -122,15 +123,11 @@ class BatchStepper:
         self.physics_step_s = timing.physics_step_s
         self.cycle_s = timing.cycle_s
         ps = self.plants
-        self.gear_ratio = _stacked(ps, "gear_ratio")
-        self._ff_a, self._ff_v = _stacked(ps, "ff_accel_gain"), _stacked(ps, "ff_velocity_gain")
-        self._kp, self._ki, self._kd = (_stacked(ps, a) for a in ("kp", "ki", "kd"))
-        self._r_over_k, self._k = _stacked(ps, "_r_over_k"), _stacked(ps, "motor_constant")
-        self.voltage_limit = _stacked(ps, "voltage_limit")
-        self._neg_voltage_limit = -self.voltage_limit
-        self._supply_scaled = _stacked(ps, "supply_scaled")
+        self.law = DriverLaw.stack([p.law for p in ps])
+        """The members' drivers' law, rows stacked (:mod:`rh2_sim.plant.driver_law`)."""
+        self.gear_ratio = self.law.gear_ratio
+        self.voltage_limit = self.law.voltage_limit
         self._scale, self._stiffness = _stacked(ps, "scale"), _stacked(ps, "stiffness")
-        self._has_integrator = _stacked(ps, "_has_integrator")
         # per member: one gather of qpos, qvel, act, ten_length, (sensordata) per tick
         nj = self.shape[1]
         self._qpos_idx = [np.concatenate([p.link_qpos[0], p.rotor_qpos[0]]) for p in ps]
@@ -232,12 +229,6 @@ class BatchStepper:
         """τ_fl = c (θ_m/N − θ_l) at the tick [N·m]."""
         return self._stiffness * self._tendon
 
-    def _driver_integrator(self) -> np.ndarray:
-        x = self._act[:, self._nj:]
-        if self._has_integrator.all():
-            return x
-        return np.where(self._has_integrator, x, 0.0)
-
     def _reference_at(self, t: float, groups) -> Reference:
         """The reference at t − delay per member group, laid out (n_member, n_joint)."""
         if len(groups) == 1:
@@ -275,25 +266,16 @@ class BatchStepper:
             self.diverged |= bad
             parts[:] = np.where(bad, 0.0, parts)
             parts[0] = np.where(bad, obs.ref_actuated.position_rad, parts[0])
-        # the drivers' controls, as Plant.set_command computes them
-        n = self.gear_ratio
-        triplets = np.empty((3, *self.shape))
-        vel = n * parts[1]
-        triplets[0] = n * parts[0]
-        triplets[1] = vel
-        triplets[2] = self._ff_a * n * parts[2] + self._ff_v * vel
+        law = self.law
+        triplets = np.stack(law.controls(parts[0], parts[1], parts[2]))
         for i in self.active_members:
             p = self.plants[i]
             p.data.ctrl[p._triplet_adr[:, 0]] = triplets[:, i]
         self.commands.push(step, triplets)
-        controls = self.commands.in_effect(step)
-        th, w = self._motor, self._motor_velocity
-        tau = (self._kp * (controls[0] - th) + self._kd * (controls[1] - w)
-               + self._ki * self._driver_integrator() + controls[2])
-        demand = self.voltage_demand = self._r_over_k * tau + self._k * w
-        self.saturated = np.abs(demand) >= self.voltage_limit
-        v = np.minimum(np.maximum(demand, self._neg_voltage_limit), self.voltage_limit)
-        self.voltage_modulation = v / self._supply_scaled
+        demand = self.voltage_demand = law.voltage_demand(
+            self.commands.in_effect(step), self._motor, self._motor_velocity,
+            law.integrator(self._act[:, self._nj:]))
+        self.voltage_modulation, self.saturated = law.modulation(demand)
         for values, limit in ((self.link_rad, RUNAWAY_LINK_RAD),
                               (self._link_velocity, RUNAWAY_LINK_RAD_S)):
             if not np.abs(values).max() <= limit:
