@@ -27,8 +27,8 @@ SUB_DEGREE_DEG = 1.0
 
 def row_names(joint_names: tuple[str, ...]) -> list[str]:
     """The metric columns, in order."""
-    names = ["fell", "fall_time_s", "diverged", "worst_ankle_deg", "worst_knee_deg",
-             "sub_degree", "max_landing_error_m", "zmp_min_margin_m",
+    names = ["fell", "fall_time_s", "fall_criterion", "diverged", "worst_ankle_deg",
+             "worst_knee_deg", "sub_degree", "max_landing_error_m", "zmp_min_margin_m",
              "zmp_inside_fraction", "simulated_s"]
     for j in joint_names:
         names += [f"max_abs_error_deg.{j}", f"rms_error_deg.{j}", f"peak_current_a.{j}",
@@ -38,8 +38,8 @@ def row_names(joint_names: tuple[str, ...]) -> list[str]:
 
 def nan_row(joint_names: tuple[str, ...]) -> dict:
     """The metrics of a walk that could not be simulated (its ``error`` says why)."""
-    return {n: (False if n in ("fell", "diverged", "sub_degree") else math.nan)
-            for n in row_names(joint_names)}
+    return {n: (False if n in ("fell", "diverged", "sub_degree") else
+                "" if n == "fall_criterion" else math.nan) for n in row_names(joint_names)}
 
 
 def walk_row(result: WalkResult, criteria: FallCriteria | None = None) -> dict:
@@ -54,6 +54,7 @@ def walk_row(result: WalkResult, criteria: FallCriteria | None = None) -> dict:
     names = result.legs.joint_names
     row: dict = {"fell": bool(fall.fell),
                  "fall_time_s": math.nan if fall.time_s is None else float(fall.time_s),
+                 "fall_criterion": f"{fall.body} {fall.quantity}" if fall.fell else "",
                  "diverged": bool(result.diverged)}
     max_e = np.abs(e).max(0) if m.any() else np.full(len(names), math.nan)
     rms_e = np.sqrt(np.mean(e ** 2, 0)) if m.any() else np.full(len(names), math.nan)

@@ -46,6 +46,8 @@ _UNITS = {
     "push_start_s": ("s", "push start, simulation time (meaningless without a push)"),
     "fell": ("bool", "a fall criterion violated (rh2_sim.walk.falls)"),
     "fall_time_s": ("s", "time of the first violated fall criterion, NaN if none"),
+    "fall_criterion": ("text", "the first violated fall criterion (body and quantity), empty "
+                               "if none"),
     "diverged": ("bool", "a runaway or non-finite drive"),
     "worst_ankle_deg": ("deg", "largest ankle max |error| over the maneuver"),
     "worst_knee_deg": ("deg", "largest knee max |error| over the maneuver"),

@@ -161,7 +161,8 @@ def run_batch(study: WalkStudy, k: int) -> pa.Table:
     ordered = [rows[(i, c)] for i in idx for c in study.controllers]
     cols = {name: [r[name] for r in ordered] for name in ordered[0]}
     for name, values in cols.items():
-        if name not in ("controller", "error") and not isinstance(values[0], bool):
+        if name not in ("controller", "error", "fall_criterion") \
+                and not isinstance(values[0], bool):
             cols[name] = np.asarray(values, dtype=np.int64 if name in
                                     ("walk", "batch", "noise_seed") else float)
     return pa.table(cols)
