@@ -17,7 +17,8 @@ Sections (``bench.json`` keys):
   ``throughput_vs_bare`` (walk-seconds per CPU-second over the same for bare MuJoCo, both
   on 2 threads), ``thread_scaling`` (walk-seconds per wall-second, 2 threads over 1),
   ``speedup_vs_one_at_a_time`` (the batch on 2 threads against ``run_walk`` one by one
-  on a subset, planning excluded, wall time), ``peak_memory_gb`` (the process's peak RSS).
+  on a subset, planning excluded, wall time; ``_cpu``: per CPU-second, which a changing
+  machine load moves less), ``peak_memory_gb`` (the process's peak RSS).
 - ``profile``: cProfile of one walk; the closed loop's time split by what it calls
   (MuJoCo, controllers, reference, bus/recording, loop overhead).
 - ``steps``: walk time and tracking metrics against the physics step (convergence table).
@@ -242,7 +243,6 @@ def _bare_batch(results, plan, threads: int) -> tuple[float, float]:
 def bench_walk_batch(walks: int, subset: int) -> dict:
     import resource
 
-    from rh2_sim.walk import run_walk
     from rh2_sim.walk.batch import run_walk_batch
 
     scenario, plan = _plan()
@@ -266,11 +266,10 @@ def bench_walk_batch(walks: int, subset: int) -> dict:
                              stopped=sum(r.time_s.size < full for r in results))
         print(f"  {threads} thread(s): loop {loop_wall:.1f} s wall / {loop_cpu:.1f} s CPU, "
               f"bare {bare_wall:.1f} s wall / {bare_cpu:.1f} s CPU", flush=True)
-    one = []
-    for c in configs[:subset]:
-        r = run_walk(c, plan)
-        one.append((r.sim_time_s, r.wall_time_s))
-    one_walk_s_per_s = sum(a for a, _ in one) / sum(b for _, b in one)
+    one = [_timed_walk(c, plan) for c in configs[:subset]]  # (result, wall, cpu)
+    one_walk_s = sum(r.sim_time_s for r, _, _ in one)
+    one_walk_s_per_s = one_walk_s / sum(w for _, w, _ in one)
+    one_walk_s_per_cpu_s = one_walk_s / sum(c for _, _, c in one)
     r1, r2 = rows[1], rows[2]
     thr = {t: r["walk_s"] / r["loop_cpu_s"] for t, r in rows.items()}
     bare_thr = {t: r["walk_s"] / r["bare_cpu_s"] for t, r in rows.items()}
@@ -285,8 +284,10 @@ def bench_walk_batch(walks: int, subset: int) -> dict:
         "walk_s_per_wall_s": {str(t): v for t, v in wall_thr.items()},
         "thread_scaling": wall_thr[2] / wall_thr[1],
         "bare_thread_scaling": r1["bare_wall_s"] / r2["bare_wall_s"],
-        "one_at_a_time": {"walks": len(one), "walk_s_per_wall_s": one_walk_s_per_s},
+        "one_at_a_time": {"walks": len(one), "walk_s_per_wall_s": one_walk_s_per_s,
+                          "walk_s_per_cpu_s": one_walk_s_per_cpu_s},
         "speedup_vs_one_at_a_time": wall_thr[2] / one_walk_s_per_s,
+        "speedup_vs_one_at_a_time_cpu": thr[2] / one_walk_s_per_cpu_s,
         "peak_memory_gb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6,
         "targets": {"throughput_vs_bare_min": WALK_BATCH_THROUGHPUT_TARGET,
                     "thread_scaling_min": WALK_BATCH_SCALING_TARGET},
