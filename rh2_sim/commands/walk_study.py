@@ -110,6 +110,17 @@ def run(args: argparse.Namespace) -> int:
     if scenario.faults.bus_faults(robot_entry(scenario.robot.name).joint_names).any:
         raise ConfigError(f"scenario {scenario.name!r} has bus faults; the walk study's "
                           f"batched walks do not simulate them")
+    from rh2_sim.memory import check_fits
+    from rh2_sim.walk.config import WalkConfig
+    from rh2_sim.walk.run import walk_recording_bytes
+
+    if args.scheduler is None:  # local processes: a batch per worker at a time
+        in_flight = min(study.n_batches, args.workers or (os.cpu_count() or 1))
+        per_batch = walk_recording_bytes(WalkConfig(scenario=scenario,
+                                                    controller=study.controllers[0]),
+                                         min(study.batch_size, study.samples))
+        check_fits(f"walk-study --batch-size {study.batch_size}", per_batch * in_flight,
+                   at_least=True)
     out = args.out or Path("runs") / f"walk-study-{time.strftime('%Y%m%d-%H%M%S')}"
     start = time.perf_counter()
     with open_executor(args.scheduler, args.workers) as ex:

@@ -532,6 +532,9 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      "is no finished walk study (it needs summary.json and manifest.json)", 2),
     ("walk-study: --rerun without --replay", ["walk-study", "--rerun", "{tmp}/a.rrd"],
      "--rerun goes with --replay RUN_DIR INDEX", 2),
+    ("walk-study: a batch beyond the memory",
+     ["walk-study", "--samples", "100000000", "--batch-size", "100000000"],
+     "walk-study --batch-size 100000000 would record at least", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
