@@ -17,6 +17,7 @@ import numpy as np
 from rh2_sim.errors import ConfigError
 from rh2_sim.params.encoder import quantise_rad
 from rh2_sim.plant.drive import DriveElements
+from rh2_sim.plant.driver_law import DriverLaw
 from rh2_sim.plant.thermal import HousingNodes, has_thermal
 
 __all__ = ["Plant"]
@@ -138,6 +139,10 @@ class Plant:
         """With a quantised motor encoder: the bus's :class:`~rh2_sim.bus.CommandBuffer`
         (attached by the closed loop), which says the command in effect at each step."""
         self._init_transmission(grid)
+        self.law = DriverLaw(self.gear_ratio, self.ff_accel_gain, self.ff_velocity_gain,
+                             self.kp, self.ki, self.kd, self._r_over_k, self.motor_constant,
+                             self.voltage_limit, self.supply_scaled, self._has_integrator)
+        """The drivers' law on this plant's rows (:mod:`rh2_sim.plant.driver_law`)."""
         self._apply_constant_forces()
         self.thermal: HousingNodes | None = None
         """The winding-temperature model's housings (``None``: the model is off)."""
@@ -252,6 +257,14 @@ class Plant:
             mujoco.mj_step(m, d)
         ctrl[self._mq_all_adr] = sent
 
+    @property
+    def plain_drives(self) -> bool:
+        """True when every drive is the paper's, which ``mj_step`` alone advances: no
+        winding temperature, no load-dependent friction, ideal encoders (the batched closed
+        loop, :mod:`rh2_sim.simulation.batch_stepper`, steps only such plants)."""
+        return not (self.thermal is not None or self._load_friction
+                    or self._any_motor_quantised or self._link_quantised)
+
     # -- commands ---------------------------------------------------------------------------
     def set_command(
         self, position_rad: np.ndarray, velocity_rad_s: np.ndarray, acceleration_rad_s2: np.ndarray
@@ -260,13 +273,11 @@ class Plant:
 
         The driver tracks r = N v on the motor encoder with N dv/dt, N d²v/dt² feedforward.
         """
-        n = self.gear_ratio
+        r, r_dot, u_ff = self.law.controls(position_rad, velocity_rad_s, acceleration_rad_s2)
         ctrl = self.data.ctrl
-        vel = n * velocity_rad_s
-        ctrl[self.ctrl_adr] = n * position_rad
-        ctrl[self.ctrl_adr + 1] = vel
-        ctrl[self.ctrl_adr + 2] = (self.ff_accel_gain * n * acceleration_rad_s2
-                                   + self.ff_velocity_gain * vel)
+        ctrl[self.ctrl_adr] = r
+        ctrl[self.ctrl_adr + 1] = r_dot
+        ctrl[self.ctrl_adr + 2] = u_ff
 
     def set_voltage_modulation(self, u_m: np.ndarray) -> None:
         """Open-loop drivers: terminal voltage E·u_m, u_m clipped to the modulation limit."""
@@ -382,9 +393,7 @@ class Plant:
 
     def driver_integrator(self) -> np.ndarray:
         """The driver's integral state ∫(r − θ_m) dt [rad·s] (0 where it has none)."""
-        if self._has_integrator.all():
-            return self.data.act[self.integrator_adr]
-        return np.where(self._has_integrator, self.data.act[self.integrator_adr], 0.0)
+        return self.law.integrator(self.data.act[self.integrator_adr])
 
     def spring_torque_nm(self) -> np.ndarray:
         """Flexible torque τ_fl = c (θ_m/N − θ_l) at the joint [N·m] (with backlash b:
@@ -452,17 +461,11 @@ class Plant:
         voltage], shape (n_sim, n_joint); ``V' / voltage_limit`` is the demand relative to
         the clamp.
         """
-        th, w = self.motor_encoder(), self.motor_velocity()
-        x_i = self.driver_integrator()
-        tau = (self.kp * (controls[0] - th) + self.kd * (controls[1] - w) + self.ki * x_i
-               + controls[2])
-        return self._r_over_k * tau + self.motor_constant * w
+        return self.law.voltage_demand(controls, self.motor_encoder(), self.motor_velocity(),
+                                       self.driver_integrator())
 
     def driver_modulation(self, demand_v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The driver's output for the demand ``demand_v`` [V, MuJoCo side]: the voltage
         modulation u_m = V'/(s E) after the clamp |V'| ≤ ``voltage_limit`` [-], and a
         boolean array, true where it clamps."""
-        clamped = np.abs(demand_v) >= self.voltage_limit
-        v = np.minimum(np.maximum(demand_v, self._neg_voltage_limit),
-                       self.voltage_limit)  # np.clip, less overhead
-        return v / self.supply_scaled, clamped
+        return self.law.modulation(demand_v)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
@@ -11,7 +11,7 @@ import numpy as np
 
 from rh2_sim.bus import BusTiming, EncoderNoise
 from rh2_sim.errors import ParameterError
-from rh2_sim.params import BusFaults
+from rh2_sim.params import BusFaults, BusParams
 from rh2_sim.planning import GaitPlan, plan_gait
 from rh2_sim.robot.registry import robot_entry
 from rh2_sim.simulation import fault_generator, run_closed_loop
@@ -34,7 +34,7 @@ from rh2_sim.walk.sensors import (
 if TYPE_CHECKING:
     from rh2_sim.balance.stabilizer import StabilizerRecording
 
-__all__ = ["WalkResult", "run_walk", "walk_recording_bytes"]
+__all__ = ["WalkResult", "WalkSetup", "run_walk", "walk_recording_bytes", "walk_setup"]
 
 
 @dataclass(frozen=True)
@@ -102,35 +102,73 @@ def walk_recording_bytes(config: WalkConfig, n_runs: int = 1) -> float:
                                                 + Recording.bytes_for(n_tick, n_joint))
 
 
-def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
-             on_tick: Callable[[int, float], None] | None = None,
-             recorders: Sequence[Recorder] = (),
-             stop_s: float | None = None) -> WalkResult:
-    """Simulate ``config``; ``plan`` (the scenario's) is computed when not given.
-    ``on_tick(k, t)`` is called at every control tick (progress); ``recorders`` record
-    more channels (read their ``result()`` afterwards). ``stop_s`` [s] ends the
-    simulation that early (simulation time, > 0): the result then covers only the first
-    part of the walk, for studies of an early window; the whole walk when ``None``."""
-    if stop_s is not None and not (0.0 < stop_s < float("inf")):
-        raise ParameterError("stop_s", stop_s, "a finite time > 0 s, or None")
+@dataclass(frozen=True)
+class WalkSetup:
+    """What one walk of ``config`` simulates, built before its closed loop
+    (:func:`walk_setup`): shared by the single walk and the batched walks
+    (:mod:`rh2_sim.walk.batch`)."""
+
+    bus: BusParams
+    """The scenario's bus with its faults."""
+    legs: LegPlant
+    reference: PlanReference
+    gains: LegGains
+    timing: BusTiming
+    noise: EncoderNoise
+    initial_qpos: np.ndarray
+    duration_s: float
+    """Simulated time [s] (:meth:`WalkConfig.duration_for_s` of the plan)."""
+    pushes: PushSchedule | None
+
+
+def walk_setup(config: WalkConfig, plan: GaitPlan,
+               drive_scales: Mapping[str, Mapping[str, float]] | None = None) -> WalkSetup:
+    """Build the plant, reference, gains, bus timing, encoder noise, initial pose, duration
+    and pushes of one walk of ``config`` on ``plan``; ``drive_scales``: per-joint factors
+    of drive parameters (:func:`rh2_sim.walk.legs.build_leg_plant`)."""
     sc = config.scenario
-    plan = plan_gait(sc) if plan is None else plan
     bus = replace(sc.bus, faults=sc.faults.bus_faults(robot_entry(config.robot).joint_names,
                                                       config.settle_s))
     assert config.gains_path is not None  # WalkConfig.__post_init__ resolves it
     legs = build_leg_plant(bus, config.physics_step_s, config.robot, sc.plant,
-                           thermal=config.thermal)
+                           thermal=config.thermal, drive_scales=drive_scales)
     cols = [plan.joint_names.index(n) for n in legs.joint_names]
     reference = PlanReference(plan.time_s, plan.q_rad[:, cols], plan.qd_rad_per_s[:, cols],
                               plan.qdd_rad_per_s2[:, cols], time_offset_s=config.settle_s)
     gains = load_leg_gains(config.controller, config.gains_path)
-    controller = gains.build(legs.joint_names)
     timing = BusTiming.build(bus, legs.plant.shape, config.physics_step_s)
     noise = EncoderNoise(bus.encoder_noise_rad, np.random.default_rng(config.seed))
     qpos = legs.qpos_from_plan(plan.configuration[0], plan.q_rad[0, cols], DEFAULT_SINK_M)
     duration_s = config.duration_for_s(plan.gait.duration_s)  # the plan's, whatever its gait
+    pushes = (PushSchedule(sc.disturbances, legs.model, config.physics_step_s)
+              if sc.disturbances else None)
+    return WalkSetup(bus, legs, reference, gains, timing, noise, qpos, duration_s, pushes)
+
+
+def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
+             on_tick: Callable[[int, float], None] | None = None,
+             recorders: Sequence[Recorder] = (),
+             stop_s: float | None = None,
+             drive_scales: Mapping[str, Mapping[str, float]] | None = None) -> WalkResult:
+    """Simulate ``config``; ``plan`` (the scenario's) is computed when not given.
+    ``on_tick(k, t)`` is called at every control tick (progress); ``recorders`` record
+    more channels (read their ``result()`` afterwards). ``stop_s`` [s] ends the
+    simulation that early (simulation time, > 0): the result then covers only the first
+    part of the walk (tests, benchmarks, studies of an early window); the whole walk when
+    ``None``. ``drive_scales``: per-joint factors of drive parameters (default: none; the
+    walk study's draws, :func:`rh2_sim.walk.legs.build_leg_plant`)."""
+    if stop_s is not None and not (0.0 < stop_s < float("inf")):
+        raise ParameterError("stop_s", stop_s, "a finite time > 0 s, or None")
+    sc = config.scenario
+    plan = plan_gait(sc) if plan is None else plan
+    setup = walk_setup(config, plan, drive_scales)
+    bus, legs, reference, timing, noise = (setup.bus, setup.legs, setup.reference,
+                                           setup.timing, setup.noise)
+    qpos, duration_s, pushes, gains = (setup.initial_qpos, setup.duration_s, setup.pushes,
+                                       setup.gains)
     if stop_s is not None:
         duration_s = min(duration_s, stop_s)
+    controller = gains.build(legs.joint_names)
     bodies = BodyRecorder()
     # the bus's frame loss and jitter hit the sensors' frames too, drawn from their own
     # generator (the encoders' draws and every noise unchanged)
@@ -138,8 +176,6 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     sensors = SensorRecorder(sc.sensors, sensor_generator(config.seed),
                              bus.faults if faulty else None,
                              sensor_fault_generator(config.seed) if faulty else None)
-    pushes = (PushSchedule(sc.disturbances, legs.model, config.physics_step_s)
-              if sc.disturbances else None)
     windings = (WindingTemperatureRecorder(),) if config.thermal is not None else ()
     stabilizer = (_stabilizer(config, plan, legs, reference, legs.plant.shape,
                               bus.faults if faulty else None)
