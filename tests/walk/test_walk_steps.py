@@ -1,11 +1,12 @@
-"""RH-2 walks three steps of walk_forward (0.15 m, 0.5 s swings) with its references
-replayed (no stabilizer): no fall, sub-degree tracking, every landing on its foothold.
+"""RH-2 walks walk_forward (0.15 m, 0.5 s swings): three steps with its references replayed
+(no stabilizer), and the whole 10-step walk with the balance stabilizer (issue 13's CI
+test): no fall, sub-degree tracking, every landing on its foothold.
 
 Planned for the cart-table ZMP alone (before issue 13's whole-body pass) the same walk was
 flagged at t = 2.7456 s: the swing leg's momentum rolled the stance foot on the soft
-contact and the next foot had not landed at its touchdown (docs/walking.md). About 35 s
-on a loaded 2-core machine (two QP passes and 3.7 s of simulation); the 10-step walk is
-still flagged after 7 steps and is measured in docs/walking.md, not here."""
+contact and the next foot had not landed at its touchdown (docs/walking.md). Replayed, the
+10-step walk is flagged after 7 steps (the footholds drift without feedback); with the
+stabilizer it walks to the end."""
 
 from __future__ import annotations
 
@@ -19,6 +20,8 @@ STEPS = 3
 ANKLE_MAX_DEG = 0.3  # issue 13's targets
 JOINT_MAX_DEG = 0.5
 LANDING_MAX_M = 0.01
+LANDING_MAX_DEG = 1.0
+ZMP_INSIDE_MIN = 0.95
 
 
 def test_three_steps_of_walk_forward_walk_without_a_stabilizer():
@@ -26,7 +29,8 @@ def test_three_steps_of_walk_forward_walk_without_a_stabilizer():
     scenario = replace(scenario, walk=replace(scenario.walk, steps=STEPS))
     plan = plan_gait(scenario)
     assert plan.metadata["com_whole_body_zmp_passes"] >= 1
-    s = summarize(run_walk(WalkConfig(scenario=scenario), plan))
+    s = summarize(run_walk(WalkConfig(scenario=scenario, stabilizer=False), plan))
+    assert not s["stabilizer"]["enabled"]
     assert not s["fell"] and not s["diverged"], s["fall"]["message"]
     errors = {name: m["max_abs_error_deg"] for name, m in s["joints"].items()}
     assert max(errors.values()) < JOINT_MAX_DEG, errors
@@ -34,3 +38,20 @@ def test_three_steps_of_walk_forward_walk_without_a_stabilizer():
     assert len(s["steps"]) == STEPS
     for row in s["steps"]:
         assert row["landing_error_m"] < LANDING_MAX_M and not row["after_fall"], row
+
+
+def test_the_ten_steps_of_walk_forward_walk_with_the_stabilizer():
+    """Issue 13's targets for walk_forward (i-PID, default seed, no disturbance)."""
+    scenario = load_scenario("gaits/walk_forward.toml")
+    assert scenario.walk.steps >= 10
+    s = summarize(run_walk(WalkConfig(scenario=scenario)))
+    assert s["stabilizer"]["enabled"]  # on by default for a walk
+    assert not s["fell"] and not s["diverged"], s["fall"]["message"]
+    errors = {name: m["max_abs_error_deg"] for name, m in s["joints"].items()}
+    assert max(errors.values()) < JOINT_MAX_DEG, errors
+    assert max(e for name, e in errors.items() if "ankle" in name) < ANKLE_MAX_DEG, errors
+    assert len(s["steps"]) == scenario.walk.steps
+    for row in s["steps"]:
+        assert row["landing_error_m"] < LANDING_MAX_M, row
+        assert abs(row["landing_yaw_error_deg"]) < LANDING_MAX_DEG, row
+    assert s["zmp"]["single_support_inside_fraction"] >= ZMP_INSIDE_MIN
