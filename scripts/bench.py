@@ -1,7 +1,7 @@
 """Performance suite: every figure a ratio against a reference measured in the same run.
 
-    python scripts/bench.py [--repeats 5] [--only walk,profile,steps,joint,mc,scaling,mc_steps]
-                            [--json bench.json] [--scaling-duration 1.0]
+    python scripts/bench.py [--repeats 5] [--json bench.json] [--scaling-duration 1.0]
+                            [--only walk,profile,steps,joint,mc,scaling,mc_steps,walk_physics]
 
 Sections (``bench.json`` keys):
 
@@ -10,6 +10,11 @@ Sections (``bench.json`` keys):
   steps, in the same chunks (one ``mj_step(m, d, n)`` per control tick) with constant
   controls (the reset command): the physical limit of this design. Wall and CPU time,
   median over repeats of the per-repeat ratio; every controller's walk too.
+- ``walk_physics``: the default walk with the four actuator options of issue 17 at the
+  documented realistic values (thermal on at 25 °C, load friction μ = 0.05, 17-bit link and
+  2000-count motor encoders on every joint, backlash 3e-4 rad) against the same walk with
+  them off (``overhead_vs_walk``, CPU) and against bare MuJoCo on its model
+  (``overhead_vs_bare_cpu``), in the same run; its tracking and winding temperatures too.
 - ``profile``: cProfile of one walk; the closed loop's time split by what it calls
   (MuJoCo, controllers, reference, bus/recording, loop overhead).
 - ``steps``: walk time and tracking metrics against the physics step (convergence table).
@@ -153,6 +158,113 @@ def bench_walk(repeats: int) -> dict:
                      "overhead_vs_bare_cpu": cpu / bare_cpu}
     out["controllers"] = per
     return out
+
+
+REALISTIC_LINK_COUNTS = 2 ** 17
+"""17-bit absolute link encoders (docs/reproduction.md, issue 17's realistic set)."""
+REALISTIC_MOTOR_COUNTS = 2000
+"""500-line quadrature motor encoders decoded x4."""
+REALISTIC_LOAD_FRICTION = 0.05
+"""μ of Eq. 3: 5 % of the transmitted torque."""
+REALISTIC_BACKLASH_RAD = 3e-4
+"""Harmonic Drive class backlash on every joint [rad, joint side]."""
+REALISTIC_AMBIENT_C = 25.0
+"""Thermal model on, ambient and start at 25 °C."""
+
+
+def realistic_actuators():
+    """Context manager: every leg joint's actuators read with the realistic encoders
+    (:data:`REALISTIC_LINK_COUNTS`, :data:`REALISTIC_MOTOR_COUNTS`) -- the same as adding
+    ``link_encoder_counts_per_rev = 131072`` and ``motor_encoder_counts_per_rev = 2000`` to
+    every ``[joint.*]`` table of ``models/rh2/actuators.toml``."""
+    import contextlib
+    from dataclasses import replace
+
+    import rh2_sim.walk.legs as legs
+    from rh2_sim.params.encoder import EncoderParams
+
+    enc = EncoderParams(REALISTIC_LINK_COUNTS, REALISTIC_MOTOR_COUNTS)
+
+    @contextlib.contextmanager
+    def patched():
+        original = legs.load_actuators
+
+        def load(path):
+            return {n: replace(a, params=replace(a.params, encoder=enc))
+                    for n, a in original(path).items()}
+
+        legs.load_actuators = load
+        try:
+            yield
+        finally:
+            legs.load_actuators = original
+
+    return patched()
+
+
+def realistic_config(scenario):
+    """The walk of ``scenario`` with all four actuator options of issue 17 at the
+    documented realistic values (thermal, load friction, backlash; encoders through
+    :func:`realistic_actuators`)."""
+    from dataclasses import replace
+
+    from rh2_sim.params.thermal import ThermalConditions
+    from rh2_sim.walk import WalkConfig
+
+    plant = replace(scenario.plant, load_friction_coefficient=REALISTIC_LOAD_FRICTION,
+                    backlash_rad=REALISTIC_BACKLASH_RAD)
+    return WalkConfig(scenario=replace(scenario, plant=plant),
+                      thermal=ThermalConditions(ambient_c=REALISTIC_AMBIENT_C))
+
+
+def bench_walk_physics(repeats: int) -> dict:
+    """The default walk with all four actuator options at the realistic values against the
+    same walk with them off and against bare MuJoCo on the realistic walk's model, in the
+    same run (median over repeats of the per-repeat ratios; CPU time of the closed loop)."""
+    from rh2_sim.walk import WalkConfig
+    from rh2_sim.walk.metrics import summarize
+
+    scenario, plan = _plan()
+    off_cfg, on_cfg = WalkConfig(scenario=scenario), realistic_config(scenario)
+    rows = []
+    for _ in range(repeats):
+        _, off_wall, off_cpu = _timed_walk(off_cfg, plan)
+        with realistic_actuators():
+            result, wall, cpu = _timed_walk(on_cfg, plan)
+        bare_wall, bare_cpu = _bare(result, plan)
+        rows.append((wall, cpu, off_wall, off_cpu, bare_wall, bare_cpu))
+    wall, cpu, off_wall, off_cpu, bare_wall, bare_cpu = (np.array(c)
+                                                         for c in zip(*rows, strict=True))
+    s = summarize(result)
+    joints = s["joints"]
+    sim_s = result.sim_time_s
+    return {
+        "options": {"thermal_ambient_c": REALISTIC_AMBIENT_C,
+                    "load_friction_coefficient": REALISTIC_LOAD_FRICTION,
+                    "link_encoder_counts_per_rev": REALISTIC_LINK_COUNTS,
+                    "motor_encoder_counts_per_rev": REALISTIC_MOTOR_COUNTS,
+                    "backlash_rad": REALISTIC_BACKLASH_RAD},
+        "sim_time_s": sim_s, "repeats": repeats,
+        "wall_s": float(np.median(wall)), "cpu_s": float(np.median(cpu)),
+        "walk_wall_s": float(np.median(off_wall)), "walk_cpu_s": float(np.median(off_cpu)),
+        "bare_wall_s": float(np.median(bare_wall)), "bare_cpu_s": float(np.median(bare_cpu)),
+        "realtime_factor_cpu": float(np.median(sim_s / cpu)),
+        "overhead_vs_walk": float(np.median(cpu / off_cpu)),
+        "overhead_vs_walk_wall": float(np.median(wall / off_wall)),
+        "overhead_vs_bare_cpu": float(np.median(cpu / bare_cpu)),
+        "overhead_vs_bare": float(np.median(wall / bare_wall)),
+        "targets": {"realtime_factor_min": WALK_RTF_TARGET,
+                    "overhead_vs_bare_max": WALK_OVERHEAD_TARGET},
+        "fell": s["fell"],
+        "ankle_max_abs_error_deg": max(v["max_abs_error_deg"] for k, v in joints.items()
+                                       if "ankle" in k),
+        "knee_max_abs_error_deg": max(v["max_abs_error_deg"] for k, v in joints.items()
+                                      if "knee" in k),
+        "max_abs_spring_torque_nm": max(v["max_abs_spring_torque_nm"]
+                                        for v in joints.values()),
+        "peak_winding_temperature_c": {k: v["peak_winding_temperature_c"]
+                                       for k, v in joints.items()},
+    }
 
 
 _CATEGORIES = (
@@ -355,7 +467,7 @@ def _machine() -> dict:
             "date": time.strftime("%Y-%m-%d %H:%M:%S")}
 
 
-SECTIONS = ("walk", "profile", "steps", "joint", "mc", "scaling", "mc_steps")
+SECTIONS = ("walk", "profile", "steps", "joint", "mc", "scaling", "mc_steps", "walk_physics")
 
 
 def main() -> None:
@@ -377,7 +489,8 @@ def main() -> None:
                "steps": lambda: bench_steps(max(1, args.repeats // 2)),
                "joint": lambda: bench_joint(max(1, args.repeats // 2)), "mc": bench_mc,
                "scaling": lambda: bench_scaling(args.scaling_duration),
-               "mc_steps": lambda: bench_mc_steps(args.mc_steps_samples)}
+               "mc_steps": lambda: bench_mc_steps(args.mc_steps_samples),
+               "walk_physics": lambda: bench_walk_physics(args.repeats)}
     for name in only:
         t0 = time.perf_counter()
         machine = _machine()

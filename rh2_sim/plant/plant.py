@@ -234,6 +234,48 @@ class Plant:
         changes = set((commands.timing.actuator_delay_steps.reshape(-1)[cols] % cyc).tolist())
         sent = ctrl[self._mq_all_adr]
         step = int(round(d.time / m.opt.timestep))
+        floor = np.floor
+        if self._fused_friction:
+            self._quantised_friction_steps(n_steps, load_forces, step, cyc, changes)
+        else:
+            r = None
+            for k in range(n_steps):
+                s = step + k
+                if r is None or s % cyc in changes:
+                    triplet = commands.in_effect(s).reshape(3, -1)
+                    r = triplet[0, cols]
+                    ctrl[vel_adr] = triplet[1, cols]
+                    ctrl[ff_adr] = triplet[2, cols]
+                theta = qpos[rotor]
+                # pos − θ_m = r − q(θ_m), q(θ) = Δ ⌊θ/Δ + ½⌋ (rh2_sim.params.encoder)
+                ctrl[pos_adr] = r + theta - step_rad * floor(theta / step_rad + 0.5)
+                if load_forces is not None:
+                    qfrc[index] = load_forces[k]
+                if self._load_friction:
+                    self._update_load_friction()
+                mujoco.mj_step(m, d)
+        ctrl[self._mq_all_adr] = sent
+
+    def _quantised_friction_steps(self, n_steps: int, load_forces: np.ndarray | None,
+                                  step: int, cyc: int, changes: set[int]) -> None:
+        """:meth:`_quantised_steps`' loop when every motor encoder is quantised and the
+        friction is load-dependent: the same operations in the same order as the general
+        loop and :meth:`_update_load_friction` (bit-identical), the rotor and link angles
+        gathered in one indexing and no method call per step (≈ 16 → 12 µs per step on
+        the legs)."""
+        m, d, commands = self.model, self.data, self.driver_commands
+        ctrl, qpos, qfrc, index = d.ctrl, d.qpos, d.qfrc_applied, self._load_index
+        pos_adr, vel_adr, ff_adr = self._mq_adr
+        cols = self._mq_flat  # every drive, in flat order (the mask is all true)
+        step_rad = self._mq_step
+        n = self._rotor_qpos_i.size
+        gather = np.concatenate([self._rotor_qpos_i, self._link_qpos_i])
+        inv, stiff = self._inv_ratio_f, self._stiffness_f
+        low, high, backlash = self._play_low_f, self._play_high_f, self._backlash
+        base, coef = self._base_frictionloss_f, self._motor_load_coefficient_f
+        bound, rotor_dof = m.dof_frictionloss, self._rotor_dof_i
+        floor, maximum, minimum, absolute = np.floor, np.maximum, np.minimum, np.abs
+        mj_step = mujoco.mj_step
         r = None
         for k in range(n_steps):
             s = step + k
@@ -242,15 +284,16 @@ class Plant:
                 r = triplet[0, cols]
                 ctrl[vel_adr] = triplet[1, cols]
                 ctrl[ff_adr] = triplet[2, cols]
-            theta = qpos[rotor]
-            # pos − θ_m = r − q(θ_m), q(θ) = Δ ⌊θ/Δ + ½⌋ (rh2_sim.params.encoder)
-            ctrl[pos_adr] = r + theta - step_rad * np.floor(theta / step_rad + 0.5)
+            angles = qpos[gather]
+            theta = angles[:n]
+            ctrl[pos_adr] = r + theta - step_rad * floor(theta / step_rad + 0.5)
             if load_forces is not None:
                 qfrc[index] = load_forces[k]
-            if self._load_friction:
-                self._update_load_friction()
-            mujoco.mj_step(m, d)
-        ctrl[self._mq_all_adr] = sent
+            stretch = theta * inv - angles[n:]
+            if backlash:
+                stretch = stretch - minimum(maximum(stretch, low), high)
+            bound[rotor_dof] = base + coef * absolute(stiff * stretch)
+            mj_step(m, d)
 
     # -- commands ---------------------------------------------------------------------------
     def set_command(
@@ -420,6 +463,8 @@ class Plant:
         self._play_low_f, self._play_high_f = flat(self._play_low), flat(self._play_high)
         self._motor_load_coefficient_f = flat(mu / (alpha * self.gear_ratio))
         self._base_frictionloss_f = m.dof_frictionloss[self._rotor_dof_i].copy()
+        self._fused_friction = self._load_friction and bool(self._motor_quantised.all())
+        """Every motor encoder quantised and μ > 0: :meth:`_quantised_friction_steps`."""
 
     def transmitted_torque_from_state_nm(self) -> np.ndarray:
         """τ_fl [N·m] from the current ``qpos`` (not from MuJoCo's last position stage):

@@ -174,6 +174,44 @@ def test_motor_encoder_error_is_r_minus_counts():
     assert plant.command_triplets()[0].item() == pytest.approx(r)
 
 
+@pytest.mark.parametrize("backlash_rad", [0.0, 3e-3])
+def test_quantised_motor_encoder_with_load_friction_fused_loop_is_the_general_one(
+        backlash_rad):
+    """Every motor encoder quantised and μ > 0: the plant's fused per-step loop moves the
+    joint bit for bit as the general loop (quantised controls, then the friction bound),
+    with and without a load and backlash."""
+    from dataclasses import replace
+
+    base = ActuatorParams(encoder=EncoderParams(motor_counts_per_rev=200),
+                          backlash_rad=backlash_rad)
+    act = replace(base, friction=replace(base.friction, load_coefficient=0.3))
+    bus = BusParams(sensor_delay_s=0.0, actuator_delay_s=3 * DT, cycle_s=24 * DT)
+    runs = []
+    for fused in (True, False):
+        plant = build_fixture(JointFixtureParams(actuator=act), bus)
+        assert plant._fused_friction  # the fixture takes the fused loop ...
+        plant._fused_friction = fused  # ... unless told otherwise
+        timing = BusTiming.build(bus, plant.shape, DT)
+        plant.reset(0.0)
+        plant.driver_commands = CommandBuffer(timing, plant.command_triplets())
+        bounds = []
+        for tick in range(20):
+            plant.set_command(np.full((1, 1), 0.02 * np.sin(0.5 * tick)), np.zeros((1, 1)),
+                              np.zeros((1, 1)))
+            plant.driver_commands.push(24 * tick, plant.command_triplets())
+            if tick % 2:
+                plant.step(24)
+            else:
+                plant.step_with_load(np.full((24, 1, 1), 8.0 + tick))
+            bounds.append(plant.model.dof_frictionloss[plant.rotor_dof].item())
+        runs.append((plant.data.qpos.copy(), plant.data.act.copy(), plant.data.ctrl.copy(),
+                     np.array(bounds)))
+    (q1, a1, c1, b1), (q2, a2, c2, b2) = runs
+    assert np.ptp(b1) > 0.0  # the load-dependent bound moved
+    assert np.array_equal(q1, q2) and np.array_equal(a1, a2) and np.array_equal(c1, c2)
+    assert np.array_equal(b1, b2)
+
+
 def test_a_quantised_motor_encoder_needs_the_command_buffer():
     plant = _fixture(motor=2000, sensor_delay_s=0.0, actuator_delay_s=0.0)
     plant.reset(0.0)
