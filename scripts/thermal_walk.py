@@ -1,33 +1,35 @@
 """Winding temperature after 10, 50 and 200 steps of ``gaits/walk_forward.toml``, and the
 joint that limits continuous walking (issue 17; docs/plant.md, "Winding temperature").
 
-Usage: ``PYTHONPATH=. python scripts/thermal_walk.py [--ambient-c 25]``
+Usage: ``PYTHONPATH=. python scripts/thermal_walk.py [--ambient-c 25] [--cache FILE.npz]
+[--cycle 2-5] [--fixture-s 100]``
 
-1. Simulate ``walk_forward`` with the thermal model on (ambient = initial temperature) up
-   to its fall, if it falls (the replay slips at ≈ 2.74 s today), recording the current
-   and the winding and housing temperatures per tick.
+1. Simulate the whole of ``walk_forward`` (10 footsteps) with the thermal model on
+   (ambient = initial temperature), recording the current and the winding and housing
+   temperatures per tick (with the thermal model off the replay is flagged by a 5 mm stance
+   slip at t = 8.27 s, footstep 7; with it on it is not, max slip 2.2 mm).
 2. Each joint's copper loss per tick, from the thermal state's energy balance
    P_k = C_w (T_w,k+1 − T_w,k)/Δt + (T_w,k − T_h,k)/R_th1 (MuJoCo heats at every physics
    step with the current of that step; the current recorded once per control tick is
-   phase-locked to the driver's update and overstates the loss by up to 1.7×, so it is not
+   phase-locked to the driver's update and overstates the loss by up to 1.6×, so it is not
    used), as an effective mean square current i²_k = P_k / R(T_w,k).
-   Take one full step that completed before the fall (lift-off of the first footstep to the
-   lift-off of the second: single then double support) as the walk's cycle. A stride is
-   that step and its mirror image (the right-swing step loads each joint as the left-swing
-   step loads its mirror joint), so each joint's stride-mean square current is the mean of
-   its own and its mirror's over the step. The mirror is checked against the second step's
-   single support where it was simulated.
+   The walk's cycle is its steady steps ``--cycle FIRST-LAST`` (default footsteps 2–5,
+   0-based: two whole strides after the start, before footstep 7), each joint's mean
+   square current over them; each stride's and the left/right symmetry are printed.
 3. The equivalent duty cycle: the two-body network driven by the constant mean square
    current, P = I² R_m (1 + α (T_w − T_ref)) — linear in the temperatures, solved in closed
    form (matrix exponential). Proven against the full simulation (MuJoCo's thermal state)
-   over the simulated step, and against the network driven by the tick-by-tick current of
-   the stride repeated for 10 steps.
-4. Extrapolate to 10, 50, 200 steps; the time and steps to each winding's limit; steady
-   state (or thermal runaway when α I² R_m (R_th1 + R_th2) ≥ 1).
-5. The method on a long periodic full simulation, which the falling walk cannot give: the
-   joint benchmark (feasible, pidff, 5 Hz reference + 15 Hz load: a 0.2 s period) for
-   ``--fixture-s`` seconds with the thermal model on; the duty cycle taken from five
-   periods after 1 s predicts the winding at the end, against MuJoCo's thermal state.
+   over the cycle itself, over the simulated walk's whole strides from the cycle's start to
+   the last footstep's lift-off (steps outside the cycle included), and over the whole
+   10-footstep walk from ambient (start and stop included); and against the network driven
+   by the cycle's tick-by-tick current repeated for 10 steps.
+4. Extrapolate to 10, 50, 200 steps (left/right averaged: a stride loads each joint as its
+   mirror); the time and steps to each winding's limit; steady state (or thermal runaway
+   when α I² R_m (R_th1 + R_th2) ≥ 1).
+5. The method on a long periodic full simulation: the joint benchmark (feasible, pidff,
+   5 Hz reference + 15 Hz load: a 0.2 s period) for ``--fixture-s`` seconds with the
+   thermal model on; the duty cycle taken from five periods after 1 s predicts the winding
+   at the end, against MuJoCo's thermal state.
 """
 
 from __future__ import annotations
@@ -51,6 +53,10 @@ from rh2_sim.walk.metrics import summarize
 
 SCENARIO = "gaits/walk_forward.toml"
 STEPS = (10, 50, 200)
+CYCLE = (2, 5)
+"""Default duty cycle: footsteps 2–5 (0-based; two strides, t = 3.1–6.7 s), the walk's
+steady steps after the start and before footstep 7, where the replay with the thermal model
+off is flagged by a 5 mm stance slip at t = 8.27 s."""
 
 
 class HousingRecorder:
@@ -147,7 +153,14 @@ def main() -> None:
                     help="keep the simulated walk here and reuse it when it exists")
     ap.add_argument("--fixture-s", type=float, default=100.0,
                     help="length of the periodic fixture check [s] (0: skip it)")
+    ap.add_argument("--cycle", default=f"{CYCLE[0]}-{CYCLE[1]}", metavar="FIRST-LAST",
+                    help="footsteps (0-based, an even number of them: whole strides) whose "
+                         "mean copper loss is the duty cycle")
     args = ap.parse_args()
+    first, last = (int(x) for x in args.cycle.split("-"))
+    if first < 0 or last < first or (last - first + 1) % 2:
+        raise SystemExit(f"--cycle {args.cycle!r}: FIRST-LAST with an even number of "
+                         "footsteps (whole strides)")
     ta = args.ambient_c
     run = simulated_walk(ta, args.cache)
     t, cur, t_w, t_h = run["time_s"], run["current_a"], run["winding_c"], run["housing_c"]
@@ -156,83 +169,104 @@ def main() -> None:
     robot = str(run["robot"])
     dt = float(t[1] - t[0])
     acts = load_actuators(robot_entry(robot).actuators_path)
+    motors = [acts[n].params.motor for n in names]
     sampled = cur
-    cur = np.sqrt(effective_square_current(t_w, t_h, dt, [acts[n].params.motor for n in names]))
+    cur = np.sqrt(effective_square_current(t_w, t_h, dt, motors))
     fall_s = summary["fall"]["time_s"] if summary["fell"] else math.inf
     steps = summary["steps"]
-    print(f"{SCENARIO}: {len(steps)} footsteps planned; "
+    print(f"{SCENARIO}: {len(steps)} footsteps planned, simulated to t = {t[-1]:.2f} s; "
           + (f"fell at t = {fall_s:.3f} s ({summary['fall']['message']})" if summary["fell"]
-             else "walked to the end"))
-    s0, s1 = steps[0], steps[1]
-    start, stop = s0["lift_off_s"], s1["lift_off_s"]
+             else "did not fall (max stance slip "
+             + ", ".join(f"{k} {1e3 * v:.2f} mm" for k, v in
+                         summary["fall"]["max_stance_slip_m"].items()) + ")"))
+    if last + 1 >= len(steps):
+        raise SystemExit(f"--cycle {args.cycle}: the walk has footsteps 0–{len(steps) - 1} "
+                         "and the cycle must end at a later lift-off")
+    lift = [s_["lift_off_s"] for s_ in steps]
+    start, stop = lift[first], lift[last + 1]
     if stop > fall_s:
-        raise SystemExit("no full step before the fall: nothing to extrapolate")
-    period = stop - start
+        raise SystemExit("the cycle ends after the fall: nothing to extrapolate")
+    n_cycle = last - first + 1
+    period = (stop - start) / n_cycle
     cyc = (t >= start - 1e-9) & (t < stop - 1e-9)
-    print(f"cycle: footstep 0 ({s0['foot']} swing) t = {start:.3f}–{stop:.3f} s "
-          f"({period:.2f} s: single then double support), {cyc.sum()} ticks of {dt * 1e3:.1f} ms;"
-          " stride = this step + its mirror")
-    ms_step = np.mean(cur[cyc] ** 2, axis=0)
-    ms = {n: 0.5 * (ms_step[j] + ms_step[names.index(mirror(n))]) for j, n in enumerate(names)}
-    # mirror check: the second step's single support (simulated before the fall) against the
-    # first step's single support mirrored
-    ss0 = (t >= start - 1e-9) & (t < s0["touchdown_s"] - 1e-9)
-    ss1 = (t >= s1["lift_off_s"] - 1e-9) & (t < min(s1["touchdown_s"], fall_s) - 1e-9)
-    if ss1.sum() == ss0.sum():
-        ms0, ms1 = np.mean(cur[ss0] ** 2, axis=0), np.mean(cur[ss1] ** 2, axis=0)
-        rel = [abs(ms1[names.index(mirror(n))] - ms0[j]) / max(ms0[j], 1e-12)
-               for j, n in enumerate(names) if "knee" in n or "hip_roll" in n]
-        print("mirror check (2nd step's single support vs 1st mirrored), mean square current "
-              f"of knees and hip rolls: max relative difference {100 * max(rel):.1f} %")
-        print("  I_rms [A] 1st step's single support / 2nd's of the mirror joint: " + ", ".join(
-            f"{n} {math.sqrt(ms0[j]):.2f}/{math.sqrt(ms1[names.index(mirror(n))]):.2f}"
-            for j, n in enumerate(names)))
-    ratio = np.mean(sampled[cyc] ** 2, axis=0) / ms_step
-    print("tick-sampled current's mean square / the thermal state's (this step): "
+    print(f"cycle: footsteps {first}–{last} ({n_cycle // 2} strides, "
+          f"{'/'.join(steps[k]['foot'] for k in range(first, last + 1))} swing), "
+          f"t = {start:.3f}–{stop:.3f} s, {period:.2f} s per step, {cyc.sum()} ticks of "
+          f"{dt * 1e3:.1f} ms")
+    ms = dict(zip(names, np.mean(cur[cyc] ** 2, axis=0), strict=True))
+    # steadiness: each stride of the cycle against the cycle's mean
+    strides = [(lift[k], lift[k + 2]) for k in range(first, last + 1, 2)]
+    for a, b in strides:
+        w = (t >= a - 1e-9) & (t < b - 1e-9)
+        ms_w = np.mean(cur[w] ** 2, axis=0)
+        rel = [abs(ms_w[j] / ms[n] - 1) for j, n in enumerate(names) if ms[n] > 0.5]
+        print(f"  stride t = {a:.2f}–{b:.2f} s: mean square current within "
+              f"{100 * max(rel):.1f} % of the cycle's (joints above 0.7 A RMS)")
+    sym = [abs(ms[n] / ms[mirror(n)] - 1) for n in names if ms[n] > 0.5]
+    print(f"  left/right symmetry of the cycle: mirror joints within {100 * max(sym):.1f} %")
+    ratio = np.mean(sampled[cyc] ** 2, axis=0) / np.array([ms[n] for n in names])
+    print("tick-sampled current's mean square / the thermal state's (the cycle): "
           + ", ".join(f"{n} {r:.2f}" for n, r in zip(names, ratio, strict=True)))
-    # proof 1: the full simulation over the step against the duty cycle from the same state
+    # proof 1: the full simulation over the cycle against the duty cycle from the same state
     k0, k1 = np.flatnonzero(cyc)[[0, -1]]
     k1 += 1
-    print("\nproof on the simulated step (MuJoCo's thermal state vs the equivalent duty "
-          "cycle of this step, from the state at its start):")
-    print(f"{'joint':18s} {'I_rms [A]':>9s} {'rise sim [K]':>12s} {'rise duty [K]':>13s} "
-          f"{'diff [K]':>9s}")
-    worst_proof = 0.0
-    for j, n in enumerate(names):
-        m = acts[n].params.motor
-        x, _, _ = duty_cycle_temperature(m.thermal, m.resistance_ohm, ms_step[j], ta,
-                                         (t_w[k0, j], t_h[k0, j]), t[k1] - t[k0])
-        sim_rise, duty_rise = t_w[k1, j] - t_w[k0, j], x[0] - t_w[k0, j]
-        worst_proof = max(worst_proof, abs(sim_rise - duty_rise) / max(sim_rise, 1e-9))
-        if n.startswith("right") or "knee" in n:
-            print(f"{n:18s} {math.sqrt(ms_step[j]):9.2f} {sim_rise:12.4f} {duty_rise:13.4f} "
-                  f"{sim_rise - duty_rise:9.4f}")
-    print(f"worst relative difference of the rise: {100 * worst_proof:.2f} %")
-    # proof 2: 10 steps (5 strides) of the tick-by-tick stride current against the duty cycle
-    print("\nproof on 10 steps: the network driven tick by tick by the stride's current "
-          "(step + mirror, repeated 5 times) vs the equivalent duty cycle, from ambient:")
+    proof("proof on the cycle (MuJoCo's thermal state vs the equivalent duty cycle of the "
+          "cycle, from the state at its start):", ms, motors, names, ta, t, t_w, t_h, k0, k1)
+    # proof 2: the simulated walk beyond the cycle: whole strides from the cycle's start
+    # up to the last footstep's lift-off (that step and the final double support are the
+    # stop; an odd number of steps would weigh one side's swing twice)
+    end_step = first + 2 * ((len(steps) - 1 - first) // 2)
+    k_end = int(np.searchsorted(t, lift[end_step] - 1e-9))
+    if end_step > last + 1:
+        proof(f"proof on the simulated walk from footstep {first}'s lift-off to footstep "
+              f"{end_step}'s (t = {t[k0]:.2f}–{t[k_end]:.2f} s, {end_step - first} steps; "
+              f"footsteps {last + 1}–{end_step - 1} are not in the cycle), MuJoCo vs the "
+              "duty cycle:", ms, motors, names, ta, t, t_w, t_h, k0, k_end)
+    k_all = int(np.searchsorted(t, lift[-1] + period - 1e-9))
+    if k_all < t.size:
+        proof(f"the whole simulated walk ({len(steps)} footsteps from ambient at t = 0 to "
+              f"t = {t[k_all]:.2f} s, with its start and stop: lighter than walking on), "
+              "MuJoCo vs the duty cycle:", ms, motors, names, ta, t, t_w, t_h, 0, k_all)
+    # proof 3: 10 steps of the tick-by-tick cycle current against the duty cycle
+    print("\nproof on 10 steps: the network driven tick by tick by the cycle's current "
+          "(repeated to 10 steps) vs the equivalent duty cycle, from ambient:")
     worst = 0.0
+    n10 = round(10 * period / dt)
     for j, n in enumerate(names):
-        m = acts[n].params.motor
-        stride = np.concatenate([cur[cyc, j], cur[cyc, names.index(mirror(n))]])
-        x_tile = tiled_temperature(m.thermal, m.resistance_ohm, stride, dt, 5, ta, (ta, ta))
+        m = motors[j]
+        x_tile = tiled_temperature(m.thermal, m.resistance_ohm, np.resize(cur[cyc, j], n10),
+                                   dt, 1, ta, (ta, ta))
         x_duty, _, _ = duty_cycle_temperature(m.thermal, m.resistance_ohm, ms[n], ta,
-                                              (ta, ta), 10 * period)
+                                              (ta, ta), n10 * dt)
         worst = max(worst, abs(x_tile[0] - x_duty[0]) / max(x_tile[0] - ta, 1e-9))
         if "knee" in n:
             print(f"  {n}: T_w tick-by-tick {x_tile[0]:.3f} °C, duty cycle {x_duty[0]:.3f} °C")
     print(f"  worst relative difference of the rise, all joints: {100 * worst:.2f} %")
     if args.fixture_s > 0:
         fixture_check(ta, args.fixture_s)
-    extrapolate("A: the first step (complete)", ms, acts, names, ta, period)
-    if ss1.sum() > 0:
-        ds0 = (t >= s0["touchdown_s"] - 1e-9) & (t < stop - 1e-9)
-        late = np.concatenate([cur[ss1], cur[ds0][:, [names.index(mirror(n)) for n in names]]])
-        ms_late = np.mean(late ** 2, axis=0)  # a right-swing step, in its own joints
-        ms_b = {n: 0.5 * (ms_late[j] + ms_late[names.index(mirror(n))])
-                for j, n in enumerate(names)}
-        extrapolate("B: the second step's single support (its last before the fall) + the "
-                    "first step's double support, mirrored", ms_b, acts, names, ta, period)
+    stride_ms = {n: 0.5 * (ms[n] + ms[mirror(n)]) for n in names}
+    extrapolate(f"of footsteps {first}–{last}, left/right averaged", stride_ms, acts, names,
+                ta, period)
+
+
+def proof(title, ms, motors, names, ta, t, t_w, t_h, k0, k1) -> None:
+    """MuJoCo's winding rise from tick ``k0`` to ``k1`` against the duty cycle's from the
+    same state (every joint; the worst relative difference)."""
+    print("\n" + title)
+    print(f"{'joint':18s} {'I_rms [A]':>9s} {'rise sim [K]':>12s} {'rise duty [K]':>13s} "
+          f"{'diff [K]':>9s}")
+    worst = 0.0
+    for j, n in enumerate(names):
+        m = motors[j]
+        x, _, _ = duty_cycle_temperature(m.thermal, m.resistance_ohm, ms[n], ta,
+                                         (t_w[k0, j], t_h[k0, j]), t[k1] - t[k0])
+        sim_rise, duty_rise = t_w[k1, j] - t_w[k0, j], x[0] - t_w[k0, j]
+        if sim_rise > 0.1:  # the relative figure of a joint that barely heats is noise
+            worst = max(worst, abs(sim_rise - duty_rise) / sim_rise)
+        print(f"{n:18s} {math.sqrt(ms[n]):9.2f} {sim_rise:12.4f} {duty_rise:13.4f} "
+              f"{sim_rise - duty_rise:9.4f}")
+    print(f"worst relative difference of the rise (joints rising > 0.1 K): {100 * worst:.2f} %")
+
 
 def fixture_check(ambient_c: float, duration_s: float) -> None:
     """Step 5 of the module docstring (the benchmark's private simulator, for the housing
