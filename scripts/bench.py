@@ -172,47 +172,19 @@ REALISTIC_AMBIENT_C = 25.0
 """Thermal model on, ambient and start at 25 °C."""
 
 
-def realistic_actuators():
-    """Context manager: every leg joint's actuators read with the realistic encoders
-    (:data:`REALISTIC_LINK_COUNTS`, :data:`REALISTIC_MOTOR_COUNTS`) -- the same as adding
-    ``link_encoder_counts_per_rev = 131072`` and ``motor_encoder_counts_per_rev = 2000`` to
-    every ``[joint.*]`` table of ``models/rh2/actuators.toml``."""
-    import contextlib
-    from dataclasses import replace
-
-    import rh2_sim.walk.legs as legs
-    from rh2_sim.params.encoder import EncoderParams
-
-    enc = EncoderParams(REALISTIC_LINK_COUNTS, REALISTIC_MOTOR_COUNTS)
-
-    @contextlib.contextmanager
-    def patched():
-        original = legs.load_actuators
-
-        def load(path):
-            return {n: replace(a, params=replace(a.params, encoder=enc))
-                    for n, a in original(path).items()}
-
-        legs.load_actuators = load
-        try:
-            yield
-        finally:
-            legs.load_actuators = original
-
-    return patched()
-
-
 def realistic_config(scenario):
     """The walk of ``scenario`` with all four actuator options of issue 17 at the
-    documented realistic values (thermal, load friction, backlash; encoders through
-    :func:`realistic_actuators`)."""
+    documented realistic values: the scenario's ``[plant]`` keys (as in
+    ``gaits/acyclic_step_real_actuators.toml``) and the thermal model on."""
     from dataclasses import replace
 
     from rh2_sim.params.thermal import ThermalConditions
     from rh2_sim.walk import WalkConfig
 
     plant = replace(scenario.plant, load_friction_coefficient=REALISTIC_LOAD_FRICTION,
-                    backlash_rad=REALISTIC_BACKLASH_RAD)
+                    backlash_rad=REALISTIC_BACKLASH_RAD,
+                    link_encoder_counts_per_rev=REALISTIC_LINK_COUNTS,
+                    motor_encoder_counts_per_rev=REALISTIC_MOTOR_COUNTS)
     return WalkConfig(scenario=replace(scenario, plant=plant),
                       thermal=ThermalConditions(ambient_c=REALISTIC_AMBIENT_C))
 
@@ -229,8 +201,7 @@ def bench_walk_physics(repeats: int) -> dict:
     rows = []
     for _ in range(repeats):
         _, off_wall, off_cpu = _timed_walk(off_cfg, plan)
-        with realistic_actuators():
-            result, wall, cpu = _timed_walk(on_cfg, plan)
+        result, wall, cpu = _timed_walk(on_cfg, plan)
         bare_wall, bare_cpu = _bare(result, plan)
         rows.append((wall, cpu, off_wall, off_cpu, bare_wall, bare_cpu))
     wall, cpu, off_wall, off_cpu, bare_wall, bare_cpu = (np.array(c)

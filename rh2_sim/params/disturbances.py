@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 from rh2_sim.errors import ParameterError
 from rh2_sim.params.actuator import MAX_BACKLASH_RAD
+from rh2_sim.params.encoder import check_counts
 from rh2_sim.params.validation import (
     check_choice,
     check_finite,
@@ -85,6 +86,12 @@ class PlantErrors:
     today) [rad, joint side], at most :data:`rh2_sim.params.actuator.MAX_BACKLASH_RAD`."""
     load_friction_coefficient: float = 0.0
     """μ of Eq. 3 added to every drive's (after ``friction_scale``) [-], in [0, 1]."""
+    link_encoder_counts_per_rev: int = 0
+    """Absolute link encoder counts per revolution of every joint [-], replacing the
+    actuator file's; 0 = each joint's own (``models/<robot>/actuators.toml``, ideal today)."""
+    motor_encoder_counts_per_rev: int = 0
+    """Motor encoder counts per motor revolution of every joint [-], replacing the actuator
+    file's; 0 = each joint's own."""
 
     def __post_init__(self) -> None:
         check_range("plant.payload_kg", self.payload_kg, 0.0, 1000.0)
@@ -98,6 +105,8 @@ class PlantErrors:
         check_range("plant.friction_scale", self.friction_scale, 0.0, 20.0)
         check_range("plant.backlash_rad", self.backlash_rad, 0.0, MAX_BACKLASH_RAD)
         check_range("plant.load_friction_coefficient", self.load_friction_coefficient, 0.0, 1.0)
+        for name in ("link_encoder_counts_per_rev", "motor_encoder_counts_per_rev"):
+            object.__setattr__(self, name, check_counts(f"plant.{name}", getattr(self, name)))
 
     @property
     def nominal(self) -> bool:

@@ -73,7 +73,8 @@ def build_leg_plant(bus: BusParams, physics_step_s: float = WALK_PHYSICS_STEP_S,
     ``stiffness_nm_per_rad``, ``peak_*`` stay the nominal ratings.
     ``thermal`` (default: off) puts every motor's winding-temperature model on."""
     selected = robot_entry(robot)
-    actuators = load_actuators(selected.actuators_path)
+    errors = errors or PlantErrors()
+    actuators = _with_encoders(load_actuators(selected.actuators_path), errors)
     elements: dict[str, DriveElements] = {}
 
     def record(*args, **kwargs) -> DriveElements:
@@ -86,7 +87,6 @@ def build_leg_plant(bus: BusParams, physics_step_s: float = WALK_PHYSICS_STEP_S,
                       drives={n: a.params for n, a in actuators.items()},
                       add_drive=record, bus=bus, timestep_s=physics_step_s,
                       root_height_m=selected.root_height_m())
-    errors = errors or PlantErrors()
     if errors.payload_kg > 0.0:
         mass = errors.payload_kg
         spec.body(selected.description().root).add_body(
@@ -107,6 +107,21 @@ def build_leg_plant(bus: BusParams, physics_step_s: float = WALK_PHYSICS_STEP_S,
         peak_current_a=np.array([actuators[n].params.motor.current_limit_a for n in names]),
         peak_torque_nm=np.array([actuators[n].peak_torque_nm for n in names]),
     )
+
+
+def _with_encoders(actuators: dict, errors: PlantErrors) -> dict:
+    """The actuators with ``errors``' encoder counts on every joint (where given, > 0);
+    unchanged (the same objects) when neither is."""
+    link, motor = errors.link_encoder_counts_per_rev, errors.motor_encoder_counts_per_rev
+    if not (link or motor):
+        return actuators
+    out = {}
+    for n, a in actuators.items():
+        enc = a.params.encoder
+        enc = replace(enc, link_counts_per_rev=link or enc.link_counts_per_rev,
+                      motor_counts_per_rev=motor or enc.motor_counts_per_rev)
+        out[n] = replace(a, params=replace(a.params, encoder=enc))
+    return out
 
 
 def _scale_model(model: mujoco.MjModel, elements: dict[str, DriveElements],

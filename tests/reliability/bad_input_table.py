@@ -142,6 +142,9 @@ FILES: dict[str, str | bytes] = {
     "actuators_thermal_nan": _RH2_ACTUATORS.replace(
         "housing_time_constant_s = 1120.0", "housing_time_constant_s = nan"),
     "actuators_thermal_motor": _RH2_ACTUATORS + "\n[thermal.re45_48v]\n",
+    # -- walk scenario encoder counts (issue 17) --
+    "walk_plant_encoder_negative": "[plant]\nlink_encoder_counts_per_rev = -4\n",
+    "walk_plant_encoder_nan": "[plant]\nmotor_encoder_counts_per_rev = nan\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -568,6 +571,12 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("joint: a start above the winding limit", ["joint", "--initial-temperature-c", "160"],
      "motor.thermal.max_winding_temperature_c = 155.0 is invalid; allowed: a limit above "
      "initial_temperature_c = 160 °C", 2),
+    # -- walk scenario encoder counts (issue 17) --
+    ("walk: negative [plant] encoder counts", ["walk", "{walk_plant_encoder_negative}"],
+     "plant.link_encoder_counts_per_rev = -4 is invalid; allowed: a whole number of counts "
+     "per revolution >= 0 (0 = no quantisation)", 2),
+    ("walk: NaN [plant] encoder counts", ["walk", "{walk_plant_encoder_nan}"],
+     "plant.motor_encoder_counts_per_rev = nan is invalid; allowed: an integer", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 

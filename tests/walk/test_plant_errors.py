@@ -131,3 +131,21 @@ def test_plant_backlash_and_load_friction_reach_every_drive():
     model_free = build_leg_plant(BusParams()).model
     assert np.array_equal(model.dof_frictionloss, model_free.dof_frictionloss * 2.0)
     assert np.all(plant.spring_torque_nm() == 0.0)  # relaxed springs: inside the play
+
+
+def test_plant_encoder_counts_reach_every_joint_and_zero_keeps_the_actuator_file():
+    """[plant] link/motor_encoder_counts_per_rev replace every joint's counts (Δ = 2π/n on
+    every drive of the plant); 0 keeps the actuator file's (ideal today); the scenario
+    reads and writes them."""
+    legs = build_leg_plant(BusParams(), errors=PlantErrors(link_encoder_counts_per_rev=2**17,
+                                                           motor_encoder_counts_per_rev=2000))
+    plant = legs.plant
+    assert np.array_equal(plant.link_encoder_step_rad, np.full((1, 12), 2 * np.pi / 2**17))
+    assert np.array_equal(plant.motor_encoder_step_rad, np.full((1, 12), 2 * np.pi / 2000))
+    only_motor = build_leg_plant(BusParams(),
+                                 errors=PlantErrors(motor_encoder_counts_per_rev=500)).plant
+    assert np.all(only_motor.link_encoder_step_rad == 0.0)
+    assert np.allclose(only_motor.motor_encoder_step_rad, 2 * np.pi / 500, rtol=1e-15)
+    sc = scenario_from_dict({"plant": {"link_encoder_counts_per_rev": 4096}})
+    assert sc.plant.link_encoder_counts_per_rev == 4096 and not sc.plant.nominal
+    assert scenario_from_dict(loads_toml(scenario_to_toml(sc), "t")) == sc
