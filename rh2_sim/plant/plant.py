@@ -124,8 +124,12 @@ class Plant:
         self.link_encoder_step_rad = step_of(grid, "link_encoder_step_rad")
         self.motor_encoder_step_rad = step_of(grid, "motor_encoder_step_rad")
         self._link_quantised = bool(self.link_encoder_step_rad.any())
+        self._link_all_quantised = bool(np.all(self.link_encoder_step_rad > 0))
+        """Every link encoder quantised: :meth:`encoder` computes q(θ) without
+        :func:`quantise_rad`'s masks (the same operations where Δ > 0)."""
         self._motor_quantised = self.motor_encoder_step_rad > 0
         self._any_motor_quantised = bool(self._motor_quantised.any())
+        self._all_motor_quantised = bool(self._motor_quantised.all())
         if self._any_motor_quantised:
             mask = self._motor_quantised
             self._mq_flat = np.flatnonzero(mask)
@@ -345,6 +349,9 @@ class Plant:
         """Absolute-encoder reading θ_l(t − T_sc) [rad], noise-free, shape (n_sim, n_joint),
         quantised to the link encoder's counts (:mod:`rh2_sim.params.encoder`; ideal: the
         angle itself)."""
+        if self._link_all_quantised:
+            step = self.link_encoder_step_rad
+            return step * np.floor(self._raw_encoder() / step + 0.5)
         if self._link_quantised:
             return quantise_rad(self._raw_encoder(), self.link_encoder_step_rad)
         return self._raw_encoder()
@@ -406,6 +413,9 @@ class Plant:
         motor encoder is ideal)."""
         if not self._any_motor_quantised:
             return self.motor_position()
+        if self._all_motor_quantised:
+            step = self.motor_encoder_step_rad
+            return step * np.floor(self.motor_position() / step + 0.5)
         return quantise_rad(self.motor_position(), self.motor_encoder_step_rad)
 
     def motor_velocity(self) -> np.ndarray:
