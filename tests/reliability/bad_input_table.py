@@ -147,6 +147,9 @@ FILES: dict[str, str | bytes] = {
     "stab_negative_gain": "[stabilizer]\nzmp_gain_per_s = -1.0\n",
     "stab_enabled_type": "[stabilizer]\nenabled = \"yes\"\n",
     "stab_nan_leak": "[stabilizer]\nleak_time_s = nan\n",
+    # -- walk scenario encoder counts (issue 17) --
+    "walk_plant_encoder_negative": "[plant]\nlink_encoder_counts_per_rev = -4\n",
+    "walk_plant_encoder_nan": "[plant]\nmotor_encoder_counts_per_rev = nan\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -617,6 +620,15 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("walk-study: a walk with the stabilizer on", ["walk-study", "walk_forward"],
      "stabilizer.enabled = true (scenario 'walk_forward') is not supported by walk-study "
      "yet; allowed: false", 2),
+    # -- walk scenario encoder counts (issue 17) --
+    ("walk: negative [plant] encoder counts", ["walk", "{walk_plant_encoder_negative}"],
+     "plant.link_encoder_counts_per_rev = -4 is invalid; allowed: a whole number of counts "
+     "per revolution >= 0 (0 = no quantisation)", 2),
+    ("walk: NaN [plant] encoder counts", ["walk", "{walk_plant_encoder_nan}"],
+     "plant.motor_encoder_counts_per_rev = nan is invalid; allowed: an integer", 2),
+    ("walk-study: realistic actuators (per-step drive options)",
+     ["walk-study", "acyclic_step_real_actuators"],
+     "plant.load_friction_coefficient = 0.05 is not supported by walk-study yet; allowed: 0", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 

@@ -66,10 +66,12 @@ class WalkStudy:
             raise ConfigError(f"stabilizer.enabled = true (scenario {sc.name!r}) is not "
                               "supported by walk-study yet; allowed: false (set [stabilizer] "
                               "enabled = false; the batched walks replay the plan)")
-        if sc.plant.load_friction_coefficient:
-            raise ConfigError(f"plant.load_friction_coefficient = "
-                              f"{sc.plant.load_friction_coefficient:g} is not supported by "
-                              "walk-study yet; allowed: 0 (walk it alone with rh2-sim walk)")
+        for key in ("load_friction_coefficient", "link_encoder_counts_per_rev",
+                    "motor_encoder_counts_per_rev"):  # per-step drive options: one walk only
+            if getattr(sc.plant, key):
+                raise ConfigError(f"plant.{key} = {getattr(sc.plant, key):g} is not supported "
+                                  "by walk-study yet; allowed: 0 (walk it alone with "
+                                  "rh2-sim walk)")
 
     @property
     def n_batches(self) -> int:
