@@ -13,14 +13,11 @@ import pyarrow as pa
 import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-from rh2_sim.planning import load_scenario as load_gait
-from rh2_sim.planning import plan_gait
 from rh2_sim.planning.figure import plan_figure
 from rh2_sim.studies.benchmark import run_benchmark
 from rh2_sim.studies.figures import fig5_figure
 from rh2_sim.studies.robustness.report import fig6_figure
 from rh2_sim.studies.scenario import load_scenario
-from rh2_sim.walk import WalkConfig, run_walk
 from rh2_sim.walk.figures import fig8_figure, fig9_figure
 
 UNIT = re.compile(r"\[[^\]]+\]")
@@ -122,9 +119,9 @@ def test_fig6_counts_on_integer_ticks():
 
 
 @pytest.fixture(scope="module")
-def walk():
-    scenario = load_gait("gaits/acyclic_step.toml")
-    return run_walk(WalkConfig(scenario=scenario), plan_gait(scenario))
+def walk(default_walk_result):
+    """The default walk, whole (shared with other files: tests/conftest.py)."""
+    return default_walk_result
 
 
 def test_fig8_names_every_phase_in_degrees_legend_off_data(walk):

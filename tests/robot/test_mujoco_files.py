@@ -11,8 +11,6 @@ import numpy as np
 import pytest
 
 from rh2_sim.params import BusParams
-from rh2_sim.planning import plan_gait
-from rh2_sim.planning.robot_gaits import walk_scenario
 from rh2_sim.robot import FLOOR_NAME
 from rh2_sim.robot.mjcf import IMU_SITE
 from rh2_sim.robot.model_files import README_FILE, SCENE_FILE, STAND_KEY
@@ -84,9 +82,9 @@ def test_default_classes_are_used(scene):
     assert sites and all(s.get("class") == "frame" for s in sites)
 
 
-def test_stand_keyframe_is_the_walks_initial_pose(scene):
+def test_stand_keyframe_is_the_walks_initial_pose(scene, walk_gait_plan):
     name, _, _, model = scene
-    plan = plan_gait(walk_scenario(name))
+    plan = walk_gait_plan(name)[1]  # plan_gait(walk_scenario(name)), shared
     legs = build_leg_plant(BusParams(), robot=name)
     cols = [plan.joint_names.index(n) for n in legs.joint_names]
     walk_qpos = legs.qpos_from_plan(plan.configuration[0], plan.q_rad[0, cols], DEFAULT_SINK_M)

@@ -10,7 +10,6 @@ import pytest
 from rh2_sim.cli import main
 from rh2_sim.commands.model import _findings
 from rh2_sim.errors import ConfigError
-from rh2_sim.planning import plan_gait
 from rh2_sim.planning.initial_stance import initial_configuration
 from rh2_sim.planning.robot_gaits import (
     planned_gait_torques,
@@ -43,7 +42,7 @@ def test_model_check_sizes_every_shipped_gait_by_default():
 
 
 @pytest.fixture(scope="module")
-def check(robot):
+def check(robot, walk_gait_plan):
     """(robot name, exit code, printed lines, the walk's plan) of
     ``model --robot R --check``, for each registered robot."""
     import contextlib
@@ -53,7 +52,7 @@ def check(robot):
     with contextlib.redirect_stdout(out):
         code = main(["model", "--robot", robot.name, "--check", "--gaits",
                      ",".join(STEP_GAITS[robot.name])])
-    return robot.name, code, out.getvalue().splitlines(), plan_gait(walk_scenario(robot.name))
+    return robot.name, code, out.getvalue().splitlines(), walk_gait_plan(robot.name)[1]
 
 
 def _rows(lines: list[str], first: int, names: tuple[str, ...]) -> dict[str, list[str]]:
@@ -79,10 +78,10 @@ def test_model_check_prints_the_robots_table(check):
     assert within == WITHIN_CONTINUOUS[robot]
 
 
-def test_initial_configuration_is_the_plans_first_sample():
+def test_initial_configuration_is_the_plans_first_sample(walk_gait_plan):
     scenario = walk_scenario("rh2")
     assert np.array_equal(initial_configuration(scenario),
-                          plan_gait(scenario).configuration[0])
+                          walk_gait_plan("rh2")[1].configuration[0])  # plan_gait(scenario)
 
 
 def test_the_sized_stance_is_the_walks_initial_stance(check):
@@ -141,11 +140,10 @@ def test_inverse_dynamics_at_rest_is_the_static_torque():
             static_torques(pose, supports, model=model), atol=1e-9)
 
 
-def test_single_support_torques_balance_the_whole_robot():
+def test_single_support_torques_balance_the_whole_robot(walk_gait_plan):
     """In single support the stance foot alone carries the robot and the swing leg touches
     nothing: the swing leg's joint torques are its rows of M a + h alone."""
-    scenario = walk_scenario("rh2")
-    plan = plan_gait(scenario)
+    scenario, plan = walk_gait_plan("rh2")  # walk_scenario("rh2"), plan_gait of it
     model = pin.buildModelFromUrdf(str(scenario.robot.urdf_path), pin.JointModelFreeFlyer())
     data = model.createData()
     k = int(np.flatnonzero(plan.phase == plan.phase_names.index("single_support"))[10])

@@ -6,8 +6,6 @@ from __future__ import annotations
 
 import pytest
 
-from rh2_sim.planning import plan_gait
-from rh2_sim.planning.robot_gaits import walk_scenario
 from rh2_sim.walk import WalkConfig, run_walk
 from rh2_sim.walk.metrics import summarize
 
@@ -18,11 +16,14 @@ MASS_TOL_KG = 1e-6
 
 
 @pytest.fixture(scope="module")
-def walk(robot):
-    scenario = walk_scenario(robot.name)
-    plan = plan_gait(scenario)
+def walk(robot, walk_gait_plan, request):
+    scenario, plan = walk_gait_plan(robot.name)  # walk_scenario(robot.name) and its plan
     config = WalkConfig(scenario=scenario)
-    result = run_walk(config, plan)
+    if robot.name == "rh2":  # RH-2's is the default walk: the session's one (conftest)
+        result = request.getfixturevalue("default_walk_result")
+        assert result.config == config
+    else:
+        result = run_walk(config, plan)
     return robot, config, result, summarize(result)
 
 

@@ -94,13 +94,14 @@ def test_a_push_on_a_missing_body_lists_the_bodies():
         WalkConfig(scenario=Scenario(disturbances=(Push(body="head"),)))
 
 
-def test_a_walk_echoes_its_push_and_plant_errors_and_reports_the_measured_zmp():
+def test_a_walk_echoes_its_push_and_plant_errors_and_reports_the_measured_zmp(default_plan):
     from rh2_sim.walk import run_walk
     from rh2_sim.walk.metrics import summarize
 
     push = Push(body="trunk", start_s=1.55, duration_s=0.1, force_n=(0.0, 20.0, 0.0))
     errors = PlantErrors(payload_kg=2.0, stiffness_scale=0.9)
-    result = run_walk(WalkConfig(scenario=Scenario(disturbances=(push,), plant=errors)))
+    pushed = Scenario(disturbances=(push,), plant=errors)
+    result = run_walk(WalkConfig(scenario=pushed), default_plan(pushed))
     summary = summarize(result)
     echoed = summary["disturbances"][0]
     assert echoed["body"] == "trunk" and echoed["start_s"] == 1.55
@@ -111,7 +112,8 @@ def test_a_walk_echoes_its_push_and_plant_errors_and_reports_the_measured_zmp():
     assert 0.0 <= zmp["single_support_inside_fraction"] <= 1.0
     assert np.isfinite(zmp["min_margin_m"])
     # the push moved the robot sideways (+y) compared with the same plant unpushed
-    still = run_walk(WalkConfig(scenario=Scenario(plant=errors)), stop_s=1.75)
+    unpushed = Scenario(plant=errors)
+    still = run_walk(WalkConfig(scenario=unpushed), default_plan(unpushed), stop_s=1.75)
     k = np.searchsorted(result.time_s, 1.7)
     assert result.bodies.com_m[k, 1] > still.bodies.com_m[k, 1] + 1e-4
     np.testing.assert_array_equal(result.bodies.com_m[:k - 100], still.bodies.com_m[:k - 100])

@@ -8,7 +8,7 @@ import pytest
 
 from rh2_sim.params import BusFaults, BusParams
 from rh2_sim.params.sensors import SensorNoise
-from rh2_sim.planning import Scenario, plan_gait
+from rh2_sim.planning import Scenario
 from rh2_sim.planning.scenario import FaultsSpec
 from rh2_sim.robot.mjcf import ROOT_JOINT_NAME
 from rh2_sim.simulation.sensors import RobotSensors, SensorFrameFaults, hold_lost_frames
@@ -86,11 +86,11 @@ STOP_S = 1.6
 
 
 @pytest.fixture(scope="module")
-def walks():
+def walks(default_plan):
     """The default step with bus faults, once as it is and once with the sensor frames'
     part switched off (one plan for both)."""
     scenario = Scenario(faults=FAULTS)
-    plan = plan_gait(scenario)
+    plan = default_plan(scenario)  # plan_gait(scenario): faults are not planned
     faulted = run_walk(WalkConfig(scenario=scenario), plan, stop_s=STOP_S)
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(SensorFrameFaults, "any", property(lambda self: False))

@@ -91,7 +91,7 @@ class _ContactTruth:
 
 
 @pytest.fixture(scope="module")
-def standing():
+def standing(default_plan):
     """The default walk noise-free with T_sc = 13 steps (a cycle + 1: the reading at tick
     k + 1 is the state MuJoCo's contact arrays describe at tick k), and with the default
     noise; their truth recorders."""
@@ -100,8 +100,8 @@ def standing():
             ("aligned", Scenario(sensors=NOISE_FREE, bus=BusParams(sensor_delay_s=0.0026))),
             ("noisy", Scenario())):
         truth = _ContactTruth()
-        out[name] = (run_walk(WalkConfig(scenario=scenario), recorders=(truth,),
-                              stop_s=STOP_S), truth)
+        out[name] = (run_walk(WalkConfig(scenario=scenario), default_plan(scenario),
+                              recorders=(truth,), stop_s=STOP_S), truth)
     return out
 
 
@@ -123,9 +123,10 @@ def test_standing_still_the_measured_zmp_is_the_com_projection(standing):
     assert np.sqrt(np.mean(error ** 2, axis=0)).max() < 1e-3
 
 
-def test_noise_has_the_configured_size_and_leaves_the_physics_alone(standing):
+def test_noise_has_the_configured_size_and_leaves_the_physics_alone(standing, default_plan):
     noisy, aligned = standing["noisy"][0], standing["aligned"][0]
-    default = run_walk(WalkConfig(scenario=Scenario(sensors=NOISE_FREE)), stop_s=STOP_S)
+    scenario = Scenario(sensors=NOISE_FREE)
+    default = run_walk(WalkConfig(scenario=scenario), default_plan(scenario), stop_s=STOP_S)
     np.testing.assert_array_equal(noisy.joints.link_rad, default.joints.link_rad)
     np.testing.assert_array_equal(noisy.bodies.com_m, default.bodies.com_m)
     e = noisy.sensors.imu_gyro_rad_s - default.sensors.imu_gyro_rad_s
@@ -168,11 +169,13 @@ class _NoSensors:
         return None
 
 
-def test_recording_the_sensors_does_not_change_the_physics(standing, monkeypatch):
+def test_recording_the_sensors_does_not_change_the_physics(standing, monkeypatch,
+                                                          default_plan):
     import rh2_sim.walk.run as run
 
     monkeypatch.setattr(run, "SensorRecorder", _NoSensors)
-    bare = run.run_walk(WalkConfig(scenario=Scenario()), stop_s=STOP_S)
+    bare = run.run_walk(WalkConfig(scenario=Scenario()), default_plan(Scenario()),
+                        stop_s=STOP_S)
     recorded = standing["noisy"][0]
     for name in ("link_rad", "error_rad", "current_a", "spring_torque_nm"):
         np.testing.assert_array_equal(getattr(bare.joints, name),

@@ -10,9 +10,8 @@ import pytest
 
 from rh2_sim.control import GroupedController
 from rh2_sim.control.base import Observation, Reference
-from rh2_sim.planning import load_scenario, plan_gait
 from rh2_sim.robot import JOINT_NAMES
-from rh2_sim.walk import PlanReference, WalkConfig, run_walk
+from rh2_sim.walk import PlanReference, run_walk
 from rh2_sim.walk.metrics import summarize
 
 ANKLE_KNEE_MAX_DEG = 1.0
@@ -21,11 +20,9 @@ INTERP_TOL = 1e-9
 
 
 @pytest.fixture(scope="module")
-def default_walk():
-    scenario = load_scenario("gaits/acyclic_step.toml")
-    plan = plan_gait(scenario)
-    result = run_walk(WalkConfig(scenario=scenario), plan)
-    return result, summarize(result)
+def default_walk(default_walk_result):
+    """The default walk, whole (shared with other files: tests/conftest.py)."""
+    return default_walk_result, summarize(default_walk_result)
 
 
 def test_ankles_and_knees_track_within_one_degree(default_walk):

@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 from rh2_sim.params.disturbances import Push
-from rh2_sim.planning import Footstep, HumanoidModel, gait_from_footsteps, load_scenario, plan_gait
 from rh2_sim.walk import WalkConfig, run_walk
 from rh2_sim.walk.balance_figures import balance_figure, footsteps_figure
 from rh2_sim.walk.dcm import omega_rad_per_s, planned_dcm_m, simulated_dcm_m, walk_omega_rad_per_s
@@ -25,14 +24,9 @@ PUSH = Push(body="trunk", start_s=1.5, duration_s=0.05, force_n=(0.0, 10.0, 0.0)
 
 
 @pytest.fixture(scope="module")
-def walk():
-    scenario = replace(load_scenario("gaits/acyclic_step.toml"), disturbances=(PUSH,))
-    robot = HumanoidModel(scenario.robot)
-    soles = robot.neutral_soles_m()
-    steps = tuple(Footstep(foot, tuple(soles[foot] + [0.10, 0.0, 0.0]), lift_off, 0.5, 0.04)
-                  for foot, lift_off in (("left", 0.7), ("right", 1.6)))
-    plan = plan_gait(scenario, robot, gait_from_footsteps(soles, steps, 0.3, 2.7, 3.0))
-    return run_walk(WalkConfig(scenario=scenario), plan)
+def walk(two_step_plan):
+    scenario, plan = two_step_plan  # tests/conftest.py: 2 steps, 0.10 m forward each
+    return run_walk(WalkConfig(scenario=replace(scenario, disturbances=(PUSH,))), plan)
 
 
 @pytest.fixture(scope="module")

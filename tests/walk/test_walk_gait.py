@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import pytest
 
-from rh2_sim.planning import Footstep, HumanoidModel, gait_from_footsteps, load_scenario, plan_gait
 from rh2_sim.walk import WalkConfig, run_walk
 from rh2_sim.walk.metrics import summarize
 
@@ -16,13 +15,8 @@ FOOT_MAX_M = 0.01
 
 
 @pytest.fixture(scope="module")
-def two_steps():
-    scenario = load_scenario("gaits/acyclic_step.toml")
-    robot = HumanoidModel(scenario.robot)
-    soles = robot.neutral_soles_m()
-    steps = tuple(Footstep(foot, tuple(soles[foot] + [ADVANCE_M, 0.0, 0.0]), lift_off, 0.5,
-                           0.04) for foot, lift_off in (("left", 0.7), ("right", 1.6)))
-    plan = plan_gait(scenario, robot, gait_from_footsteps(soles, steps, 0.3, 2.7, 3.0))
+def two_steps(two_step_plan):
+    scenario, plan = two_step_plan  # tests/conftest.py: 2 steps, ADVANCE_M forward each
     result = run_walk(WalkConfig(scenario=scenario), plan)
     return result, summarize(result)
 

@@ -4,20 +4,15 @@ from __future__ import annotations
 
 import pytest
 
-from rh2_sim.planning import load_scenario, plan_gait
 from rh2_sim.walk import WalkConfig, run_walk
 from rh2_sim.walk.metrics import summarize
 
 ANKLE_KNEE_MAX_DEG = 1.0
 FOOT_MAX_M = 0.01
-_PLANS: dict = {}
 
 
-def _walk(path: str, seed: int | None):
-    if path not in _PLANS:
-        scenario = load_scenario(path)
-        _PLANS[path] = (scenario, plan_gait(scenario))
-    scenario, plan = _PLANS[path]
+def _walk(shipped_plan, path: str, seed: int | None):
+    scenario, plan = shipped_plan(path)  # load_scenario(path), plan_gait of it (conftest)
     return summarize(run_walk(WalkConfig(scenario=scenario, noise_seed=seed), plan))
 
 
@@ -27,8 +22,8 @@ def _walk(path: str, seed: int | None):
     ("gaits/short_step_right.toml", None),
     ("gaits/high_step_left.toml", None),
 ])
-def test_acceptance_variants(path, seed):
-    s = _walk(path, seed)
+def test_acceptance_variants(path, seed, shipped_plan):
+    s = _walk(shipped_plan, path, seed)
     assert not s["fell"], s["fall"]["message"]
     worst = max(v["max_abs_error_deg"] for k, v in s["joints"].items()
                 if "ankle" in k or "knee" in k)
