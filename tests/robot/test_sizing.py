@@ -34,7 +34,8 @@ plan each (``rh2-sim model --check`` sizes them all by default)."""
 
 def test_model_check_sizes_every_shipped_gait_by_default():
     assert {p.stem for p in shipped_gaits("rh2")} == {
-        *STEP_GAITS["rh2"], "walk_forward", "turn_left", "walk_lateral"}
+        *STEP_GAITS["rh2"], "walk_forward", "turn_left", "walk_lateral",
+        "acyclic_step_real_actuators"}
     assert {p.stem for p in shipped_gaits("talos")} == {*STEP_GAITS["talos"], "talos_walk"}
     with pytest.raises(ConfigError, match="'walk_forwrd' is not a shipped gait of rh2 "
                                           r"\(did you mean 'walk_forward'\?\)"):
