@@ -13,7 +13,7 @@ import numpy as np
 
 from rh2_sim.planning.gait import FEET, Foothold, Gait
 from rh2_sim.planning.support import SupportPolygon, sole_corners
-from rh2_sim.planning.swing import SwingTrajectory
+from rh2_sim.planning.swing import SwingTrajectory, _min_jerk
 
 __all__ = ["ContactSchedule"]
 
@@ -142,6 +142,48 @@ class ContactSchedule:
                 yaw[sel], rate[sel], acc[sel] = swings[k].evaluate_yaw(t[sel])
             out[foot] = (yaw, rate, acc)
         return out
+
+    def trunk_yaws(self, t_s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The trunk's heading (yaw, rate, acc), each (n,) [rad, rad/s, rad/s²] at ``t_s``:
+        at the middle of every double support (and at the gait's start and end) midway
+        between the two soles at rest, and between two such knots a minimum-jerk
+        interpolation. So a turn's heading change is spread over the whole step cycle
+        (from mid double support to mid double support: 0.9 s for 0.5 s single and 0.4 s
+        double supports, a peak yaw acceleration (0.5/0.9)² ≈ 0.31 times that of a trunk
+        kept midway between the soles while the swing foot turns) and the trunk's yaw
+        acceleration changes sign while both feet hold it. Without a turn (every foothold
+        the same yaw) it is that yaw with zero rate: the midway heading, exactly."""
+        t = np.atleast_1d(np.asarray(t_s, dtype=float))
+        gait = self.gait
+        knots_t, knots_yaw = [], []
+
+        def midway(at_s: float) -> float:
+            return 0.5 * (gait.foothold("left", at_s).yaw_rad
+                          + gait.foothold("right", at_s).yaw_rad)
+
+        start, stop = gait.phases[0].start_s, gait.phases[-1].stop_s
+        knots_t.append(start)
+        knots_yaw.append(midway(start))
+        for phase in gait.phases:
+            if phase.kind == "double_support":
+                mid = 0.5 * (phase.start_s + phase.stop_s)
+                if mid > knots_t[-1]:
+                    knots_t.append(mid)
+                    knots_yaw.append(midway(mid))
+        if stop > knots_t[-1]:
+            knots_t.append(stop)
+            knots_yaw.append(midway(stop))
+        kt, ky = np.array(knots_t), np.array(knots_yaw)
+        i = np.clip(np.searchsorted(kt, t, side="right") - 1, 0, max(kt.size - 2, 0))
+        if kt.size < 2:
+            return np.full(t.size, ky[0]), np.zeros(t.size), np.zeros(t.size)
+        duration = kt[i + 1] - kt[i]
+        tau = np.clip((t - kt[i]) / duration, 0.0, 1.0)
+        moving = (t > kt[i]) & (t < kt[i + 1])
+        s, ds, dds = _min_jerk(tau)
+        delta = ky[i + 1] - ky[i]
+        yaw = np.where(delta == 0.0, ky[i], ky[i] + s * delta)
+        return yaw, ds * delta / duration * moving, dds * delta / duration**2 * moving
 
     def is_double_support(self, phase: int) -> bool:
         """True if phase index ``phase`` has both feet on the ground."""

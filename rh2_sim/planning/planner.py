@@ -124,6 +124,7 @@ def _whole_body(robot: HumanoidModel, schedule: ContactSchedule, com_plan: ComPl
     left, right = soles["left"], soles["right"]
     yaws = schedule.sole_yaws(t)
     (yl, wl, al), (yr, wr, ar) = yaws["left"], yaws["right"]
+    trunk = schedule.trunk_yaws(t)
     zeros2 = np.zeros(2)
     ik, rates = WholeBodyIK(robot), TaskRates(robot)
     nq, nv = robot.model.nq, robot.model.nv
@@ -131,9 +132,10 @@ def _whole_body(robot: HumanoidModel, schedule: ContactSchedule, com_plan: ComPl
     pos_err = ang_err = 0.0
     guess = None
     for k, tk in enumerate(t):
-        # the trunk heads midway between the soles (each hip yaws half their difference)
-        trunk_yaw, trunk_rate, trunk_acc = (0.5 * (yl[k] + yr[k]), 0.5 * (wl[k] + wr[k]),
-                                            0.5 * (al[k] + ar[k]))
+        # the trunk's heading: midway between the soles at rest, the turn spread over the
+        # step cycle (ContactSchedule.trunk_yaws)
+        trunk_yaw, trunk_rate, trunk_acc = (float(trunk[0][k]), float(trunk[1][k]),
+                                            float(trunk[2][k]))
         targets = IKTargets(left[0][k], right[0][k], com[k], yaw_rotation(trunk_yaw),
                             float(yl[k]), float(yr[k]))
         q = ik.solve(targets, float(tk), guess)

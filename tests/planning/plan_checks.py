@@ -28,8 +28,10 @@ def check_forward_kinematics(scenario: Scenario, robot: HumanoidModel, plan: Gai
         for n in ("left_sole_frame", "right_sole_frame", "trunk_frame")
     }
     q_index = [model.joints[model.getJointId(j)].idx_q for j in plan.joint_names]
-    yaws = ContactSchedule(plan.gait, scenario.robot.sole_length_m,
-                           scenario.robot.sole_width_m).sole_yaws(plan.time_s)
+    schedule = ContactSchedule(plan.gait, scenario.robot.sole_length_m,
+                               scenario.robot.sole_width_m)
+    yaws = schedule.sole_yaws(plan.time_s)
+    trunk_yaws = schedule.trunk_yaws(plan.time_s)[0]
     for k in range(plan.n_samples):
         q = plan.configuration[k].copy()
         np.testing.assert_array_equal(q[q_index], plan.q_rad[k])
@@ -42,8 +44,8 @@ def check_forward_kinematics(scenario: Scenario, robot: HumanoidModel, plan: Gai
             assert np.linalg.norm(placement.translation - target) < FK_POSITION_TOL_M
             rotation = yaw_rotation(yaw).T @ placement.rotation
             assert np.linalg.norm(pin.log3(rotation)) < FK_ANGLE_TOL_RAD
-        trunk = data.oMf[ids["trunk_frame"]].rotation  # upright, heading midway
-        trunk_yaw = 0.5 * (yaws["left"][0][k] + yaws["right"][0][k])
+        trunk = data.oMf[ids["trunk_frame"]].rotation  # upright, at its planned heading
+        trunk_yaw = trunk_yaws[k]
         assert np.linalg.norm(pin.log3(yaw_rotation(trunk_yaw).T @ trunk)) < FK_ANGLE_TOL_RAD
         com = pin.centerOfMass(model, data, q)
         assert np.linalg.norm(com - plan.com_m[k]) < FK_POSITION_TOL_M

@@ -158,6 +158,16 @@ def test_a_turned_footstep_is_planned_with_its_yaw(walked):
     pin.framesForwardKinematics(model, data, turned.configuration[landed])
     left = data.oMf[robot.frame_id[scenario.robot.left_sole_frame]].rotation
     assert np.arctan2(left[1, 0], left[0, 0]) == pytest.approx(0.3, abs=1e-9)
+    # the trunk heads as ContactSchedule.trunk_yaws says: the turn spread from mid double
+    # support to mid double support, not kept midway between the soles during the swing
+    from rh2_sim.planning import ContactSchedule
+
+    schedule = ContactSchedule(gait, scenario.robot.sole_length_m, scenario.robot.sole_width_m)
+    quat = turned.configuration[:, 3:7]  # x, y, z, w of the free-flyer base (the trunk)
+    trunk = 2.0 * np.arctan2(quat[:, 2], quat[:, 3])
+    assert np.abs(trunk - schedule.trunk_yaws(turned.time_s)[0]).max() < 1e-4
+    mid = 0.5 * sum(schedule.sole_yaws(turned.time_s)[f][0] for f in ("left", "right"))
+    assert np.abs(trunk - mid).max() > 0.02
 
 
 def test_a_moving_span_off_the_planning_grid_is_refused_before_planning(walked):
