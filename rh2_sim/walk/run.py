@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from rh2_sim.bus import BusTiming, EncoderNoise
+from rh2_sim.errors import ParameterError
 from rh2_sim.planning import GaitPlan, plan_gait
 from rh2_sim.robot.registry import robot_entry
 from rh2_sim.simulation import fault_generator, run_closed_loop
@@ -94,10 +95,15 @@ def walk_recording_bytes(config: WalkConfig, n_runs: int = 1) -> float:
 
 def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
              on_tick: Callable[[int, float], None] | None = None,
-             recorders: Sequence[Recorder] = ()) -> WalkResult:
+             recorders: Sequence[Recorder] = (),
+             stop_s: float | None = None) -> WalkResult:
     """Simulate ``config``; ``plan`` (the scenario's) is computed when not given.
     ``on_tick(k, t)`` is called at every control tick (progress); ``recorders`` record
-    more channels (read their ``result()`` afterwards)."""
+    more channels (read their ``result()`` afterwards). ``stop_s`` [s] ends the
+    simulation that early (simulation time, > 0): the result then covers only the first
+    part of the walk, for studies of an early window; the whole walk when ``None``."""
+    if stop_s is not None and not (0.0 < stop_s < float("inf")):
+        raise ParameterError("stop_s", stop_s, "a finite time > 0 s, or None")
     sc = config.scenario
     plan = plan_gait(sc) if plan is None else plan
     bus = replace(sc.bus, faults=sc.faults.bus_faults(robot_entry(config.robot).joint_names,
@@ -113,6 +119,8 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     noise = EncoderNoise(bus.encoder_noise_rad, np.random.default_rng(config.seed))
     qpos = legs.qpos_from_plan(plan.configuration[0], plan.q_rad[0, cols], DEFAULT_SINK_M)
     duration_s = config.duration_for_s(plan.gait.duration_s)  # the plan's, whatever its gait
+    if stop_s is not None:
+        duration_s = min(duration_s, stop_s)
     bodies = BodyRecorder()
     sensors = SensorRecorder(sc.sensors, sensor_generator(config.seed))
     pushes = (PushSchedule(sc.disturbances, legs.model, config.physics_step_s)
