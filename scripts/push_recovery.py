@@ -166,6 +166,15 @@ def _positive(name: str) -> Callable[[str], float]:
     return parse
 
 
+def _forces(text: str) -> tuple[float, ...]:
+    parse = _positive("--scan-n")
+    items = tuple(parse(t) for t in text.split(",") if t.strip())
+    if not items or len(set(items)) != len(items):
+        raise argparse.ArgumentTypeError(f"--scan-n {text!r}: a comma-separated list of "
+                                         "distinct finite forces > 0 [N]")
+    return tuple(sorted(items))
+
+
 def _step(text: str) -> int:
     if not text.isdigit() or int(text) < 1:
         raise argparse.ArgumentTypeError(f"--step {text!r}: an integer >= 1")
@@ -187,6 +196,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     ap.add_argument("--max-force-n", type=_positive("--max-force-n"), default=400.0)
     ap.add_argument("--after-s", type=_positive("--after-s"), default=1.0,
                     help="simulate this long after the push ends [s]")
+    ap.add_argument("--scan-n", type=_forces, default=None,
+                    help="instead of the bisection, walk each of these forces [N] "
+                         "(comma-separated): shows whether survival is monotone in F")
     ap.add_argument("--out", type=Path,
                     default=Path("runs") / f"push-recovery-{time.strftime('%Y%m%d-%H%M%S')}")
     args = ap.parse_args(argv)
@@ -294,12 +306,37 @@ def bounds(result, plan, windows: dict[str, Window], directions) -> dict:
     return out
 
 
+def is_monotone(verdicts: list[tuple[float, bool]]) -> bool:
+    """Whether no force survived above a force that fell (``(force, survived)`` pairs)."""
+    fallen = [f for f, ok in verdicts if not ok]
+    return not fallen or all(f < min(fallen) for f, ok in verdicts if ok)
+
+
+def _bound_line(bound: dict, gait: str) -> str:
+    return (f"Gait `{gait}`; bound m·ω·d with m = {bound['mass_kg']:.2f} kg, "
+            f"z_c = {bound['com_height_m']:.3f} m, ω = {bound['omega_per_s']:.3f} 1/s, "
+            f"stance sole {bound['stance_foot']} (half length × width "
+            f"{bound['sole_half_size_m'][0]:.3f} × {bound['sole_half_size_m'][1]:.3f} m).")
+
+
+def scan_table(rows: list[dict], bound: dict, gait: str) -> str:
+    """The ``--scan-n`` table: each force's verdict (S survived, F fell)."""
+    forces = [f for f, _ in next((r["scan"] for r in rows if "scan" in r), [])]
+    lines = [_bound_line(bound, gait), "",
+             "| push | phase | stabilizer | " + " | ".join(f"{f:g} N" for f in forces)
+             + " | monotone |", "|---|---|---|" + "---|" * (len(forces) + 1)]
+    for r in rows:
+        head = f"| {r['direction']} | {r['phase']} | {r['stabilizer']} | "
+        if r["baseline_fell"]:
+            lines.append(head + f"falls without a push: {r['baseline_fall']} |")
+            continue
+        lines.append(head + " | ".join("S" if ok else "F" for _, ok in r["scan"])
+                     + f" | {'yes' if r['monotone'] else 'no'} |")
+    return "\n".join(lines) + "\n"
+
+
 def table(rows: list[dict], bound: dict, gait: str) -> str:
-    lines = [f"Gait `{gait}`; bound m·ω·d with m = {bound['mass_kg']:.2f} kg, "
-             f"z_c = {bound['com_height_m']:.3f} m, ω = {bound['omega_per_s']:.3f} 1/s, "
-             f"stance sole {bound['stance_foot']} (half length × width "
-             f"{bound['sole_half_size_m'][0]:.3f} × {bound['sole_half_size_m'][1]:.3f} m).",
-             "",
+    lines = [_bound_line(bound, gait), "",
              "| push | phase | window [s] | stabilizer | largest survived [N] | impulse "
              "[N·s] | smallest fallen [N] | bound m·ω·d [N·s] (d [m]) | survived / bound "
              "| walks | first fall (smallest fallen) |",
@@ -386,6 +423,12 @@ def main(argv: list[str] | None = None) -> int:
                                evaluations=evals)
                     rows.append(row)
                     continue
+                if args.scan_n is not None:
+                    verdicts = [(f, walk(f)) for f in args.scan_n]
+                    row.update(baseline_fell=False, scan=verdicts, walks=len(evals),
+                               monotone=is_monotone(verdicts), evaluations=evals)
+                    rows.append(row)
+                    continue
                 res = largest_survived(walk, args.max_force_n, args.tolerance_n)
                 fell_eval = next((e for e in evals if e["force_n"] == res.fell_n), None)
                 row.update(baseline_fell=False, survived_n=res.survived_n, fell_n=res.fell_n,
@@ -395,7 +438,7 @@ def main(argv: list[str] | None = None) -> int:
                            evaluations=evals)
                 rows.append(row)
     wall = time.perf_counter() - start
-    md = table(rows, bound, str(args.gait))
+    md = (scan_table if args.scan_n is not None else table)(rows, bound, str(args.gait))
     command = "python scripts/push_recovery.py " + " ".join(
         sys.argv[1:] if argv is None else argv)
     summary = {"gait": str(args.gait), "command": command,

@@ -111,3 +111,16 @@ def test_push_windows_centre_the_push(pr):
     from rh2_sim.errors import ConfigError
     with pytest.raises(ConfigError, match="--step 2"):
         pr.push_windows(Plan(phases), 0.6, 2, 0.0002)
+
+
+def test_monotone_check(pr):
+    assert pr.is_monotone([(10.0, True), (20.0, True), (30.0, False), (40.0, False)])
+    assert pr.is_monotone([(10.0, True), (20.0, True)])
+    assert not pr.is_monotone([(10.0, True), (20.0, False), (30.0, True)])
+
+
+def test_scan_forces_parsed_sorted_and_refused(pr, capsys):
+    assert pr.parse_args(["--scan-n", "50,30,40"]).scan_n == (30.0, 40.0, 50.0)
+    with pytest.raises(SystemExit):
+        pr.parse_args(["--scan-n", "30,30"])
+    assert "--scan-n" in capsys.readouterr().err
