@@ -4,7 +4,8 @@ One command::
 
     python scripts/push_recovery.py [--gait gaits/acyclic_step.toml] [--step N]
         [--directions +y,+x] [--phases single,double] [--stabilizer on,off]
-        [--tolerance-n 2] [--max-force-n 400] [--after-s 1.0] [--out DIR]
+        [--tolerance-n 2] [--max-force-n 400] [--after-s 1.0] [--criterion detector|topple]
+        [--scan-n F1,F2,...] [--out DIR]
 
 For every direction × phase × stabilizer setting it simulates the gait (i-PID, the
 scenario's seed; the plan computed once and reused) with one push of force F [N] for
@@ -58,6 +59,8 @@ DIRECTIONS: dict[str, tuple[float, float, float]] = {
 """Push directions (world frame unit vectors) by name: ±y lateral, ±x forward/backward."""
 PHASES = ("single", "double")
 STABILIZER = {"on": True, "off": False}
+CRITERIA = ("detector", "topple")
+"""Fall verdicts: the walk's fall detector, or it without its stance-slip criterion."""
 
 
 # --- pure parts (tested in tests/walk/test_push_recovery.py) ---------------------------
@@ -196,6 +199,10 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     ap.add_argument("--max-force-n", type=_positive("--max-force-n"), default=400.0)
     ap.add_argument("--after-s", type=_positive("--after-s"), default=1.0,
                     help="simulate this long after the push ends [s]")
+    ap.add_argument("--criterion", choices=CRITERIA, default="detector",
+                    help="detector: the walk's fall detector (trunk tilt > 10°, a stance "
+                         "sole sliding > 5 mm, a non-sole floor contact); topple: the same "
+                         "without the stance-slip criterion")
     ap.add_argument("--scan-n", type=_forces, default=None,
                     help="instead of the bisection, walk each of these forces [N] "
                          "(comma-separated): shows whether survival is monotone in F")
@@ -251,11 +258,11 @@ def push_windows(plan, settle_s: float, step: int | None, dt_s: float) -> dict[s
 
 
 def survives_walk(config, plan, window: Window, direction: str, force_n: float,
-                  stop_s: float) -> dict:
+                  stop_s: float, criterion: str = "detector") -> dict:
     """One walk of ``config`` (its plan ``plan``) pushed by ``force_n`` [N] along
     ``direction`` in ``window``, stopped at ``stop_s``: the fall detector's verdict."""
     from rh2_sim.params.disturbances import Push
-    from rh2_sim.walk import WalkConfig, detect_fall, run_walk
+    from rh2_sim.walk import FallCriteria, WalkConfig, detect_fall, run_walk
     from rh2_sim.walk.phases import stance_masks
 
     pushes = ()
@@ -269,7 +276,9 @@ def survives_walk(config, plan, window: Window, direction: str, force_n: float,
     result = run_walk(cfg, plan, stop_s=stop_s)
     wall = time.perf_counter() - t0
     stance = stance_masks(plan.gait, plan.phase[result.plan_index])
-    fall = detect_fall(result.time_s, result.bodies, stance)
+    criteria = FallCriteria() if criterion == "detector" else FallCriteria(
+        max_stance_slip_m=math.inf)
+    fall = detect_fall(result.time_s, result.bodies, stance, criteria)
     fell = fall.fell or result.diverged
     return {"force_n": force_n, "impulse_n_s": force_n * PUSH_DURATION_S, "fell": fell,
             "diverged": result.diverged, "fall": fall.message(), "fall_time_s": fall.time_s,
@@ -402,7 +411,7 @@ def main(argv: list[str] | None = None) -> int:
 
                 def walk(force: float, cfg=cfg, w=w, direction=direction, stop=stop,
                          evals=evals, s=s, phase=phase) -> bool:
-                    r = survives_walk(cfg, plan, w, direction, force, stop)
+                    r = survives_walk(cfg, plan, w, direction, force, stop, args.criterion)
                     nonlocal bound
                     if bound is None:
                         bound = bounds(r["result"], plan, windows, args.directions)
@@ -439,12 +448,19 @@ def main(argv: list[str] | None = None) -> int:
                 rows.append(row)
     wall = time.perf_counter() - start
     md = (scan_table if args.scan_n is not None else table)(rows, bound, str(args.gait))
+    verdict = {"detector": "the fall detector (trunk tilt > 10°, stance slip > 5 mm, a "
+                           "non-sole floor contact) or a divergence",
+               "topple": "trunk tilt > 10°, a non-sole floor contact or a divergence "
+                         "(stance slip not counted)"}[args.criterion]
+    md = (f"Push {PUSH_DURATION_S:g} s on the {PUSH_BODY}, centred on the phase's middle; "
+          f"walk stopped {args.after_s:g} s after it; fell = {verdict}.\n\n{md}")
     command = "python scripts/push_recovery.py " + " ".join(
         sys.argv[1:] if argv is None else argv)
     summary = {"gait": str(args.gait), "command": command,
                "push": {"body": PUSH_BODY, "duration_s": PUSH_DURATION_S,
                         "after_s": args.after_s},
-               "tolerance_n": args.tolerance_n, "max_force_n": args.max_force_n,
+               "criterion": args.criterion, "tolerance_n": args.tolerance_n,
+               "max_force_n": args.max_force_n,
                "windows": {k: vars(v) for k, v in windows.items()},
                "bound": bound, "rows": rows, "plan_wall_time_s": plan_wall,
                "walks": count[0], "wall_time_s": wall, "provenance": provenance()}

@@ -124,3 +124,11 @@ def test_scan_forces_parsed_sorted_and_refused(pr, capsys):
     with pytest.raises(SystemExit):
         pr.parse_args(["--scan-n", "30,30"])
     assert "--scan-n" in capsys.readouterr().err
+
+
+def test_criterion_choices(pr, capsys):
+    assert pr.parse_args([]).criterion == "detector"
+    assert pr.parse_args(["--criterion", "topple"]).criterion == "topple"
+    with pytest.raises(SystemExit) as exc:
+        pr.parse_args(["--criterion", "wobble"])
+    assert exc.value.code == 2 and "--criterion" in capsys.readouterr().err
