@@ -18,7 +18,9 @@ scenario's seed; the plan computed once and reused) with one push of force F [N]
 and stops the walk ``--after-s`` after the push ends (``run_walk(stop_s=)``: the same ticks
 as the whole walk up to there). The verdict is the walk's fall detector
 (:func:`rh2_sim.walk.detect_fall`: trunk tilt > 10°, a stance sole sliding > 5 mm, a body
-other than a sole touching the floor) or a divergence. F = 0 is run first: a walk that
+other than a sole touching the floor) or a divergence; with ``--criterion topple`` the same
+without the stance slip, and a trunk still tilted more than 3° at the stop counts as a fall
+(not recovered). F = 0 is run first: a walk that
 falls without a push has no push limit (reported as such). Then F = ``--max-force-n``: if
 survived, the limit is reported as at least that; otherwise bisection on [0, max] until the
 bracket [largest survived, smallest fallen] is narrower than ``--tolerance-n``. Bisection
@@ -60,7 +62,11 @@ DIRECTIONS: dict[str, tuple[float, float, float]] = {
 PHASES = ("single", "double")
 STABILIZER = {"on": True, "off": False}
 CRITERIA = ("detector", "topple")
-"""Fall verdicts: the walk's fall detector, or it without its stance-slip criterion."""
+"""Fall verdicts: the walk's fall detector, or ``topple``: it without its stance-slip
+criterion, and the trunk back within :data:`RECOVERED_TILT_DEG` at the walk's stop."""
+RECOVERED_TILT_DEG = 3.0
+"""``topple``: a walk whose trunk is still tilted more than this at its stop [deg] has not
+recovered (unpushed, the walks here tilt at most 0.6° with the stabilizer, 2.1° without)."""
 
 
 # --- pure parts (tested in tests/walk/test_push_recovery.py) ---------------------------
@@ -93,6 +99,17 @@ def ray_to_polygon_edge_m(point_m: np.ndarray, direction: np.ndarray,
         if n @ u > 1e-12:
             best = min(best, float(n @ (a - p)) / float(n @ u))
     return best
+
+
+def verdict(fell: bool, message: str, final_tilt_deg: float, stop_s: float,
+            criterion: str) -> tuple[bool, str]:
+    """(fell, why) of a walk: the detector's (``fell``, ``message``), and for ``topple``
+    also a trunk still tilted more than :data:`RECOVERED_TILT_DEG` [deg] at its last tick
+    (``stop_s`` [s])."""
+    if criterion == "topple" and not fell and final_tilt_deg > RECOVERED_TILT_DEG:
+        return True, (f"not recovered: trunk tilt {final_tilt_deg:.2f}° at the stop "
+                      f"t = {stop_s:.4f} s (limit {RECOVERED_TILT_DEG:g}°)")
+    return fell, message
 
 
 @dataclass(frozen=True)
@@ -202,7 +219,8 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     ap.add_argument("--criterion", choices=CRITERIA, default="detector",
                     help="detector: the walk's fall detector (trunk tilt > 10°, a stance "
                          "sole sliding > 5 mm, a non-sole floor contact); topple: the same "
-                         "without the stance-slip criterion")
+                         "without the stance-slip criterion, and the trunk back within "
+                         f"{RECOVERED_TILT_DEG:g}° at the stop")
     ap.add_argument("--scan-n", type=_forces, default=None,
                     help="instead of the bisection, walk each of these forces [N] "
                          "(comma-separated): shows whether survival is monotone in F")
@@ -279,10 +297,12 @@ def survives_walk(config, plan, window: Window, direction: str, force_n: float,
     criteria = FallCriteria() if criterion == "detector" else FallCriteria(
         max_stance_slip_m=math.inf)
     fall = detect_fall(result.time_s, result.bodies, stance, criteria)
-    fell = fall.fell or result.diverged
+    final_tilt_deg = float(np.degrees(result.bodies.trunk_tilt_rad[-1]))
+    fell, message = verdict(fall.fell or result.diverged, fall.message(), final_tilt_deg,
+                            float(result.time_s[-1]), criterion)
     return {"force_n": force_n, "impulse_n_s": force_n * PUSH_DURATION_S, "fell": fell,
-            "diverged": result.diverged, "fall": fall.message(), "fall_time_s": fall.time_s,
-            "max_trunk_tilt_deg": fall.max_trunk_tilt_deg,
+            "diverged": result.diverged, "fall": message, "fall_time_s": fall.time_s,
+            "max_trunk_tilt_deg": fall.max_trunk_tilt_deg, "final_trunk_tilt_deg": final_tilt_deg,
             "max_stance_slip_m": fall.max_stance_slip_m, "wall_time_s": wall,
             "result": result}
 
@@ -450,8 +470,9 @@ def main(argv: list[str] | None = None) -> int:
     md = (scan_table if args.scan_n is not None else table)(rows, bound, str(args.gait))
     verdict = {"detector": "the fall detector (trunk tilt > 10°, stance slip > 5 mm, a "
                            "non-sole floor contact) or a divergence",
-               "topple": "trunk tilt > 10°, a non-sole floor contact or a divergence "
-                         "(stance slip not counted)"}[args.criterion]
+               "topple": "trunk tilt > 10°, a non-sole floor contact, a divergence or the "
+                         f"trunk still tilted > {RECOVERED_TILT_DEG:g}° at the stop (stance "
+                         "slip not counted)"}[args.criterion]
     md = (f"Push {PUSH_DURATION_S:g} s on the {PUSH_BODY}, centred on the phase's middle; "
           f"walk stopped {args.after_s:g} s after it; fell = {verdict}.\n\n{md}")
     command = "python scripts/push_recovery.py " + " ".join(

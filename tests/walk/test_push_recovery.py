@@ -132,3 +132,13 @@ def test_criterion_choices(pr, capsys):
     with pytest.raises(SystemExit) as exc:
         pr.parse_args(["--criterion", "wobble"])
     assert exc.value.code == 2 and "--criterion" in capsys.readouterr().err
+
+
+def test_topple_verdict_needs_the_trunk_recovered(pr):
+    limit = pr.RECOVERED_TILT_DEG
+    assert pr.verdict(False, "did not fall", limit + 1, 2.6, "topple")[0]
+    assert "not recovered" in pr.verdict(False, "", limit + 1, 2.6, "topple")[1]
+    assert pr.verdict(False, "did not fall", limit - 1, 2.6, "topple") == (False, "did not fall")
+    assert pr.verdict(False, "did not fall", limit + 1, 2.6, "detector") == (False,
+                                                                             "did not fall")
+    assert pr.verdict(True, "fell", 0.0, 2.6, "topple") == (True, "fell")
