@@ -259,8 +259,8 @@ def push_windows(plan, settle_s: float, step: int | None, dt_s: float) -> dict[s
         raise ConfigError("--gait: the gait has no single support to push in")
     n = min(5, len(singles)) if step is None else step
     if n > len(singles):
-        raise ConfigError(f"--step {n}: the gait has {len(singles)} single supports (1 .. "
-                          f"{len(singles)})")
+        raise ConfigError(f"--step {n}: the gait has {len(singles)} single support(s): "
+                          f"1 .. {len(singles)}")
     i = singles[n - 1]
     after = phases[i + 1] if i + 1 < len(phases) else None
     if after is None or after.kind != "double_support":
@@ -392,7 +392,15 @@ def table(rows: list[dict], bound: dict, gait: str) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = parse_args(argv)
+    from rh2_sim.claims import release_all
+
+    try:
+        return _main(parse_args(argv), argv)
+    finally:
+        release_all()  # the --out claim, however the study ends
+
+
+def _main(args: argparse.Namespace, argv: list[str] | None) -> int:
     from rh2_sim.errors import Rh2SimError
     from rh2_sim.planning import plan_gait
     from rh2_sim.planning.scenario_loader import load_scenario
