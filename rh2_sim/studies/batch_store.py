@@ -24,7 +24,9 @@ import os
 import re
 import shutil
 import sys
+import time
 from collections.abc import Callable
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from pathlib import Path
 
 import pyarrow as pa
@@ -32,6 +34,7 @@ import pyarrow.parquet as pq
 
 from rh2_sim.claims import release
 from rh2_sim.errors import ConfigError
+from rh2_sim.progress import progress_bar
 from rh2_sim.run_directory import (
     check_destination,
     commit,
@@ -156,6 +159,38 @@ class BatchStore:
         finally:
             os.close(fd)
         os.replace(tmp, self.batch_path(index))
+
+    def run_missing(self, study, run_batch: Callable, executor: Executor, *, label: str,
+                    unit: str, progress: bool | None = None,
+                    on_batch: Callable[[int], None] | None = None,
+                    max_in_flight: int | None = None) -> dict:
+        """Compute every batch of ``study`` not yet on disk (``study``: ``n_batches``,
+        ``samples``, ``controllers``, ``batch_indices(k)``) with ``run_batch(study, k)`` on
+        ``executor``, at most ``max_in_flight`` at a time (default: all), writing each as it
+        finishes, with a progress bar (``label``, ``unit``) over the samples. Returns the
+        summary's ``timing``: ``wall_time_s`` [s], ``batches_run``, ``batches_resumed``."""
+        done = self.done(rows=lambda k: len(study.batch_indices(k)) * len(study.controllers))
+        todo = [k for k in range(study.n_batches) if k not in done]
+        n_done = sum(len(study.batch_indices(k)) for k in done)
+        bar, task = progress_bar(label, study.samples, completed=n_done, unit=unit,
+                                 enabled=progress)
+        t0 = time.perf_counter()
+        limit = max_in_flight or len(todo) or 1
+        queue, running = list(todo), dict[Future, int]()
+        with bar:
+            while queue or running:
+                while queue and len(running) < limit:
+                    k = queue.pop(0)
+                    running[executor.submit(run_batch, study, k)] = k
+                finished, _ = wait(running, return_when=FIRST_COMPLETED)
+                for fut in sorted(finished, key=running.__getitem__):
+                    k = running.pop(fut)
+                    self.write_batch(k, fut.result())
+                    bar.advance(task, len(study.batch_indices(k)))
+                    if on_batch is not None:
+                        on_batch(k)
+        return {"wall_time_s": time.perf_counter() - t0, "batches_run": len(todo),
+                "batches_resumed": len(done)}
 
     def read_batches(self, indices) -> pa.Table:
         """The batches ``indices`` concatenated in that order."""

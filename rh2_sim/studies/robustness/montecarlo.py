@@ -13,14 +13,12 @@ workers, the order of completion and interruptions do not change them.
 from __future__ import annotations
 
 import json
-import time
 from collections.abc import Callable
-from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
+from concurrent.futures import Executor
 from pathlib import Path
 
 import pyarrow.parquet as pq
 
-from rh2_sim.progress import progress_bar
 from rh2_sim.provenance import provenance as take_provenance
 from rh2_sim.studies.batch_store import BatchStore
 from rh2_sim.studies.robustness.report import RESULTS_UNITS, plot_fig6, summarize, with_units
@@ -54,27 +52,8 @@ def run_montecarlo(study: McStudy, out: str | Path, executor: Executor, *,
 def _run(study: McStudy, rd: BatchStore, executor: Executor, progress: bool | None,
          on_batch: Callable[[int], None] | None, max_in_flight: int | None,
          provenance: dict) -> dict:
-    done = rd.done(rows=lambda k: len(study.batch_indices(k)) * len(study.controllers))
-    todo = [k for k in range(study.n_batches) if k not in done]
-    n_done = sum(len(study.batch_indices(k)) for k in done)
-    bar, task = progress_bar("Monte Carlo", study.samples, completed=n_done, unit="samples",
-                             enabled=progress)
-    t0 = time.perf_counter()
-    limit = max_in_flight or len(todo) or 1
-    queue, running = list(todo), dict[Future, int]()
-    with bar:
-        while queue or running:
-            while queue and len(running) < limit:
-                k = queue.pop(0)
-                running[executor.submit(run_batch, study, k)] = k
-            finished, _ = wait(running, return_when=FIRST_COMPLETED)
-            for fut in sorted(finished, key=running.__getitem__):
-                k = running.pop(fut)
-                rd.write_batch(k, fut.result())
-                bar.advance(task, len(study.batch_indices(k)))
-                if on_batch is not None:
-                    on_batch(k)
-    wall_s = time.perf_counter() - t0
+    timing = rd.run_missing(study, run_batch, executor, label="Monte Carlo", unit="samples",
+                            progress=progress, on_batch=on_batch, max_in_flight=max_in_flight)
     table = rd.read_batches(range(study.n_batches))
     pq.write_table(with_units(table, RESULTS_UNITS), rd.partial / "results.parquet")
     summary = summarize(table, study.controllers, study.valid_j_tot)
@@ -88,8 +67,7 @@ def _run(study: McStudy, rd: BatchStore, executor: Executor, progress: bool | No
                        "diverged": "runaway |theta_l| > 100 rad or non-finite metrics",
                    })
     summary["provenance"] = provenance
-    summary["timing"] = {"wall_time_s": wall_s, "batches_run": len(todo),
-                         "batches_resumed": len(done)}
+    summary["timing"] = timing
     rd.write_text("summary.json", json.dumps(summary, indent=2) + "\n")
     run_info = {"provenance": provenance, "timing": summary["timing"]}
     rd.write_text("run.json", json.dumps(run_info, indent=2) + "\n")
