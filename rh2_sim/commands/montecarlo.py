@@ -8,7 +8,12 @@ import os
 import time
 from pathlib import Path
 
-from rh2_sim.commands.options import add_controllers, add_no_progress, add_scenario
+from rh2_sim.commands.options import (
+    add_controllers,
+    add_no_progress,
+    add_scenario,
+    add_study_execution,
+)
 from rh2_sim.physics_steps import MC_PHYSICS_STEP_S
 
 __all__ = ["add_arguments", "run"]
@@ -39,15 +44,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--domain", type=Path, default=None,
                         help="summary.json of `rh2-sim domain`: draw within the intersection "
                              "of its controllers' domains (default: the paper's Table 2)")
-    parser.add_argument("--workers", type=int, default=None,
-                        help="local processes (default: all cores)")
-    parser.add_argument("--scheduler", default=None,
-                        help="Dask scheduler address tcp://host:8786, needs rh2-sim[cluster] "
-                             "(default: none, local processes)")
-    parser.add_argument("--out", type=Path, default=None, metavar="DIR",
-                        help="run directory (default: runs/montecarlo-<timestamp>)")
-    parser.add_argument("--resume", action="store_true",
-                        help="finish the interrupted study in --out")
+    add_study_execution(parser, "runs/montecarlo-<timestamp>")
     add_no_progress(parser)
 
 

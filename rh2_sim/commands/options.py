@@ -81,6 +81,21 @@ def controller_names(text: str) -> tuple[str, ...]:
     return check_names([n.strip() for n in text.split(",") if n.strip()])
 
 
+def add_study_execution(parser: argparse.ArgumentParser, default_out: str) -> None:
+    """``--workers``, ``--scheduler``, ``--out``, ``--resume``: where a batched study runs
+    and writes (``montecarlo``, ``walk-study``); ``default_out``: the default run directory
+    as shown in ``--help``."""
+    parser.add_argument("--workers", type=int, default=None,
+                        help="local processes (default: all cores)")
+    parser.add_argument("--scheduler", default=None,
+                        help="Dask scheduler address tcp://host:8786, needs rh2-sim[cluster] "
+                             "(default: none, local processes)")
+    parser.add_argument("--out", type=Path, default=None, metavar="DIR",
+                        help=f"run directory (default: {default_out})")
+    parser.add_argument("--resume", action="store_true",
+                        help="finish the interrupted study in --out")
+
+
 def add_no_progress(parser: argparse.ArgumentParser) -> None:
     """``--no-progress``: no progress bar (it is drawn on stderr, only on a terminal)."""
     parser.add_argument("--no-progress", action="store_true",

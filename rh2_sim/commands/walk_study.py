@@ -11,7 +11,12 @@ import time
 from pathlib import Path
 from typing import Any
 
-from rh2_sim.commands.options import add_controllers, add_no_progress, add_scenario
+from rh2_sim.commands.options import (
+    add_controllers,
+    add_no_progress,
+    add_scenario,
+    add_study_execution,
+)
 
 __all__ = ["add_arguments", "run"]
 
@@ -37,15 +42,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="native threads stepping a batch's physics (default: 1)")
     parser.add_argument("--duration", type=float, default=None, metavar="S",
                         help="simulate at most S seconds per walk (default: the whole plan)")
-    parser.add_argument("--workers", type=int, default=None,
-                        help="local processes (default: all cores)")
-    parser.add_argument("--scheduler", default=None,
-                        help="Dask scheduler address tcp://host:8786, needs rh2-sim[cluster] "
-                             "(default: none, local processes)")
-    parser.add_argument("--out", type=Path, default=None, metavar="DIR",
-                        help="run directory (default: runs/walk-study-<timestamp>)")
-    parser.add_argument("--resume", action="store_true",
-                        help="finish the interrupted study in --out")
+    add_study_execution(parser, "runs/walk-study-<timestamp>")
     parser.add_argument("--replay", nargs=2, default=None, metavar=("RUN_DIR", "INDEX"),
                         help="simulate walk INDEX of the finished study RUN_DIR alone into a "
                              "walk run directory (--out), with figures")
