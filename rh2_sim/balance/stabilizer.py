@@ -15,6 +15,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from rh2_sim.balance.estimator import estimate
+from rh2_sim.balance.heading import HeadingFeedback, heading_of_wxyz_rad
 from rh2_sim.balance.law import StabilizerLaw
 from rh2_sim.balance.linearisation import PlanLinearisation
 from rh2_sim.control.base import Reference
@@ -89,7 +90,8 @@ class Stabilizer:
                  reference: CorrectedReference, noise: SensorNoise, rng: np.random.Generator,
                  *, plan_start_s: float, plan_dt_s: float, cycle_s: float,
                  sensor_delay_s: float, faults: BusFaults | None = None,
-                 fault_rng: np.random.Generator | None = None):
+                 fault_rng: np.random.Generator | None = None,
+                 heading: HeadingFeedback | None = None):
         self.params, self.lin, self.reference = params, lin, reference
         self.noise, self.rng = noise, rng
         self.faults = BusFaults() if faults is None else faults
@@ -97,6 +99,7 @@ class Stabilizer:
         self.plan_start_s, self.plan_dt_s, self.t_sc = plan_start_s, plan_dt_s, sensor_delay_s
         self.omega_per_s = float(np.sqrt(STANDARD_GRAVITY_M_S2 / lin.com_height_m))
         self.law = StabilizerLaw(params, self.omega_per_s, cycle_s, n=1)
+        self.heading = heading  # a turning walk's heading feedback (balance/heading.py)
 
     def _sample(self, t_s: float) -> int:
         k = int(round((t_s - self.plan_start_s) / self.plan_dt_s))
@@ -113,6 +116,8 @@ class Stabilizer:
         self._held: np.ndarray | None = None
         self.feet = FootGeometry.of(model)
         self.law.reset()
+        if self.heading is not None:
+            self.heading.reset()
         self._encoder = np.empty(0)  # set at tick 0
         self.log = {f.name: np.full((n_tick, *shape), np.nan) for f, shape in zip(
             fields(StabilizerRecording),
@@ -143,7 +148,25 @@ class Stabilizer:
                              + np.einsum("fjc,nfc->nj", h, law.ankle_offset_rad))
         ref.offset_rate_rad_s[:] = (np.einsum("jc,nc->nj", g, law.com_offset_rate_m_s)
                                     + np.einsum("fjc,nfc->nj", h, law.ankle_rate_rad_s))
+        if self.heading is not None:  # the swing feet's yaw from the IMU's heading
+            self._heading(s, s_now, t, sample.orientation_wxyz, fz[0])
         self._log(k, law, zmp)
+
+    def _heading(self, s: int, s_now: int, t: float, orientation_wxyz: np.ndarray,
+                 foot_force_n: np.ndarray) -> None:
+        """Add the heading feedback's sole corrections (balance/heading.py) to the offset."""
+        heading = self.heading
+        assert heading is not None
+        # the joints' error against the reference they got (this tick's law offset and the
+        # heading corrections so far)
+        held, _ = heading.joint_offsets(s_now)
+        error = (self._encoder.reshape(-1)
+                 - (self.lin.q_rad[s] + self.reference.offset_rad[0] + held))
+        heading.step(s, heading_of_wxyz_rad(orientation_wxyz), t - self.plan_start_s, error,
+                     foot_force_n, correct=t >= self.plan_start_s - 1e-9)
+        offset, rate = heading.joint_offsets(s_now)
+        self.reference.offset_rad[:] += offset
+        self.reference.offset_rate_rad_s[:] += rate
 
     def _read(self) -> np.ndarray:
         """This tick's readings with their noise, through the bus's frame faults: a lost

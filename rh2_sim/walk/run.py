@@ -207,14 +207,19 @@ def _stabilizer(config: WalkConfig, plan: GaitPlan, legs: LegPlant, reference: P
                 shape: tuple[int, int], frame_faults: BusFaults | None):
     """The walk's balance stabilizer (:mod:`rh2_sim.balance`): the plan linearised for the
     plant's joints, reading the sensors with the sensor channel's noise stream."""
+    from rh2_sim.balance.heading import HeadingFeedback, linearise_heading, plan_turns
     from rh2_sim.balance.linearisation import linearise_plan
     from rh2_sim.balance.stabilizer import CorrectedReference, Stabilizer
 
     sc = config.scenario
-    lin = linearise_plan(plan, config.robot, (sc.robot.left_sole_frame,
-                                              sc.robot.right_sole_frame), legs.joint_names)
+    soles = (sc.robot.left_sole_frame, sc.robot.right_sole_frame)
+    lin = linearise_plan(plan, config.robot, soles, legs.joint_names)
+    heading = (HeadingFeedback(linearise_heading(plan, config.robot, soles, legs.joint_names),
+                               sc.bus.cycle_s)
+               if plan_turns(plan.gait) else None)  # a straight walk: unchanged
     return Stabilizer(sc.stabilizer, lin, CorrectedReference(reference, shape), sc.sensors,
                       sensor_generator(config.seed), plan_start_s=config.settle_s,
                       plan_dt_s=float(plan.time_s[1] - plan.time_s[0]),
                       cycle_s=sc.bus.cycle_s, sensor_delay_s=sc.bus.sensor_delay_s,
-                      faults=frame_faults, fault_rng=sensor_fault_generator(config.seed))
+                      faults=frame_faults, fault_rng=sensor_fault_generator(config.seed),
+                      heading=heading)
