@@ -8,26 +8,28 @@ robot's own sensors only (nothing here reads MuJoCo's state):
 
 1. **Heading feedback (swing).** The trunk IMU's heading ψ_imu (through the bus, T_sc late,
    with its noise) against the plan's trunk heading at the measurement's plan sample:
-   e = wrap(ψ_imu − ψ_plan), low-pass filtered (first order, ``cutoff_hz``) into ê. During a
-   swing of f (lift-off t₀ to touchdown t₁, plan time) c_f moves by minimum jerk from what
-   it held at lift-off to (0, 0, −ê): the swing foot lands at the planned foothold's world
-   yaw although the trunk (and the stance foot under it) has turned more or less than
-   planned, and at its planned place relative to the trunk.
+   e = wrap(ψ_imu − ψ_plan), low-pass filtered (first order, ``heading_cutoff_hz``) into ê.
+   During a swing of f (lift-off t₀ to touchdown t₁, plan time) c_f moves by minimum jerk
+   from what it held at lift-off to (0, 0, −k ê) (k: ``heading_gain``): the swing foot
+   lands at the planned foothold's world yaw although the trunk (and the stance foot under
+   it) has turned more or less than planned, and at its planned place relative to the
+   trunk.
 2. **Landing consistency (double support).** From the foot's contact — its ankle F/T
-   normal force above ``contact_force_n`` in the last part of the swing, or its planned
-   touchdown — for ``absorb_window_s`` after the planned touchdown, c_f integrates the
-   measured mismatch of the two soles' relative pose (from the encoders, through each
-   leg's sole Jacobian: measured − commanded, trunk axes) with time constant
-   ``absorb_time_s``: the landing foot's reference is moved to where the foot actually
-   is, so the two legs no longer squeeze or twist the soles against each other through the
+   normal force above ``landing_contact_force_n`` in the last fifth of the swing, or its
+   planned touchdown — for ``landing_absorb_window_s`` after the planned touchdown, c_f
+   integrates the measured mismatch of the two soles' relative pose (from the encoders,
+   through each leg's sole Jacobian: measured − commanded, trunk axes) with time constant
+   ``landing_absorb_time_s``: the landing foot's reference is moved to where the foot
+   actually is, so the two legs no longer squeeze or twist the soles against each other through the
    floor (the stiff position loops would otherwise turn millimetres and tenths of a degree
    of landing error into 100 N and 30 N·m of internal load, enough to slide a lightly
    loaded sole).
 3. On the ground otherwise c_f is held (changing it there would push the foot against the
    floor and the other foot).
 
-So a landing's error does not carry into the following footholds (1), and does not load
-the double support (2). Used by :class:`~rh2_sim.balance.stabilizer.Stabilizer` when the
+The gains are ``[stabilizer]``'s (:class:`~rh2_sim.params.StabilizerParams`). So a
+landing's error does not carry into the following footholds (1), and does not load the
+double support (2). Used by :class:`~rh2_sim.balance.stabilizer.Stabilizer` when the
 plan turns (:func:`plan_turns`); a plan whose footholds all keep one yaw gets none of it,
 so its walk is unchanged bit for bit.
 """
@@ -40,40 +42,19 @@ from dataclasses import dataclass, fields
 import numpy as np
 import pinocchio as pin
 
+from rh2_sim.params.stabilizer import StabilizerParams
 from rh2_sim.planning.gait import FEET, Gait
 from rh2_sim.planning.gait_plan import GaitPlan
 from rh2_sim.robot.registry import robot_entry
 
-__all__ = ["HeadingFeedback", "HeadingLinearisation", "HeadingParams", "heading_of_wxyz_rad",
-           "linearise_heading", "plan_turns"]
+__all__ = ["EARLY_CONTACT_FRACTION", "HeadingFeedback", "HeadingLinearisation",
+           "heading_of_wxyz_rad", "linearise_heading", "plan_turns"]
 
 _AXES = (0, 1, 5)  # of a 6-D sole motion (linear x, y, z, angular x, y, z): x, y, yaw
 
 
-@dataclass(frozen=True)
-class HeadingParams:
-    """Gains of :class:`HeadingFeedback` (module docstring)."""
-
-    cutoff_hz: float = 1.0
-    """Cut-off of the heading error's filter [Hz]: below the stance hip yaw's ringing
-    (about 7 Hz on RH-2's turn), fast against a 0.5 s swing."""
-    absorb_time_s: float = 0.03
-    """Time constant of the landing mismatch's absorption [s]."""
-    absorb_window_s: float = 0.15
-    """How long after the planned touchdown the mismatch is absorbed [s]."""
-    contact_force_n: float = 50.0
-    """Ankle F/T normal force that marks an early touchdown [N]."""
-    early_contact_fraction: float = 0.8
-    """An early touchdown counts only after this fraction of the swing [-]."""
-
-    def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if not (isinstance(value, float | int) and math.isfinite(value) and value > 0):
-                raise ValueError(f"heading.{f.name} = {value!r}: a finite number > 0")
-        if self.early_contact_fraction >= 1.0:
-            raise ValueError(f"heading.early_contact_fraction = {self.early_contact_fraction}"
-                             ": a fraction in (0, 1)")
+EARLY_CONTACT_FRACTION = 0.8
+"""A measured contact ends a swing early only after this fraction of it [-]."""
 
 
 def plan_turns(gait: Gait) -> bool:
@@ -153,12 +134,12 @@ class HeadingFeedback:
     control tick of ``dt_s`` [s]."""
 
     def __init__(self, lin: HeadingLinearisation, dt_s: float,
-                 params: HeadingParams | None = None):
+                 params: StabilizerParams | None = None):
         if not dt_s > 0:
             raise ValueError("dt_s must be > 0")
         self.lin, self.dt_s = lin, dt_s
-        self.params = params or HeadingParams()
-        self.alpha = 1.0 - math.exp(-2.0 * math.pi * self.params.cutoff_hz * dt_s)
+        self.params = params or StabilizerParams()
+        self.alpha = 1.0 - math.exp(-2.0 * math.pi * self.params.heading_cutoff_hz * dt_s)
         self.reset()
 
     def reset(self) -> None:
@@ -203,22 +184,23 @@ class HeadingFeedback:
             if not self._landed[foot] and k >= 0:
                 _, t0, t1 = self.lin.swings_s[k]
                 tau = (t_plan_s - t0) / (t1 - t0)
-                if tau >= p.early_contact_fraction and foot_force_n[foot] > p.contact_force_n:
+                if (tau >= EARLY_CONTACT_FRACTION
+                        and foot_force_n[foot] > p.landing_contact_force_n):
                     self._landed[foot] = True  # an early touchdown
                 else:
                     s = tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2)
                     ds = 30.0 * tau**2 * (1.0 - tau) ** 2 / (t1 - t0)
-                    target = np.array([0.0, 0.0, -self.error_rad])
+                    target = np.array([0.0, 0.0, -p.heading_gain * self.error_rad])
                     delta = target - self._held[foot]
                     self.correction[foot] = self._held[foot] + s * delta
                     self.correction_rate[foot] = ds * delta
                     continue
             self._landed[foot] = True
             last = self._swing[foot]
-            if last < 0 or t_plan_s > self.lin.swings_s[last][2] + p.absorb_window_s:
+            if last < 0 or t_plan_s > self.lin.swings_s[last][2] + p.landing_absorb_window_s:
                 continue  # on the ground: held
             # absorbing: this foot's reference follows the two soles' measured relative pose
-            rate = (mismatch if foot == 0 else -mismatch) / p.absorb_time_s
+            rate = (mismatch if foot == 0 else -mismatch) / p.landing_absorb_time_s
             self.correction[foot] += rate * self.dt_s
             self.correction_rate[foot] = rate
 

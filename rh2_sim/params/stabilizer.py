@@ -42,6 +42,21 @@ class StabilizerParams:
     """Largest shift of the desired ZMP from the plan's per axis [m]."""
     velocity_cutoff_hz: float = 2.0
     """Cut-off of the first-order filters on the estimated CoM error and its rate [Hz]."""
+    # -- turning walks only (rh2_sim/balance/heading.py: a plan whose footholds turn) --
+    heading_gain: float = 1.0
+    """Fraction of the measured trunk heading error (IMU vs plan) that each swing foot's
+    yaw corrects by its touchdown [-]; 0: no heading feedback."""
+    heading_cutoff_hz: float = 1.0
+    """Cut-off of the first-order filter on the trunk heading error [Hz]."""
+    landing_absorb_time_s: float = 0.03
+    """Time constant with which a landing foot's reference follows the two soles' measured
+    relative pose (x, y, yaw) [s]."""
+    landing_absorb_window_s: float = 0.15
+    """How long after its planned touchdown a landing foot's reference follows the soles'
+    measured relative pose [s]; 0: never."""
+    landing_contact_force_n: float = 50.0
+    """Ankle F/T normal force that marks a touchdown before the planned one (in the last
+    fifth of the swing) [N]."""
 
     def __post_init__(self) -> None:
         if self.enabled is not None and not isinstance(self.enabled, bool):
@@ -55,6 +70,11 @@ class StabilizerParams:
         check_range("stabilizer.max_ankle_offset_rad", self.max_ankle_offset_rad, 0.0, 0.3)
         check_range("stabilizer.max_zmp_shift_m", self.max_zmp_shift_m, 0.0, 0.2)
         check_range("stabilizer.velocity_cutoff_hz", self.velocity_cutoff_hz, 0.1, 100.0)
+        check_range("stabilizer.heading_gain", self.heading_gain, 0.0, 1.0)
+        check_range("stabilizer.heading_cutoff_hz", self.heading_cutoff_hz, 0.1, 100.0)
+        check_range("stabilizer.landing_absorb_time_s", self.landing_absorb_time_s, 0.005, 1.0)
+        check_range("stabilizer.landing_absorb_window_s", self.landing_absorb_window_s, 0.0, 1.0)
+        check_positive("stabilizer.landing_contact_force_n", self.landing_contact_force_n)
 
     def enabled_for(self, kind: str) -> bool:
         """Whether the stabilizer runs for a scenario of ``kind`` (``"step"``, ``"walk"``,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from rh2_sim.balance.heading import plan_turns
 from rh2_sim.config import to_dict
 from rh2_sim.simulation import RUNAWAY_LINK_RAD
 from rh2_sim.walk.falls import FallCriteria, detect_fall
@@ -158,7 +159,8 @@ def _with_thermal(summary: dict, result: WalkResult) -> dict:
 
 
 def stabilizer_summary(result: WalkResult) -> dict:
-    """``enabled``, the gains and limits, and (when on) the size of the corrections over the
+    """``enabled``, the gains and limits, and (when on) ``heading_feedback`` (whether the
+    turning walk's heading feedback ran) and the size of the corrections over the
     whole run: CoM offset, sole roll/pitch offsets, joint offsets per joint, and the
     estimated DCM error (max of the horizontal norm, and RMS)."""
     params = result.config.scenario.stabilizer
@@ -166,6 +168,8 @@ def stabilizer_summary(result: WalkResult) -> dict:
     rec = result.stabilizer
     if rec is None:
         return out
+    # a turning plan's heading feedback and landing consistency ran (balance/heading.py)
+    out["heading_feedback"] = plan_turns(result.plan.gait)
 
     def norm_stats(x: np.ndarray) -> dict:
         n = np.linalg.norm(np.nan_to_num(x), axis=-1)

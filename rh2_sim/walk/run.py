@@ -215,7 +215,7 @@ def _stabilizer(config: WalkConfig, plan: GaitPlan, legs: LegPlant, reference: P
     soles = (sc.robot.left_sole_frame, sc.robot.right_sole_frame)
     lin = linearise_plan(plan, config.robot, soles, legs.joint_names)
     heading = (HeadingFeedback(linearise_heading(plan, config.robot, soles, legs.joint_names),
-                               sc.bus.cycle_s)
+                               sc.bus.cycle_s, sc.stabilizer)
                if plan_turns(plan.gait) else None)  # a straight walk: unchanged
     return Stabilizer(sc.stabilizer, lin, CorrectedReference(reference, shape), sc.sensors,
                       sensor_generator(config.seed), plan_start_s=config.settle_s,

@@ -13,11 +13,12 @@ import pytest
 from rh2_sim.balance.heading import (
     HeadingFeedback,
     HeadingLinearisation,
-    HeadingParams,
     heading_of_wxyz_rad,
     linearise_heading,
     plan_turns,
 )
+from rh2_sim.errors import ParameterError
+from rh2_sim.params.stabilizer import StabilizerParams
 from rh2_sim.planning import Footstep, gait_from_footsteps
 
 SOLES = {"left": np.array([0.0, 0.145, 0.0]), "right": np.array([0.0, -0.145, 0.0])}
@@ -90,7 +91,7 @@ def test_a_landing_mismatch_is_absorbed_by_the_landing_foot():
     """The left foot landed 3 mm forward and 0.005 rad turned from where its reference
     puts it (relative to the right sole): within the absorption window the left reference
     moves there (time constant 0.03 s), the right one does not, then both are held."""
-    params = HeadingParams()
+    params = StabilizerParams()
     fb = HeadingFeedback(_linearisation(), DT_S, params)
     landed = np.array([0.003, 0.0, 0.005])
 
@@ -101,12 +102,12 @@ def test_a_landing_mismatch_is_absorbed_by_the_landing_foot():
 
     _run(fb, 1.0, 1.5, 0.0)
     assert np.all(fb.correction == 0.0)
-    _run(fb, 1.5, 1.5 + params.absorb_window_s, 0.0, error)
+    _run(fb, 1.5, 1.5 + params.landing_absorb_window_s, 0.0, error)
     left = fb.correction[0]
     assert left == pytest.approx(landed, rel=0.01)
     assert np.all(fb.correction[1] == 0.0)
     after = fb.correction.copy()
-    _run(fb, 1.5 + params.absorb_window_s + DT_S, 1.9, 0.0, error)
+    _run(fb, 1.5 + params.landing_absorb_window_s + DT_S, 1.9, 0.0, error)
     assert np.array_equal(fb.correction, after)
 
 
@@ -122,11 +123,27 @@ def test_an_early_touchdown_starts_the_absorption():
     assert before[0, 2] > -0.01 + 1e-4  # short of the full swing's correction
 
 
-def test_parameters_are_checked():
-    with pytest.raises(ValueError, match="absorb_time_s"):
-        HeadingParams(absorb_time_s=0.0)
-    with pytest.raises(ValueError, match="early_contact_fraction"):
-        HeadingParams(early_contact_fraction=1.0)
+def test_a_heading_gain_of_zero_leaves_the_swing_foot_on_the_plan():
+    fb = HeadingFeedback(_linearisation(), DT_S, StabilizerParams(heading_gain=0.0))
+    _run(fb, 0.0, 1.5, 0.01)
+    assert np.all(fb.correction == 0.0)
+
+
+def test_without_an_absorption_window_a_landing_mismatch_stays_in_the_legs():
+    fb = HeadingFeedback(_linearisation(), DT_S, StabilizerParams(landing_absorb_window_s=0.0))
+    error = np.zeros(N_JOINT)
+    error[0] = 0.003
+    _run(fb, 1.0, 1.9, 0.0, lambda c: error)
+    assert np.all(fb.correction == 0.0)
+
+
+@pytest.mark.parametrize("key, value", [("heading_gain", 1.5), ("heading_cutoff_hz", 0.0),
+                                        ("landing_absorb_time_s", 0.0),
+                                        ("landing_absorb_window_s", float("nan")),
+                                        ("landing_contact_force_n", -1.0)])
+def test_the_new_stabilizer_keys_are_checked(key, value):
+    with pytest.raises(ParameterError, match=f"stabilizer.{key}"):
+        StabilizerParams(**{key: value})
 
 
 def test_the_linearisation_moves_each_sole_as_asked(two_step_plan):

@@ -150,6 +150,9 @@ FILES: dict[str, str | bytes] = {
     # -- walk scenario encoder counts (issue 17) --
     "walk_plant_encoder_negative": "[plant]\nlink_encoder_counts_per_rev = -4\n",
     "walk_plant_encoder_nan": "[plant]\nmotor_encoder_counts_per_rev = nan\n",
+    # -- turning walk: heading feedback and landing consistency (issue 13) --
+    "stab_heading_gain_high": "[stabilizer]\nheading_gain = 2.0\n",
+    "stab_absorb_time_zero": "[stabilizer]\nlanding_absorb_time_s = 0.0\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -629,6 +632,11 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("walk-study: realistic actuators (per-step drive options)",
      ["walk-study", "acyclic_step_real_actuators"],
      "plant.load_friction_coefficient = 0.05 is not supported by walk-study yet; allowed: 0", 2),
+    # -- turning walk: heading feedback and landing consistency (issue 13) --
+    ("walk: a heading gain above 1", ["walk", "{stab_heading_gain_high}"],
+     "stabilizer.heading_gain = 2.0 is invalid; allowed: a number in [0, 1]", 2),
+    ("walk: a zero landing absorption time", ["walk", "{stab_absorb_time_zero}"],
+     "stabilizer.landing_absorb_time_s = 0.0 is invalid; allowed: a number in [0.005, 1]", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
