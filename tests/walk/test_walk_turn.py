@@ -21,7 +21,7 @@ ZMP_INSIDE_MIN = 0.95
 def test_turn_left_turns_90_degrees_without_a_fall():
     scenario = load_scenario("gaits/turn_left.toml")
     s = summarize(run_walk(WalkConfig(scenario=scenario), plan_gait(scenario)))
-    assert s["stabilizer"]["enabled"]
+    assert s["stabilizer"]["enabled"] and s["stabilizer"]["heading_feedback"]
     assert not s["fell"] and not s["diverged"], s["fall"]["message"]
     errors = {name: m["max_abs_error_deg"] for name, m in s["joints"].items()}
     assert max(errors.values()) < JOINT_MAX_DEG, errors
