@@ -30,8 +30,9 @@ robot's own sensors only (nothing here reads MuJoCo's state):
 The gains are ``[stabilizer]``'s (:class:`~rh2_sim.params.StabilizerParams`). So a
 landing's error does not carry into the following footholds (1), and does not load the
 double support (2). Used by :class:`~rh2_sim.balance.stabilizer.Stabilizer` when the
-plan turns (:func:`plan_turns`); a plan whose footholds all keep one yaw gets none of it,
-so its walk is unchanged bit for bit.
+plan turns (:func:`plan_turns`; ``[stabilizer] heading_feedback = "always"`` or ``"off"``
+overrides, :func:`heading_feedback_runs`); by default a plan whose footholds all keep one
+yaw gets none of it, so its walk is unchanged bit for bit.
 """
 
 from __future__ import annotations
@@ -48,7 +49,7 @@ from rh2_sim.planning.gait_plan import GaitPlan
 from rh2_sim.robot.registry import robot_entry
 
 __all__ = ["EARLY_CONTACT_FRACTION", "HeadingFeedback", "HeadingLinearisation",
-           "heading_of_wxyz_rad", "linearise_heading", "plan_turns"]
+           "heading_feedback_runs", "heading_of_wxyz_rad", "linearise_heading", "plan_turns"]
 
 _AXES = (0, 1, 5)  # of a 6-D sole motion (linear x, y, z, angular x, y, z): x, y, yaw
 
@@ -62,6 +63,14 @@ def plan_turns(gait: Gait) -> bool:
     yaws = {gait.initial_foothold(f).yaw_rad for f in FEET}
     yaws |= {step.yaw_rad for step in gait.footsteps}
     return len(yaws) > 1
+
+
+def heading_feedback_runs(params: StabilizerParams, gait: Gait) -> bool:
+    """Whether a walk of ``gait`` with the stabilizer ``params`` gets the heading feedback
+    and landing consistency (``[stabilizer] heading_feedback``: ``"turning"`` when
+    :func:`plan_turns`, ``"always"``, ``"off"``)."""
+    mode = params.heading_feedback
+    return mode == "always" or (mode == "turning" and plan_turns(gait))
 
 
 def heading_of_wxyz_rad(quat_wxyz: np.ndarray) -> float:

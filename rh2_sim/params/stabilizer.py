@@ -11,7 +11,10 @@ from dataclasses import dataclass
 from rh2_sim.errors import ParameterError
 from rh2_sim.params.validation import check_nonnegative, check_positive, check_range
 
-__all__ = ["StabilizerParams"]
+__all__ = ["HEADING_FEEDBACK_MODES", "StabilizerParams"]
+
+HEADING_FEEDBACK_MODES = ("turning", "always", "off")
+"""``[stabilizer] heading_feedback``'s values."""
 
 
 @dataclass(frozen=True)
@@ -42,7 +45,10 @@ class StabilizerParams:
     """Largest shift of the desired ZMP from the plan's per axis [m]."""
     velocity_cutoff_hz: float = 2.0
     """Cut-off of the first-order filters on the estimated CoM error and its rate [Hz]."""
-    # -- turning walks only (rh2_sim/balance/heading.py: a plan whose footholds turn) --
+    # -- heading feedback and landing consistency (rh2_sim/balance/heading.py) --
+    heading_feedback: str = "turning"
+    """When they run: ``"turning"`` (the default: for a plan whose footholds turn; a
+    straight or sideways walk is then unchanged bit for bit), ``"always"`` or ``"off"``."""
     heading_gain: float = 1.0
     """Fraction of the measured trunk heading error (IMU vs plan) that each swing foot's
     yaw corrects by its touchdown [-]; 0: no heading feedback."""
@@ -70,6 +76,9 @@ class StabilizerParams:
         check_range("stabilizer.max_ankle_offset_rad", self.max_ankle_offset_rad, 0.0, 0.3)
         check_range("stabilizer.max_zmp_shift_m", self.max_zmp_shift_m, 0.0, 0.2)
         check_range("stabilizer.velocity_cutoff_hz", self.velocity_cutoff_hz, 0.1, 100.0)
+        if self.heading_feedback not in HEADING_FEEDBACK_MODES:
+            raise ParameterError("stabilizer.heading_feedback", self.heading_feedback,
+                                 "one of " + ", ".join(repr(m) for m in HEADING_FEEDBACK_MODES))
         check_range("stabilizer.heading_gain", self.heading_gain, 0.0, 1.0)
         check_range("stabilizer.heading_cutoff_hz", self.heading_cutoff_hz, 0.1, 100.0)
         check_range("stabilizer.landing_absorb_time_s", self.landing_absorb_time_s, 0.005, 1.0)
@@ -82,5 +91,7 @@ class StabilizerParams:
         return (kind != "step") if self.enabled is None else self.enabled
 
     def gains(self) -> dict[str, float]:
-        """The gains and limits (every field but ``enabled``), for the summary."""
-        return {k: float(getattr(self, k)) for k in self.__dataclass_fields__ if k != "enabled"}
+        """The gains and limits (every field but the switches ``enabled`` and
+        ``heading_feedback``), for the summary."""
+        return {k: float(getattr(self, k)) for k in self.__dataclass_fields__
+                if k not in ("enabled", "heading_feedback")}

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rh2_sim.balance.heading import plan_turns
+from rh2_sim.balance.heading import heading_feedback_runs
 from rh2_sim.config import to_dict
 from rh2_sim.simulation import RUNAWAY_LINK_RAD
 from rh2_sim.walk.falls import FallCriteria, detect_fall
@@ -168,8 +168,8 @@ def stabilizer_summary(result: WalkResult) -> dict:
     rec = result.stabilizer
     if rec is None:
         return out
-    # a turning plan's heading feedback and landing consistency ran (balance/heading.py)
-    out["heading_feedback"] = plan_turns(result.plan.gait)
+    # the heading feedback and landing consistency ran (balance/heading.py)
+    out["heading_feedback"] = heading_feedback_runs(params, result.plan.gait)
 
     def norm_stats(x: np.ndarray) -> dict:
         n = np.linalg.norm(np.nan_to_num(x), axis=-1)

@@ -207,7 +207,11 @@ def _stabilizer(config: WalkConfig, plan: GaitPlan, legs: LegPlant, reference: P
                 shape: tuple[int, int], frame_faults: BusFaults | None):
     """The walk's balance stabilizer (:mod:`rh2_sim.balance`): the plan linearised for the
     plant's joints, reading the sensors with the sensor channel's noise stream."""
-    from rh2_sim.balance.heading import HeadingFeedback, linearise_heading, plan_turns
+    from rh2_sim.balance.heading import (
+        HeadingFeedback,
+        heading_feedback_runs,
+        linearise_heading,
+    )
     from rh2_sim.balance.linearisation import linearise_plan
     from rh2_sim.balance.stabilizer import CorrectedReference, Stabilizer
 
@@ -216,7 +220,7 @@ def _stabilizer(config: WalkConfig, plan: GaitPlan, legs: LegPlant, reference: P
     lin = linearise_plan(plan, config.robot, soles, legs.joint_names)
     heading = (HeadingFeedback(linearise_heading(plan, config.robot, soles, legs.joint_names),
                                sc.bus.cycle_s, sc.stabilizer)
-               if plan_turns(plan.gait) else None)  # a straight walk: unchanged
+               if heading_feedback_runs(sc.stabilizer, plan.gait) else None)
     return Stabilizer(sc.stabilizer, lin, CorrectedReference(reference, shape), sc.sensors,
                       sensor_generator(config.seed), plan_start_s=config.settle_s,
                       plan_dt_s=float(plan.time_s[1] - plan.time_s[0]),

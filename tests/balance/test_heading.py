@@ -13,13 +13,14 @@ import pytest
 from rh2_sim.balance.heading import (
     HeadingFeedback,
     HeadingLinearisation,
+    heading_feedback_runs,
     heading_of_wxyz_rad,
     linearise_heading,
     plan_turns,
 )
 from rh2_sim.errors import ParameterError
 from rh2_sim.params.stabilizer import StabilizerParams
-from rh2_sim.planning import Footstep, gait_from_footsteps
+from rh2_sim.planning import Footstep, gait_from_footsteps, scenario_from_dict
 
 SOLES = {"left": np.array([0.0, 0.145, 0.0]), "right": np.array([0.0, -0.145, 0.0])}
 DT_S = 0.0024
@@ -38,6 +39,20 @@ def _gait(yaw_rad: float):
 def test_only_a_turning_gait_gets_heading_feedback():
     assert not plan_turns(_gait(0.0))
     assert plan_turns(_gait(math.radians(15.0)))
+
+
+def test_the_switch_decides_which_walks_get_it():
+    straight, turning = _gait(0.0), _gait(math.radians(15.0))
+    default = StabilizerParams()
+    assert not heading_feedback_runs(default, straight)
+    assert heading_feedback_runs(default, turning)
+    always = scenario_from_dict({"stabilizer": {"heading_feedback": "always"}}).stabilizer
+    assert heading_feedback_runs(always, straight)
+    off = StabilizerParams(heading_feedback="off")
+    assert not heading_feedback_runs(off, turning)
+    with pytest.raises(ParameterError, match="stabilizer.heading_feedback = 'sometimes'"):
+        StabilizerParams(heading_feedback="sometimes")
+    assert "heading_feedback" not in default.gains()
 
 
 def test_heading_of_a_quaternion():

@@ -153,6 +153,7 @@ FILES: dict[str, str | bytes] = {
     # -- turning walk: heading feedback and landing consistency (issue 13) --
     "stab_heading_gain_high": "[stabilizer]\nheading_gain = 2.0\n",
     "stab_absorb_time_zero": "[stabilizer]\nlanding_absorb_time_s = 0.0\n",
+    "stab_heading_mode": "[stabilizer]\nheading_feedback = \"sometimes\"\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -637,6 +638,9 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      "stabilizer.heading_gain = 2.0 is invalid; allowed: a number in [0, 1]", 2),
     ("walk: a zero landing absorption time", ["walk", "{stab_absorb_time_zero}"],
      "stabilizer.landing_absorb_time_s = 0.0 is invalid; allowed: a number in [0.005, 1]", 2),
+    ("walk: an unknown heading-feedback mode", ["walk", "{stab_heading_mode}"],
+     "stabilizer.heading_feedback = 'sometimes' is invalid; allowed: one of 'turning', "
+     "'always', 'off'", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
