@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rh2_sim.balance.estimator import estimate
+from rh2_sim.balance.estimator import estimate_tick
 from rh2_sim.balance.law import StabilizerLaw
 from rh2_sim.balance.linearisation import linearise_plan
 from rh2_sim.robot.contact import STANDARD_GRAVITY_M_S2
@@ -38,18 +38,16 @@ def estimated_errors(result: WalkResult) -> tuple[np.ndarray, np.ndarray]:
     dt_plan = float(result.plan.time_s[1] - result.plan.time_s[0])
     sample = np.clip(np.round((t - sc.bus.sensor_delay_s - cfg.settle_s) / dt_plan)
                      .astype(int), 0, lin.n_samples - 1)
-    sens = result.sensors
-    com_error, zmp, loaded = estimate(lin, sample, held_encoder_rad(result),
-                                      sens.imu_orientation_wxyz, sens.foot_normal_force_n,
-                                      sens.foot_cop_m)
+    sens, encoder = result.sensors, held_encoder_rad(result)
     law = StabilizerLaw(sc.stabilizer, float(np.sqrt(STANDARD_GRAVITY_M_S2
                                                      / lin.com_height_m)),
                         sc.bus.cycle_s, n=1)
-    com, dcm = np.empty_like(com_error), np.empty_like(com_error)
-    zmp_error = zmp - lin.zmp_m[sample]
-    yaw = lin.sole_yaw_rad[sample]
-    for k in range(t.size):
-        law.step(com_error[k:k + 1], zmp_error[k:k + 1], loaded[k:k + 1], yaw[k:k + 1],
+    com, dcm = np.empty((t.size, 2)), np.empty((t.size, 2))
+    for k, s in enumerate(sample.tolist()):  # the online stabilizer's tick, once per tick
+        com_error, zmp, loaded = estimate_tick(lin, s, encoder[k],
+                                               sens.imu_orientation_wxyz[k],
+                                               sens.foot_normal_force_n[k], sens.foot_cop_m[k])
+        law.step(com_error, zmp - lin.zmp_m[s], loaded, lin.sole_yaw_rad[s][None],
                  correct=False)
         com[k], dcm[k] = law.com_error_m[0], law.dcm_error_m[0]
     return com, dcm

@@ -21,6 +21,7 @@ previous reading (:func:`hold_lost_frames`) and is flagged.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -52,14 +53,18 @@ class SensorSample:
     """Torque about each ankle site [N·m], ankle site frame, shape (n_foot, 3)."""
 
 
+def _hamilton(pw, px, py, pz, qw, qx, qy, qz):
+    """The Hamilton product's four components from the factors' (floats or arrays: the
+    same operations in the same order either way, so the same numbers bit for bit)."""
+    return (pw * qw - px * qx - py * qy - pz * qz,
+            pw * qx + px * qw + py * qz - pz * qy,
+            pw * qy - px * qz + py * qw + pz * qx,
+            pw * qz + px * qy - py * qx + pz * qw)
+
+
 def quaternion_multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     """Hamilton product p ⊗ q of (…, 4) quaternions (w, x, y, z)."""
-    pw, px, py, pz = np.moveaxis(p, -1, 0)
-    qw, qx, qy, qz = np.moveaxis(q, -1, 0)
-    return np.stack([pw * qw - px * qx - py * qy - pz * qz,
-                     pw * qx + px * qw + py * qz - pz * qy,
-                     pw * qy - px * qz + py * qw + pz * qx,
-                     pw * qz + px * qy - py * qx + pz * qw], axis=-1)
+    return np.stack(_hamilton(*np.moveaxis(p, -1, 0), *np.moveaxis(q, -1, 0)), axis=-1)
 
 
 def _small_rotation(delta: np.ndarray) -> np.ndarray:
@@ -179,6 +184,28 @@ class RobotSensors:
         out[:, :4] = quaternion_multiply(raw[:, :4], _small_rotation(e[:, :3]))
         out[:, 4:] += e[:, 3:]
         return out
+
+    def with_noise_into(self, raw: np.ndarray, out: np.ndarray) -> None:
+        """One tick's ``raw`` values (:attr:`n_values`,) plus noise, into ``out``: the same
+        draw and the same numbers, bit for bit, as :meth:`with_noise` gives that tick (the
+        same operations in the same order on Python floats, with no per-call numpy
+        overhead: the stabilizer's per-tick reading; ``tests/walk/test_sensors.py``)."""
+        if not self._noisy:
+            out[:] = raw
+            return
+        e = self.rng.standard_normal(self._sigma.size)
+        e *= self._sigma
+        np.add(raw[4:], e[3:], out=out[4:])
+        d0, d1, d2 = e[:3].tolist()
+        # _small_rotation: |δ| as numpy's norm sums the squares (in order), δ/|δ| if > 0
+        angle = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+        half = 0.5 * angle
+        if angle > 0:
+            d0, d1, d2 = d0 / angle, d1 / angle, d2 / angle
+        else:
+            d0 = d1 = d2 = 0.0
+        sin = math.sin(half)
+        out[:4] = _hamilton(*raw[:4].tolist(), math.cos(half), sin * d0, sin * d1, sin * d2)
 
     def sample(self, values: np.ndarray) -> SensorSample:
         """One tick's values (:attr:`n_values`,) as a :class:`SensorSample`."""

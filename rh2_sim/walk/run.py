@@ -11,7 +11,7 @@ import numpy as np
 
 from rh2_sim.bus import BusTiming, EncoderNoise
 from rh2_sim.errors import ParameterError
-from rh2_sim.params import BusFaults, BusParams
+from rh2_sim.params import BusParams
 from rh2_sim.planning import GaitPlan, plan_gait
 from rh2_sim.robot.registry import robot_entry
 from rh2_sim.simulation import fault_generator, run_closed_loop
@@ -175,10 +175,10 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
     faulty = bool(bus.faults.sensor_frame_loss or bus.faults.sensor_jitter_s)
     sensors = SensorRecorder(sc.sensors, sensor_generator(config.seed),
                              bus.faults if faulty else None,
-                             sensor_fault_generator(config.seed) if faulty else None)
+                             sensor_fault_generator(config.seed) if faulty else None,
+                             live=config.stabilizer_enabled)  # the stabilizer reads it
     windings = (WindingTemperatureRecorder(),) if config.thermal is not None else ()
-    stabilizer = (_stabilizer(config, plan, legs, reference, legs.plant.shape,
-                              bus.faults if faulty else None)
+    stabilizer = (_stabilizer(config, plan, legs, reference, legs.plant.shape, sensors)
                   if config.stabilizer_enabled else None)
     start = time.perf_counter()
     joints, diverged = run_closed_loop(
@@ -204,17 +204,16 @@ def run_walk(config: WalkConfig, plan: GaitPlan | None = None, *,
 
 
 def _stabilizer(config: WalkConfig, plan: GaitPlan, legs: LegPlant, reference: PlanReference,
-                shape: tuple[int, int], frame_faults: BusFaults | None):
+                shape: tuple[int, int], sensors: SensorRecorder):
     """The walk's balance stabilizer (:mod:`rh2_sim.balance`): the plan linearised for the
-    plant's joints, reading the sensors with the sensor channel's noise stream."""
+    plant's joints, reading the walk's sensor channel ``sensors`` (live)."""
     from rh2_sim.balance.linearisation import linearise_plan
     from rh2_sim.balance.stabilizer import CorrectedReference, Stabilizer
 
     sc = config.scenario
     lin = linearise_plan(plan, config.robot, (sc.robot.left_sole_frame,
                                               sc.robot.right_sole_frame), legs.joint_names)
-    return Stabilizer(sc.stabilizer, lin, CorrectedReference(reference, shape), sc.sensors,
-                      sensor_generator(config.seed), plan_start_s=config.settle_s,
+    return Stabilizer(sc.stabilizer, lin, CorrectedReference(reference, shape), sensors,
+                      plan_start_s=config.settle_s,
                       plan_dt_s=float(plan.time_s[1] - plan.time_s[0]),
-                      cycle_s=sc.bus.cycle_s, sensor_delay_s=sc.bus.sensor_delay_s,
-                      faults=frame_faults, fault_rng=sensor_fault_generator(config.seed))
+                      cycle_s=sc.bus.cycle_s, sensor_delay_s=sc.bus.sensor_delay_s)

@@ -18,6 +18,7 @@ normal force is below :data:`MIN_NORMAL_FORCE_N` (the foot off the floor).
 
 from __future__ import annotations
 
+import operator
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -111,22 +112,57 @@ class FootGeometry:
             frame.append(model.site(f"{side}_sole").pos.copy())
         return cls(np.array(mass), np.array(com), np.array(height), np.array(frame))
 
+    def weight_n(self) -> np.ndarray:
+        """Each foot's weight m_f g [N], shape (2, 3) (world z down)."""
+        return self.mass_kg[:, None] * np.array([0.0, 0.0, -STANDARD_GRAVITY_M_S2])
+
+    def weight_moment_nm(self) -> np.ndarray:
+        """c × m_f g about the ankle site [N·m], shape (2, 3)."""
+        return np.cross(self.com_m, self.weight_n())
+
+
+def _sole_cop(fc_x, fc_y, fc_z, tc_x, tc_y, h, divide):
+    """(p_x, p_y) on the sole plane z = −h, ankle site frame, from the floor's wrench on
+    the foot (module docstring): floats or arrays, the same operations either way."""
+    return divide(-tc_y - h * fc_x, fc_z), divide(tc_x - h * fc_y, fc_z)
+
 
 def foot_cop(force_n: np.ndarray, torque_nm: np.ndarray,
              feet: FootGeometry) -> tuple[np.ndarray, np.ndarray]:
     """Normal force [N] (…, 2) and CoP [m] (…, 2, 2) in each sole frame from ankle F/T
     readings (…, 2, 3) (module docstring)."""
-    weight = feet.mass_kg[:, None] * np.array([0.0, 0.0, -STANDARD_GRAVITY_M_S2])
-    fc = -force_n - weight
-    tc = -torque_nm - np.cross(feet.com_m, weight)
+    fc = -force_n - feet.weight_n()
+    tc = -torque_nm - feet.weight_moment_nm()
     fz = fc[..., 2]
-    h = feet.sole_height_m
     with np.errstate(divide="ignore", invalid="ignore"):
-        x = (-tc[..., 1] - h * fc[..., 0]) / fz
-        y = (tc[..., 0] - h * fc[..., 1]) / fz
+        x, y = _sole_cop(fc[..., 0], fc[..., 1], fz, tc[..., 0], tc[..., 1],
+                         feet.sole_height_m, np.divide)
     cop = np.stack([x, y], axis=-1) - feet.sole_frame_m[:, :2]
     cop[fz < MIN_NORMAL_FORCE_N] = np.nan
     return fz, cop
+
+
+class _TickCop:
+    """:func:`foot_cop` of one tick's F/T values on Python floats (no per-call numpy
+    overhead): the same operations in the same order, so the same numbers bit for bit."""
+
+    def __init__(self, feet: FootGeometry):
+        self.feet = [(tuple(w), tuple(m), float(h), float(o[0]), float(o[1])) for w, m, h, o
+                     in zip(feet.weight_n().tolist(), feet.weight_moment_nm().tolist(),
+                            feet.sole_height_m, feet.sole_frame_m, strict=True)]
+
+    def __call__(self, ft: list[float], fz_out: np.ndarray, cop_out: np.ndarray) -> None:
+        """``ft``: per foot (force x, y, z, torque x, y, z) [N, N·m], ankle site frame."""
+        for i, (w, m, h, ox, oy) in enumerate(self.feet):
+            fx, fy, fz, tx, ty = ft[6 * i: 6 * i + 5]
+            fc_z = -fz - w[2]
+            fz_out[i] = fc_z
+            if fc_z < MIN_NORMAL_FORCE_N:
+                cop_out[i] = np.nan
+                continue
+            x, y = _sole_cop(-fx - w[0], -fy - w[1], fc_z, -tx - m[0], -ty - m[1], h,
+                             operator.truediv)
+            cop_out[i] = (x - ox, y - oy)
 
 
 @dataclass(frozen=True)
@@ -152,16 +188,20 @@ class SensorRecording:
 
 
 class SensorRecorder:
-    """Records :class:`RobotSensors`' readings at every tick (a closed-loop recorder: one
-    gather of the delayed values per tick); noise and the per-foot CoP are added at the
-    end. ``noise``: the sensors' noise,
-    ``rng``: its generator (:func:`sensor_generator`). ``faults``: the bus's frame loss and
-    jitter, applied to the sensors' frames (:class:`SensorFrameFaults`) with draws from
-    ``fault_rng`` (:func:`sensor_fault_generator`); none by default."""
+    """The walk's one reading of :class:`RobotSensors` per tick (a closed-loop recorder):
+    the delayed values gathered, the bus's frame faults drawn, and — ``live`` — at once the
+    noise, the lost frames held and the feet's CoP, for a consumer in the loop
+    (:meth:`read`: the balance stabilizer reads exactly what is recorded, from the same
+    draws); otherwise noise and CoP are added for every tick at the end (the same numbers).
+    ``noise``: the sensors' noise, ``rng``: its generator (:func:`sensor_generator`).
+    ``faults``: the bus's frame loss and jitter, applied to the sensors' frames
+    (:class:`SensorFrameFaults`) with draws from ``fault_rng``
+    (:func:`sensor_fault_generator`); none by default."""
 
     def __init__(self, noise: SensorNoise, rng: np.random.Generator,
-                 faults: BusFaults | None = None, fault_rng: np.random.Generator | None = None):
-        self.noise, self.rng = noise, rng
+                 faults: BusFaults | None = None, fault_rng: np.random.Generator | None = None,
+                 *, live: bool = False):
+        self.noise, self.rng, self.live = noise, rng, live
         self.faults = BusFaults() if faults is None else faults
         self.fault_rng = np.random.default_rng(0) if fault_rng is None else fault_rng
 
@@ -176,27 +216,55 @@ class SensorRecorder:
         frame_faults = SensorFrameFaults(self.faults, model.opt.timestep,
                                          self.sensors.n_frames, self.fault_rng)
         self.frame_faults = frame_faults if frame_faults.any else None
+        if self.live:
+            self.values = np.empty_like(self.raw)
+            self.normal_force_n = np.empty((n_tick, len(SIDES)))
+            self.cop_m = np.empty((n_tick, len(SIDES), 2))
+            self._cop = _TickCop(self.feet)
         self.n = 0
 
     def record(self, k: int, stepper: ClosedLoopStepper) -> None:
+        if k < self.n:  # read already at this tick (:meth:`read`)
+            return
         if self.frame_faults is None:
             self.sensors.raw(out=self.raw[k])
         else:
             extra, lost = self.frame_faults.draw()
             self.sensors.raw(out=self.raw[k], extra_steps=extra)
             self.valid[k] = ~lost
+        if self.live:
+            values = self.values[k]
+            self.sensors.with_noise_into(self.raw[k], values)
+            if k > 0 and not self.valid[k].all():  # as hold_lost_frames
+                held = ~self.valid[k][self.sensors.frame_of_value]
+                values[held] = self.values[k - 1][held]
+            self._cop(values[10:].tolist(), self.normal_force_n[k], self.cop_m[k])
         self.n = k + 1
 
+    def read(self, k: int, stepper: ClosedLoopStepper
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Tick ``k``'s readings (``live`` only; views into the recording, not to be
+        changed): the values (noise, held frames; :attr:`RobotSensors.n_values`,), the
+        feet's normal forces [N] (2,) and CoPs [m] (2, 2) (sole frames, NaN where
+        unloaded). Read once: later calls at the same tick, and :meth:`record`, keep them."""
+        self.record(k, stepper)
+        return self.values[k], self.normal_force_n[k], self.cop_m[k]
+
     def result(self) -> SensorRecording:
-        """The readings with their noise (drawn here for every tick at once: the same
-        numbers as tick by tick, :meth:`RobotSensors.with_noise`) and the feet's CoP."""
+        """The readings with their noise (drawn here for every tick at once unless
+        ``live``: the same numbers as tick by tick, :meth:`RobotSensors.with_noise`) and
+        the feet's CoP."""
         n = self.n
-        v = self.sensors.with_noise(self.raw[:n])
         valid = self.valid[:n].copy()
-        if not valid.all():  # a lost frame: the last delivered reading, noise and all
-            v = hold_lost_frames(v, valid, self.sensors.frame_of_value)
+        if self.live:
+            v, fz, cop = self.values[:n], self.normal_force_n[:n].copy(), self.cop_m[:n].copy()
+        else:
+            v = self.sensors.with_noise(self.raw[:n])
+            if not valid.all():  # a lost frame: the last delivered reading, noise and all
+                v = hold_lost_frames(v, valid, self.sensors.frame_of_value)
         ft = v[:, 10:].reshape(n, 2, 6)
         force, torque = ft[..., :3].copy(), ft[..., 3:].copy()
-        fz, cop = foot_cop(force, torque, self.feet)
+        if not self.live:
+            fz, cop = foot_cop(force, torque, self.feet)
         return SensorRecording(v[:, :4].copy(), v[:, 4:7].copy(), v[:, 7:10].copy(),
                                force, torque, fz, cop, valid)

@@ -123,3 +123,33 @@ def test_the_stabilizer_reads_the_recorded_frames_under_bus_faults(step):
     com, dcm = estimated_errors(run)
     np.testing.assert_allclose(com, run.stabilizer.com_error_m, rtol=0, atol=1e-12)
     np.testing.assert_allclose(dcm, run.stabilizer.dcm_error_m, rtol=0, atol=1e-12)
+
+
+def test_the_sensors_are_read_once_per_tick_for_the_stabilizer_and_the_recording(
+        step, monkeypatch):
+    """One gather of the delayed sensor values and one noise draw per tick, shared by the
+    stabilizer and sensors.npz (before: each read and drew its own), so the offline
+    estimate from the recording is the online one bit for bit."""
+    from rh2_sim.balance.offline import estimated_errors
+    from rh2_sim.simulation.sensors import RobotSensors
+
+    calls = {"raw": 0, "noise": 0}
+    raw, noise = RobotSensors.raw, RobotSensors.with_noise_into
+
+    def counted_raw(self, *a, **kw):
+        calls["raw"] += 1
+        return raw(self, *a, **kw)
+
+    def counted_noise(self, *a, **kw):
+        calls["noise"] += 1
+        return noise(self, *a, **kw)
+
+    monkeypatch.setattr(RobotSensors, "raw", counted_raw)
+    monkeypatch.setattr(RobotSensors, "with_noise_into", counted_noise)
+    scenario, plan = step
+    run = run_walk(ShortWalk(scenario=scenario, stabilizer=True), plan)
+    n_tick = run.time_s.size
+    assert calls == {"raw": n_tick, "noise": n_tick}
+    com, dcm = estimated_errors(run)
+    np.testing.assert_array_equal(com, run.stabilizer.com_error_m)
+    np.testing.assert_array_equal(dcm, run.stabilizer.dcm_error_m)

@@ -4,11 +4,13 @@ it changes the physics (tests/walk/test_sensors.py)."""
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import mujoco
 import numpy as np
 import pytest
 
-from rh2_sim.params import BusParams
+from rh2_sim.params import BusFaults, BusParams
 from rh2_sim.params.sensors import SensorNoise
 from rh2_sim.planning import Scenario
 from rh2_sim.robot.mjcf import ROOT_JOINT_NAME
@@ -156,7 +158,7 @@ def test_noise_drawn_tick_by_tick_equals_noise_drawn_at_once():
 class _NoSensors:
     """Stands in for the sensor recorder: records nothing, touches nothing."""
 
-    def __init__(self, noise, rng, *faults):
+    def __init__(self, noise, rng, *faults, live=False):
         self.noise = noise
 
     def start(self, n_tick, stepper):
@@ -181,3 +183,87 @@ def test_recording_the_sensors_does_not_change_the_physics(standing, monkeypatch
         np.testing.assert_array_equal(getattr(bare.joints, name),
                                       getattr(recorded.joints, name), err_msg=name)
     np.testing.assert_array_equal(bare.bodies.body_position_m, recorded.bodies.body_position_m)
+
+
+def _dropped_robot(faults: BusFaults | None = None):
+    """The walk's robot dropped 1 cm onto the floor (no controller), 2.4 ms ticks."""
+    legs = build_leg_plant(BusParams(faults=faults or BusFaults()))
+    qpos = legs.model.qpos0.copy()
+    qpos[legs.model.joint(ROOT_JOINT_NAME).qposadr[0] + 2] += 0.01
+    legs.plant.reset(qpos=qpos)
+    return legs, SimpleNamespace(plant=legs.plant)
+
+
+def test_per_tick_noise_is_the_batch_noise_bit_for_bit():
+    """RobotSensors.with_noise_into (the stabilizer's per-tick reading, Python floats) gives
+    exactly with_noise's numbers from the same draws, a zero rotation included."""
+    legs, _ = _dropped_robot()
+    rng = np.random.default_rng(9)
+    a = RobotSensors(legs.model, legs.plant.data, SensorNoise(), np.random.default_rng(4))
+    b = RobotSensors(legs.model, legs.plant.data, SensorNoise(), np.random.default_rng(4))
+    raw = rng.standard_normal((3000, a.n_values)) * rng.choice([1e-3, 1.0, 300.0],
+                                                               (3000, a.n_values))
+    raw[:, :4] /= np.linalg.norm(raw[:, :4], axis=1, keepdims=True)
+    expected = a.with_noise(raw)
+    got = np.empty_like(raw)
+    for row, out in zip(raw, got, strict=True):
+        b.with_noise_into(row, out)
+    np.testing.assert_array_equal(got, expected)
+    still = RobotSensors(legs.model, legs.plant.data, SensorNoise(orientation_noise_rad=0.0),
+                         np.random.default_rng(4))
+    out = np.empty(a.n_values)
+    still.with_noise_into(raw[0], out)  # |δ| = 0: the orientation unchanged
+    np.testing.assert_array_equal(out[:4], raw[0, :4])
+    quiet = RobotSensors(legs.model, legs.plant.data, NOISE_FREE, np.random.default_rng(4))
+    quiet.with_noise_into(raw[1], out)
+    np.testing.assert_array_equal(out, raw[1])
+
+
+def test_per_tick_cop_is_foot_cop_bit_for_bit():
+    """The per-tick CoP (Python floats) equals foot_cop's arrays, NaN where unloaded."""
+    from rh2_sim.walk.sensors import FootGeometry, _TickCop, foot_cop
+
+    legs, _ = _dropped_robot()
+    feet = FootGeometry.of(legs.model)
+    rng = np.random.default_rng(3)
+    force = rng.normal(0.0, 1.0, (2000, 2, 3)) * [5.0, 5.0, 300.0]
+    force[..., 2] -= 200.0  # mostly loaded (the floor pushes up: the leg pushes down)
+    torque = rng.normal(0.0, 5.0, (2000, 2, 3))
+    fz, cop = foot_cop(force, torque, feet)
+    assert np.isnan(cop).any() and np.isfinite(cop).any()
+    tick, tick_fz, tick_cop = _TickCop(feet), np.empty(2), np.empty((2, 2))
+    for k in range(force.shape[0]):
+        tick(np.concatenate([force[k], torque[k]], axis=1).ravel().tolist(), tick_fz,
+             tick_cop)
+        np.testing.assert_array_equal(tick_fz, fz[k])
+        np.testing.assert_array_equal(tick_cop, cop[k])
+
+
+@pytest.mark.parametrize("faults", [None, BusFaults(sensor_frame_loss=0.3,
+                                                    sensor_jitter_s=0.0004)])
+def test_a_live_sensor_channel_records_what_the_batch_one_does(faults):
+    """SensorRecorder(live=True) — noise, held frames and CoP tick by tick, read by the
+    stabilizer — records the same arrays, bit for bit, as the default (all at the end),
+    and a second read at a tick returns the first (one reading per tick)."""
+    from rh2_sim.walk.sensors import SensorRecorder
+
+    legs, stepper = _dropped_robot(faults)
+    recorders = [SensorRecorder(SensorNoise(), np.random.default_rng(5), faults,
+                                np.random.default_rng(6), live=live) for live in (False, True)]
+    n_tick = 60  # 144 ms: the fall, the landing, the bounce
+    for r in recorders:
+        r.start(n_tick, stepper)
+    for k in range(n_tick):
+        values, fz, cop = recorders[1].read(k, stepper)
+        again = [v.copy() for v in recorders[1].read(k, stepper)]
+        for r in recorders:
+            r.record(k, stepper)
+        for a, b in zip((values, fz, cop), again, strict=True):
+            np.testing.assert_array_equal(a, b)
+        legs.plant.step(12)
+    batch, live = (r.result() for r in recorders)
+    assert np.ptp(batch.foot_normal_force_n) > 10.0  # the feet hit the floor: it moved
+    if faults is not None:
+        assert not batch.sensor_frame_valid.all()
+    for name, value in batch.arrays().items():
+        np.testing.assert_array_equal(getattr(live, name), value, err_msg=name)
