@@ -123,10 +123,12 @@ class Stabilizer:
         s_now = self._sample(t)
         g, h = lin.com_correction_rad_per_m[s_now], lin.ankle_correction[s_now]
         ref = self.reference
-        ref.offset_rad[:] = (np.einsum("jc,nc->nj", g, law.com_offset_m)
-                             + np.einsum("fjc,nfc->nj", h, law.ankle_offset_rad))
-        ref.offset_rate_rad_s[:] = (np.einsum("jc,nc->nj", g, law.com_offset_rate_m_s)
-                                    + np.einsum("fjc,nfc->nj", h, law.ankle_rate_rad_s))
+        # offset and rate as two rows of one product (each row's sums as alone)
+        both = (np.einsum("jc,nc->nj", g, np.concatenate([law.com_offset_m,
+                                                          law.com_offset_rate_m_s]))
+                + np.einsum("fjc,nfc->nj", h, np.concatenate([law.ankle_offset_rad,
+                                                              law.ankle_rate_rad_s])))
+        ref.offset_rad[:], ref.offset_rate_rad_s[:] = both[:1], both[1:]
         self._log(k, law, zmp)
 
     def _log(self, k: int, law: StabilizerLaw, zmp: np.ndarray) -> None:

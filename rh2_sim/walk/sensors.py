@@ -235,7 +235,8 @@ class SensorRecorder:
         if self.live:
             values = self.values[k]
             self.sensors.with_noise_into(self.raw[k], values)
-            if k > 0 and not self.valid[k].all():  # as hold_lost_frames
+            if self.frame_faults is not None and k > 0 and not self.valid[k].all():
+                # a lost frame holds the last delivered reading, as hold_lost_frames
                 held = ~self.valid[k][self.sensors.frame_of_value]
                 values[held] = self.values[k - 1][held]
             self._cop(values[10:].tolist(), self.normal_force_n[k], self.cop_m[k])
