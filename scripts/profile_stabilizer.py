@@ -33,18 +33,19 @@ PARTS = (  # label, (file suffix, function name)
 )
 
 
-def _timed_update(stabilizer_cls):
-    """Wrap ``stabilizer_cls.update`` to accumulate its CPU time [s] in a list."""
-    original = stabilizer_cls.update
+def _timed(cls, name: str):
+    """Wrap method ``name`` of ``cls`` to accumulate its CPU time [s] and calls in a list:
+    (original, wrapper, [seconds, calls])."""
+    original = getattr(cls, name)
     spent = [0.0, 0]
 
-    def update(self, k, stepper):
+    def timed(self, *args):
         t0 = time.thread_time()
-        original(self, k, stepper)
+        original(self, *args)
         spent[0] += time.thread_time() - t0
         spent[1] += 1
 
-    return original, update, spent
+    return original, timed, spent
 
 
 def main() -> None:
@@ -71,10 +72,12 @@ def main() -> None:
         if cum:
             print(f"  {label:<36} {1e6 * cum / n_tick:8.1f}")
     import rh2_sim.walk.run as walk_run
+    from rh2_sim.plant.plant import Plant
 
-    original, timed, spent = _timed_update(Stabilizer)
+    original, timed, spent = _timed(Stabilizer, "update")
+    step, timed_step, stepped = _timed(Plant, "step")
     closed_loop = walk_run.run_closed_loop
-    per_tick, loop = [], []
+    per_tick, physics, loop = [], [], []
 
     def timed_loop(*a, **kw):
         t0 = time.thread_time()
@@ -82,19 +85,26 @@ def main() -> None:
         loop.append((time.thread_time() - t0) / out[0].time_s.size)
         return out
 
-    Stabilizer.update, walk_run.run_closed_loop = timed, timed_loop
+    Stabilizer.update, walk_run.run_closed_loop, Plant.step = timed, timed_loop, timed_step
     try:
         for _ in range(args.repeat):
-            spent[:] = [0.0, 0]
+            spent[:], stepped[:] = [0.0, 0], [0.0, 0]
             run_walk(config, plan, stop_s=args.stop)
             per_tick.append(spent[0] / spent[1])
+            physics.append(stepped[0] / stepped[1])
     finally:
-        Stabilizer.update, walk_run.run_closed_loop = original, closed_loop
-    print(f"no profiler, CPU time per tick [us], median of {args.repeat}: stabilizer update "
-          f"{1e6 * sorted(per_tick)[len(per_tick) // 2]:.1f} (all: "
-          + ", ".join(f"{1e6 * v:.1f}" for v in per_tick)
-          + f"); the closed loop {1e6 * sorted(loop)[len(loop) // 2]:.1f}")
+        Stabilizer.update, walk_run.run_closed_loop, Plant.step = original, closed_loop, step
 
+    def median(v):
+        return sorted(v)[len(v) // 2]
+
+    ratio = [u / p for u, p in zip(per_tick, physics, strict=True)]
+    print(f"no profiler, CPU time per tick [us], median of {args.repeat}: stabilizer update "
+          f"{1e6 * median(per_tick):.1f} (all: " + ", ".join(f"{1e6 * v:.1f}" for v in per_tick)
+          + f"); the tick's MuJoCo steps {1e6 * median(physics):.1f}; the closed loop "
+          f"{1e6 * median(loop):.1f}")
+    print(f"stabilizer update / the tick's MuJoCo steps (same runs): median {median(ratio):.2f}"
+          " (all: " + ", ".join(f"{r:.2f}" for r in ratio) + ")")
 
 if __name__ == "__main__":
     main()
