@@ -18,6 +18,7 @@ from rh2_sim.errors import ConfigError
 from rh2_sim.params.encoder import quantise_rad
 from rh2_sim.plant.drive import DriveElements
 from rh2_sim.plant.driver_law import DriverLaw
+from rh2_sim.plant.native import StepKernel, kernel
 from rh2_sim.plant.thermal import HousingNodes, has_thermal
 
 __all__ = ["Plant"]
@@ -143,6 +144,11 @@ class Plant:
         """With a quantised motor encoder: the bus's :class:`~rh2_sim.bus.CommandBuffer`
         (attached by the closed loop), which says the command in effect at each step."""
         self._init_transmission(grid)
+        self._kernel = self._step_kernel()
+        self._timestep_s = float(model.opt.timestep)
+        self._segments: tuple[Any, dict] = (None, {})
+        """The compiled per-physics-step loop (:mod:`rh2_sim.plant.native`) when the drives
+        need work between physics steps and it is available; ``None``: the Python loops."""
         self.law = DriverLaw(self.gear_ratio, self.ff_accel_gain, self.ff_velocity_gain,
                              self.kp, self.ki, self.kd, self._r_over_k, self.motor_constant,
                              self.voltage_limit, self.supply_scaled, self._has_integrator)
@@ -208,6 +214,8 @@ class Plant:
         """Advance the physics by ``n_steps`` steps (then the housings, if thermal)."""
         if self._any_motor_quantised:
             self._quantised_steps(n_steps)
+        elif self._load_friction and self._kernel is not None:
+            self._kernel.step(n_steps)
         elif self._load_friction:
             for _ in range(n_steps):
                 self._update_load_friction()
@@ -233,6 +241,9 @@ class Plant:
         if commands is None:
             raise ConfigError("a quantised motor encoder needs the closed loop's command "
                               "buffer (Plant.driver_commands)")
+        if self._kernel is not None:
+            self._native_quantised_steps(n_steps, load_forces, commands)
+            return
         m, d = self.model, self.data
         ctrl, qpos, qfrc, index = d.ctrl, d.qpos, d.qfrc_applied, self._load_index
         pos_adr, vel_adr, ff_adr = self._mq_adr
@@ -264,6 +275,43 @@ class Plant:
                     self._update_load_friction()
                 mujoco.mj_step(m, d)
         ctrl[self._mq_all_adr] = sent
+
+    def _native_quantised_steps(self, n_steps: int, load_forces: np.ndarray | None,
+                                commands: Any) -> None:
+        """:meth:`_quantised_steps` in compiled code (:mod:`rh2_sim.plant.native`,
+        bit-identical): one call per run of steps over which no drive's command in effect
+        changes (the command is taken at the run's first step, as the Python loop does)."""
+        ctrl, run, adr = self.data.ctrl, self._kernel, self._mq_all_adr
+        sent = ctrl[adr]
+        step = int(round(self.data.time / self._timestep_s))
+        if self._segments[0] is not commands:
+            self._segments = (commands, {})
+        cyc = commands.timing.cycle_steps
+        key = (step % cyc, n_steps)
+        runs = self._segments[1].get(key)
+        if runs is None:
+            runs = self._segments[1][key] = self._command_runs(commands, step, n_steps)
+        everything = self._all_motor_quantised
+        for k, length in runs:
+            triplet = commands.in_effect(step + k)
+            if everything and triplet.flags.c_contiguous:
+                command = triplet
+            else:
+                command = np.ascontiguousarray(triplet.reshape(3, -1)[:, self._mq_flat])
+            run.step(length, command,
+                     None if load_forces is None else load_forces[k:k + length])
+        ctrl[adr] = sent
+
+    def _command_runs(self, commands: Any, step: int, n_steps: int) -> tuple:
+        """The runs (first step offset, length) of ``n_steps`` steps from ``step`` over
+        which no quantised drive's command in effect changes: a drive's command changes
+        only at steps s ≡ T_ca (mod cycle)."""
+        cyc = commands.timing.cycle_steps
+        changes = set((commands.timing.actuator_delay_steps.reshape(-1)[self._mq_flat]
+                       % cyc).tolist())
+        starts = [0] + [k for k in range(1, n_steps) if (step + k) % cyc in changes]
+        return tuple((k, end - k) for k, end in zip(starts, starts[1:] + [n_steps],
+                                                    strict=True))
 
     def _quantised_friction_steps(self, n_steps: int, load_forces: np.ndarray | None,
                                   step: int, cyc: int, changes: set[int]) -> None:
@@ -342,6 +390,8 @@ class Plant:
         m, d, qfrc, index = self.model, self.data, self.data.qfrc_applied, self._load_index
         if self._any_motor_quantised:
             self._quantised_steps(len(tau_nm), -np.reshape(tau_nm, (len(tau_nm), -1)))
+        elif self._load_friction and self._kernel is not None:
+            self._kernel.step(len(tau_nm), None, -np.reshape(tau_nm, (len(tau_nm), -1)))
         else:
             for force in -np.reshape(tau_nm, (len(tau_nm), -1)):
                 qfrc[index] = force
@@ -484,6 +534,25 @@ class Plant:
         self._base_frictionloss_f = m.dof_frictionloss[self._rotor_dof_i].copy()
         self._fused_friction = self._load_friction and bool(self._motor_quantised.all())
         """Every motor encoder quantised and μ > 0: :meth:`_quantised_friction_steps`."""
+
+    def _step_kernel(self) -> StepKernel | None:
+        """The compiled loop for this plant's per-step work (``None`` when it has none, or
+        no loop could be built)."""
+        if not (self._any_motor_quantised or self._load_friction):
+            return None
+        loaded = kernel()
+        if loaded is None:
+            return None
+        lib, mj_step = loaded
+        mask = self._motor_quantised
+        quantised = ((self.rotor_qpos[mask], self._triplet_adr[0][mask],
+                      self.motor_encoder_step_rad[mask]) if self._any_motor_quantised else None)
+        friction = ((self._rotor_qpos_i, self._link_qpos_i, self._rotor_dof_i,
+                     self._inv_ratio_f, self._stiffness_f, self._play_low_f, self._play_high_f,
+                     self._base_frictionloss_f, self._motor_load_coefficient_f, self._backlash)
+                    if self._load_friction else None)
+        return StepKernel(lib, mj_step, self.model, self.data, quantised,
+                          self.link_dof, friction)
 
     def transmitted_torque_from_state_nm(self) -> np.ndarray:
         """τ_fl [N·m] from the current ``qpos`` (not from MuJoCo's last position stage):

@@ -191,6 +191,7 @@ def test_quantised_motor_encoder_with_load_friction_fused_loop_is_the_general_on
         plant = build_fixture(JointFixtureParams(actuator=act), bus)
         assert plant._fused_friction  # the fixture takes the fused loop ...
         plant._fused_friction = fused  # ... unless told otherwise
+        plant._kernel = None  # the Python loops (the compiled one: test_native_steps.py)
         timing = BusTiming.build(bus, plant.shape, DT)
         plant.reset(0.0)
         plant.driver_commands = CommandBuffer(timing, plant.command_triplets())
