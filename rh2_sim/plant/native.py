@@ -62,6 +62,7 @@ typedef struct {
     const int64_t* q_rotor;   /* their rotor qpos address */
     const int64_t* q_ctrl;    /* their 'pos' control address */
     const double* q_step;  /* their encoder step [rad, motor side] */
+    const double* command; /* their command in effect: r, r_dot, u_ff rows of nq */
     int64_t nl;               /* links with a load torque (0: none) */
     const int64_t* l_dof;
     int64_t nf;               /* drives with a load-dependent friction (0: none) */
@@ -77,14 +78,13 @@ typedef struct {
     const double* coef;    /* mu / (alpha_m N) */
 } rh2_plant;
 
-/* n_steps physics steps. triplet: the quantised drives' command in effect over them,
-   3 rows of nq (r, r_dot, u_ff; NULL when nq = 0); loads: n_steps rows of nl generalized
-   forces (or NULL). The expressions are the Python loop's, operation for operation. */
-void rh2_steps(const rh2_plant* p, int64_t n_steps, const double* triplet,
-               const double* loads)
+/* n_steps physics steps with the quantised drives' command p->command in effect over
+   them; loads: n_steps rows of nl generalized forces (or NULL). The expressions are the
+   Python loop's, operation for operation. */
+void rh2_steps(const rh2_plant* p, int64_t n_steps, const double* loads)
 {
     const int64_t nq = p->nq;
-    if (nq > 0 && !triplet) return;
+    const double* triplet = p->command;
     for (int64_t j = 0; j < nq; ++j) {
         p->ctrl[p->q_ctrl[j] + 1] = triplet[nq + j];
         p->ctrl[p->q_ctrl[j] + 2] = triplet[2 * nq + j];
@@ -124,7 +124,7 @@ _P, _L = ctypes.c_void_p, ctypes.c_int64
 class _PlantStruct(ctypes.Structure):
     _fields_ = [("step", _P), ("model", _P), ("data", _P), ("qpos", _P), ("ctrl", _P),
                 ("qfrc", _P), ("frictionloss", _P),
-                ("nq", _L), ("q_rotor", _P), ("q_ctrl", _P), ("q_step", _P),
+                ("nq", _L), ("q_rotor", _P), ("q_ctrl", _P), ("q_step", _P), ("command", _P),
                 ("nl", _L), ("l_dof", _P),
                 ("nf", _L), ("f_rotor", _P), ("f_link", _P), ("f_dof", _P), ("inv", _P),
                 ("stiff", _P), ("backlash", _L), ("low", _P), ("high", _P), ("base", _P),
@@ -187,7 +187,7 @@ def _load() -> tuple[ctypes.CDLL, int] | None:
         lib = ctypes.CDLL(str(path))
     except (OSError, subprocess.SubprocessError):
         return None
-    lib.rh2_steps.argtypes = [ctypes.POINTER(_PlantStruct), _L, _P, _P]
+    lib.rh2_steps.argtypes = [ctypes.POINTER(_PlantStruct), _L, _P]
     lib.rh2_steps.restype = None
     return lib, ctypes.cast(lib_mj.mj_step, _P).value
 
@@ -229,10 +229,14 @@ class StepKernel:
         s.step, s.model, s.data = mj_step, model._address, data._address
         s.qpos, s.ctrl = ptr(data.qpos), ptr(data.ctrl)
         s.qfrc, s.frictionloss = ptr(data.qfrc_applied), ptr(model.dof_frictionloss)
-        self.n_quantised = 0
+        n_quantised = 0 if quantised is None else _intp(quantised[0]).size
+        self.command = np.zeros((3, n_quantised))
+        """The quantised drives' command in effect (rows r, ṙ, u_ff, motor side): write it
+        in place before :meth:`step`."""
+        s.command = ptr(self.command)
         if quantised is not None:
             rotor, ctrl, step = quantised
-            s.nq = self.n_quantised = _intp(rotor).size
+            s.nq = n_quantised
             s.q_rotor, s.q_ctrl, s.q_step = ptr(_intp(rotor)), ptr(_intp(ctrl)), ptr(_f64(step))
         self.n_load = _intp(load_dof).size
         s.nl, s.l_dof = self.n_load, ptr(_intp(load_dof))
@@ -249,28 +253,16 @@ class StepKernel:
         self._struct = s
         self._ref = ctypes.byref(s)
 
-    def step(self, n_steps: int, triplet: np.ndarray | None = None,
-             loads: np.ndarray | None = None) -> None:
-        """``n_steps`` physics steps.
-
-        ``triplet``: the quantised drives' command in effect over these steps, a C-ordered
-        float64 array of 3 × ``n_quantised`` values (r, ṙ, u_ff rows; required when there
-        are quantised drives); ``loads``: (n_steps, n_load) generalized forces on the load
-        dofs at each step, if given."""
-        command = None
-        if self.n_quantised:
-            if (triplet is None or triplet.size != 3 * self.n_quantised
-                    or triplet.dtype != np.float64 or not triplet.flags.c_contiguous):
-                raise ValueError(f"a C-ordered float64 command of {3 * self.n_quantised} "
-                                 f"values is required")
-            command = triplet.ctypes.data
+    def step(self, n_steps: int, loads: np.ndarray | None = None) -> None:
+        """``n_steps`` physics steps with :attr:`command` in effect (``loads``: (n_steps,
+        n_load) generalized forces on the load dofs at each step, if given)."""
         if loads is None:
-            self._fn(self._ref, n_steps, command, None)
+            self._fn(self._ref, n_steps, None)
             return
         rows = np.ascontiguousarray(loads, dtype=np.float64)
         if rows.shape != (n_steps, self.n_load):
             raise ValueError(f"loads of shape {rows.shape}, expected {(n_steps, self.n_load)}")
-        self._fn(self._ref, n_steps, command, rows.ctypes.data)
+        self._fn(self._ref, n_steps, rows.ctypes.data)
 
 
 def kernel() -> tuple[ctypes.CDLL, int] | None:

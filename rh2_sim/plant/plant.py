@@ -8,6 +8,7 @@ recorder need; it knows nothing about controllers.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from typing import Any
 
@@ -18,22 +19,11 @@ from rh2_sim.errors import ConfigError
 from rh2_sim.params.encoder import quantise_rad
 from rh2_sim.plant.drive import DriveElements
 from rh2_sim.plant.driver_law import DriverLaw
+from rh2_sim.plant.indexing import as_slice as _as_slice
 from rh2_sim.plant.native import StepKernel, kernel
 from rh2_sim.plant.thermal import HousingNodes, has_thermal
 
 __all__ = ["Plant"]
-
-
-def _as_slice(index: np.ndarray) -> slice | np.ndarray:
-    """An index array, flattened, as an equivalent slice when its entries are evenly spaced
-    (writes through a slice skip numpy's fancy indexing); otherwise the flat array."""
-    flat = np.asarray(index).reshape(-1)
-    if flat.size == 1:
-        return slice(int(flat[0]), int(flat[0]) + 1)
-    step = int(flat[1] - flat[0])
-    if step > 0 and np.all(np.diff(flat) == step):
-        return slice(int(flat[0]), int(flat[-1]) + 1, step)
-    return flat
 
 
 def _beyond_play(stretch: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.ndarray:
@@ -144,9 +134,22 @@ class Plant:
         """With a quantised motor encoder: the bus's :class:`~rh2_sim.bus.CommandBuffer`
         (attached by the closed loop), which says the command in effect at each step."""
         self._init_transmission(grid)
+        # the readings gather through flat intp indices (the same values, ≈ 2x cheaper
+        # than the (n_sim, n_joint) int32 arrays), then take the plant's shape
+        flat = functools.partial(np.ascontiguousarray, dtype=np.intp)
+        self._link_sensor_i = flat(self.link_sensor_adr.reshape(-1))
+        self._link_dof_i = flat(self.link_dof.reshape(-1))
+        self._current_i = flat(self.current_adr.reshape(-1))
+        self._integrator_i = flat(self.integrator_adr.reshape(-1))
+        self._tendon_i = flat(np.reshape(self.tendon, -1))
         self._kernel = self._step_kernel()
         self._timestep_s = float(model.opt.timestep)
         self._segments: tuple[Any, dict] = (None, {})
+        if self._kernel is not None and self._any_motor_quantised:
+            self._native_ctrl_span = slice(int(self._mq_all_adr.min()),
+                                           int(self._mq_all_adr.max()) + 1)
+            self._native_grid = (self._kernel.command.reshape((3, *self.shape))
+                                 if self._all_motor_quantised else None)
         """The compiled per-physics-step loop (:mod:`rh2_sim.plant.native`) when the drives
         need work between physics steps and it is available; ``None``: the Python loops."""
         self.law = DriverLaw(self.gear_ratio, self.ff_accel_gain, self.ff_velocity_gain,
@@ -281,26 +284,24 @@ class Plant:
         """:meth:`_quantised_steps` in compiled code (:mod:`rh2_sim.plant.native`,
         bit-identical): one call per run of steps over which no drive's command in effect
         changes (the command is taken at the run's first step, as the Python loop does)."""
-        ctrl, run, adr = self.data.ctrl, self._kernel, self._mq_all_adr
-        sent = ctrl[adr]
+        ctrl, run, span = self.data.ctrl, self._kernel, self._native_ctrl_span
+        sent = ctrl[span].copy()  # only the loop writes controls until it ends
         step = int(round(self.data.time / self._timestep_s))
         if self._segments[0] is not commands:
             self._segments = (commands, {})
-        cyc = commands.timing.cycle_steps
-        key = (step % cyc, n_steps)
+        key = (step % commands.timing.cycle_steps, n_steps)
         runs = self._segments[1].get(key)
         if runs is None:
             runs = self._segments[1][key] = self._command_runs(commands, step, n_steps)
-        everything = self._all_motor_quantised
+        command, grid = run.command, self._native_grid
         for k, length in runs:
             triplet = commands.in_effect(step + k)
-            if everything and triplet.flags.c_contiguous:
-                command = triplet
+            if grid is not None:
+                grid[...] = triplet
             else:
-                command = np.ascontiguousarray(triplet.reshape(3, -1)[:, self._mq_flat])
-            run.step(length, command,
-                     None if load_forces is None else load_forces[k:k + length])
-        ctrl[adr] = sent
+                command[...] = triplet.reshape(3, -1)[:, self._mq_flat]
+            run.step(length, None if load_forces is None else load_forces[k:k + length])
+        ctrl[span] = sent
 
     def _command_runs(self, commands: Any, step: int, n_steps: int) -> tuple:
         """The runs (first step offset, length) of ``n_steps`` steps from ``step`` over
@@ -391,7 +392,7 @@ class Plant:
         if self._any_motor_quantised:
             self._quantised_steps(len(tau_nm), -np.reshape(tau_nm, (len(tau_nm), -1)))
         elif self._load_friction and self._kernel is not None:
-            self._kernel.step(len(tau_nm), None, -np.reshape(tau_nm, (len(tau_nm), -1)))
+            self._kernel.step(len(tau_nm), -np.reshape(tau_nm, (len(tau_nm), -1)))
         else:
             for force in -np.reshape(tau_nm, (len(tau_nm), -1)):
                 qfrc[index] = force
@@ -420,9 +421,9 @@ class Plant:
     def _raw_encoder(self) -> np.ndarray:
         """θ_l(t − T_sc) [rad], not quantised."""
         if self._encoder_source == "sensor":
-            return self.data.sensordata[self.link_sensor_adr]
+            return self.data.sensordata[self._link_sensor_i].reshape(self.shape)
         if self._encoder_source == "state":
-            return self.data.qpos[self.link_qpos]
+            return self.data.qpos[self._link_qpos_i].reshape(self.shape)
         reading = self.data.sensordata[self.link_sensor_adr]
         return np.where(self._encoder_from_state, self.data.qpos[self.link_qpos], reading)
 
@@ -459,15 +460,15 @@ class Plant:
 
     def link_position(self) -> np.ndarray:
         """θ_l [rad]."""
-        return self.data.qpos[self.link_qpos]
+        return self.data.qpos[self._link_qpos_i].reshape(self.shape)
 
     def link_velocity(self) -> np.ndarray:
         """dθ_l/dt [rad/s]."""
-        return self.data.qvel[self.link_dof]
+        return self.data.qvel[self._link_dof_i].reshape(self.shape)
 
     def motor_position(self) -> np.ndarray:
         """θ_m [rad, motor side]."""
-        return self.data.qpos[self.rotor_qpos]
+        return self.data.qpos[self._rotor_qpos_i].reshape(self.shape)
 
     def motor_encoder(self) -> np.ndarray:
         """What the drivers' position loop reads: q(θ_m) [rad, motor side] (θ_m where the
@@ -481,11 +482,11 @@ class Plant:
 
     def motor_velocity(self) -> np.ndarray:
         """dθ_m/dt [rad/s, motor side]."""
-        return self.data.qvel[self.rotor_dof]
+        return self.data.qvel[self._rotor_dof_i].reshape(self.shape)
 
     def current_a(self) -> np.ndarray:
         """Armature current i [A] (MuJoCo's current divided by the K_t/K_b scale)."""
-        return self.data.act[self.current_adr] / self.scale
+        return self.data.act[self._current_i].reshape(self.shape) / self.scale
 
     def winding_temperature_c(self) -> np.ndarray:
         """Winding temperature T_w [°C] (:mod:`rh2_sim.plant.thermal`); raises when the
@@ -496,15 +497,16 @@ class Plant:
 
     def driver_integrator(self) -> np.ndarray:
         """The driver's integral state ∫(r − θ_m) dt [rad·s] (0 where it has none)."""
-        return self.law.integrator(self.data.act[self.integrator_adr])
+        return self.law.integrator(self.data.act[self._integrator_i].reshape(self.shape))
 
     def spring_torque_nm(self) -> np.ndarray:
         """Flexible torque τ_fl = c (θ_m/N − θ_l) at the joint [N·m] (with backlash b:
         c times the part of θ_m/N − θ_l beyond ±b/2, 0 inside the play)."""
         if self._backlash:
-            return self.stiffness * _beyond_play(self.data.ten_length[self.tendon],
-                                                 self._play_low, self._play_high)
-        return self.stiffness * self.data.ten_length[self.tendon]
+            return self.stiffness * _beyond_play(
+                self.data.ten_length[self._tendon_i].reshape(self.shape),
+                self._play_low, self._play_high)
+        return self.stiffness * self.data.ten_length[self._tendon_i].reshape(self.shape)
 
     # -- transmission: backlash and load-dependent friction (docs/plant.md) -----------------
     def _init_transmission(self, grid: np.ndarray) -> None:

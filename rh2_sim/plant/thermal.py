@@ -31,6 +31,7 @@ import mujoco
 import numpy as np
 
 from rh2_sim.params.thermal import ThermalConditions, ThermalParams
+from rh2_sim.plant.indexing import as_slice
 
 __all__ = ["DriveThermal", "HousingNodes", "mujoco_thermal"]
 
@@ -86,12 +87,13 @@ class HousingNodes:
         self.ambient_c = get(thermal, lambda th: th.conditions.ambient_c)
         self.initial_c = get(thermal, lambda th: th.conditions.initial_temperature_c)
         self.limit_c = get(thermal, lambda th: th.params.max_winding_temperature_c)
-        # hot path: views into MuJoCo's arrays, flat indices, the steady-state weights and
-        # the decay factor of each interval length used (one per control period)
-        self._dynprm = model.actuator_dynprm
+        # hot path: views into MuJoCo's arrays (slices where the drives' entries are evenly
+        # spaced), the steady-state weights and the decay factor of each interval length
+        # used (one per control period)
+        self._dynprm = model.actuator_dynprm[:, _DYNPRM_AMBIENT]
         self._act = data.act
-        self._ambient_index = (np.asarray(actuators).reshape(-1), _DYNPRM_AMBIENT)
-        self._act_index = np.asarray(temperature_adr).reshape(-1)
+        self._ambient_index = as_slice(actuators)
+        self._act_index = as_slice(temperature_adr)
         self._w_winding = self.r2 / (self.r1 + self.r2)
         self._ambient_term = self.r1 * self.ambient_c / (self.r1 + self.r2)
         self._decay: dict[float, np.ndarray] = {}

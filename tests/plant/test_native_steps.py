@@ -96,10 +96,3 @@ def test_rh2_sim_native_0_turns_the_compiled_loop_off(monkeypatch):
     assert native._load.__wrapped__() is None
     monkeypatch.setenv("RH2_SIM_NATIVE", "1")
     assert native._load.__wrapped__() is not None
-
-
-def test_a_command_of_the_wrong_size_is_refused():
-    plant = build_fixture(JointFixtureParams(actuator=_actuator(2000)),
-                          BusParams(sensor_delay_s=0.0, actuator_delay_s=0.0))
-    with pytest.raises(ValueError, match="C-ordered float64 command of 3 values"):
-        plant._kernel.step(1, np.zeros(2))
