@@ -142,6 +142,8 @@ class Plant:
         self._current_i = flat(self.current_adr.reshape(-1))
         self._integrator_i = flat(self.integrator_adr.reshape(-1))
         self._tendon_i = flat(np.reshape(self.tendon, -1))
+        self._command_index = tuple(_as_slice(a) for a in self._triplet_adr)
+        """Where :meth:`set_command` writes r, ṙ, u_ff (slices where evenly spaced)."""
         self._kernel = self._step_kernel()
         self._timestep_s = float(model.opt.timestep)
         self._segments: tuple[Any, dict] = (None, {})
@@ -370,10 +372,10 @@ class Plant:
         The driver tracks r = N v on the motor encoder with N dv/dt, N d²v/dt² feedforward.
         """
         r, r_dot, u_ff = self.law.controls(position_rad, velocity_rad_s, acceleration_rad_s2)
-        ctrl = self.data.ctrl
-        ctrl[self.ctrl_adr] = r
-        ctrl[self.ctrl_adr + 1] = r_dot
-        ctrl[self.ctrl_adr + 2] = u_ff
+        ctrl, (pos, vel, ff) = self.data.ctrl, self._command_index
+        ctrl[pos] = r.reshape(-1)
+        ctrl[vel] = r_dot.reshape(-1)
+        ctrl[ff] = u_ff.reshape(-1)
 
     def set_voltage_modulation(self, u_m: np.ndarray) -> None:
         """Open-loop drivers: terminal voltage E·u_m, u_m clipped to the modulation limit."""
