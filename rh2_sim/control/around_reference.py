@@ -36,15 +36,14 @@ class AroundReference:
     def step(self, obs: Observation) -> DriveCommand:
         dev = obs.link_position_rad - obs.ref_measured.position_rad
         cmd = self.inner.step(Observation(obs.time_s, dev, obs.valid, self._zero, self._zero))
-        shape = np.shape(cmd.position_rad)
+        position = cmd.position_rad
+        shape = np.shape(position)
         ra = obs.ref_actuated
-        return DriveCommand(
-            position_rad=_shaped(ra.position_rad, shape) + cmd.position_rad,
-            velocity_rad_s=_shaped(ra.velocity_rad_s, shape),
-            acceleration_rad_s2=_shaped(ra.acceleration_rad_s2, shape),
-        )
+        return DriveCommand(_shaped(ra.position_rad, shape) + position,
+                            _shaped(ra.velocity_rad_s, shape),
+                            _shaped(ra.acceleration_rad_s2, shape))
 
 
 def _shaped(a: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
     """``a`` broadcast to ``shape`` (itself when it already has it: no view to build)."""
-    return a if np.shape(a) == shape else np.broadcast_to(a, shape)
+    return a if type(a) is np.ndarray and a.shape == shape else np.broadcast_to(a, shape)

@@ -26,6 +26,7 @@ from rh2_sim.control.limits import (
     check_setpoint_rate,
     drive_command,
     make_rate,
+    readonly_view,
 )
 
 __all__ = ["SetpointGains", "FeedbackController"]
@@ -88,11 +89,14 @@ class FeedbackController:
 
     def measurement(self, obs: Observation) -> np.ndarray:
         """This tick's link position [rad] (invalid samples held), shape ``self._shape``."""
-        return np.broadcast_to(self._hold(obs), self._shape).astype(float)
+        held = self._hold(obs)  # a fresh float array
+        if held.shape == self._shape:
+            return held
+        return np.broadcast_to(held, self._shape).astype(float)
 
     def reference_actuated(self, obs: Observation) -> np.ndarray:
         """θ_d(t + T_ca) [rad], shape ``self._shape``."""
-        return np.broadcast_to(obs.ref_actuated.position_rad, self._shape)
+        return readonly_view(obs.ref_actuated.position_rad, self._shape)
 
     def command(self, v: np.ndarray, obs: Observation) -> DriveCommand:
         """The drive command for set-point ``v`` [rad] with this controller's feedforward."""

@@ -35,6 +35,7 @@ __all__ = [
     "check_setpoint_rate",
     "make_rate",
     "PidCore",
+    "readonly_view",
 ]
 
 
@@ -89,6 +90,17 @@ def make_rate(source: str):
     return SetpointRate() if source == "setpoint" else None
 
 
+def readonly_view(a: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """``a`` as a read-only array of ``shape`` sharing its memory: ``np.broadcast_to``'s
+    result, built without its checks when ``a`` already is an array of that shape (a plain
+    read-only view, ≈ 0.4 instead of ≈ 2.5 µs; the controllers make several per tick)."""
+    if type(a) is np.ndarray and a.shape == shape:
+        view = a.view()
+        view.flags.writeable = False
+        return view
+    return np.broadcast_to(a, shape)
+
+
 def drive_command(v: np.ndarray, ref_actuated: Reference, rate=None) -> DriveCommand:
     """Set-point v [rad] with a velocity and acceleration feedforward.
 
@@ -104,8 +116,8 @@ def drive_command(v: np.ndarray, ref_actuated: Reference, rate=None) -> DriveCom
     # read-only broadcast views: the loop copies the command into its own buffers
     return DriveCommand(
         position_rad=v,
-        velocity_rad_s=np.broadcast_to(ref_actuated.velocity_rad_s, shape),
-        acceleration_rad_s2=np.broadcast_to(ref_actuated.acceleration_rad_s2, shape),
+        velocity_rad_s=readonly_view(ref_actuated.velocity_rad_s, shape),
+        acceleration_rad_s2=readonly_view(ref_actuated.acceleration_rad_s2, shape),
     )
 
 
@@ -156,11 +168,12 @@ class PidCore:
         de = self._diff.update(e) if self.kd != 0.0 else 0.0
         fixed = base + self.kp * e + self.kd * de
         trial = self.integral + e * self._dt_s
-        v_try = fixed + self.ki * trial
-        v_sat = saturate(v_try, reference, self.correction_limit_rad, self.position_limit_rad)
         if self.ki == 0.0:
-            integral = trial  # nothing pushes: no wind-up to stop
+            integral = trial  # nothing pushes: no wind-up to stop (no trial output needed)
         else:
+            v_try = fixed + self.ki * trial
+            v_sat = saturate(v_try, reference, self.correction_limit_rad,
+                             self.position_limit_rad)
             push = self.ki * e
             windup = ((v_try > v_sat) & (push > 0)) | ((v_try < v_sat) & (push < 0))
             integral = np.where(windup, self.integral, trial)

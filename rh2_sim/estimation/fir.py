@@ -31,6 +31,8 @@ class CausalFir:
         self._ring_w = np.empty((n, n))
         for h in range(n):
             self._ring_w[h, (h - np.arange(n)) % n] = self._w
+        self._ring_w_col = self._ring_w[:, :, np.newaxis]  # row h as a column (n, 1)
+        self._flat: np.ndarray | None = None  # the buffer as (n, size), a view
 
     @property
     def weights(self) -> np.ndarray:
@@ -50,15 +52,20 @@ class CausalFir:
     def update(self, x: np.ndarray) -> np.ndarray:
         """Push sample ``x`` (any fixed shape) and return the filtered value, same shape."""
         x = np.asarray(x, dtype=float)
-        n = self._w.size
-        if self._buf is None or self._buf.shape[1:] != x.shape:
-            self._buf = np.repeat(x[np.newaxis], n, axis=0)
-            self._head = 0
+        buf = self._buf
+        if buf is None or buf.shape[1:] != x.shape:
+            n = self._w.size
+            buf = self._buf = np.repeat(x[np.newaxis], n, axis=0)
+            self._flat = buf.reshape(n, -1)
+            self._head = head = 0
         else:
-            self._head = (self._head + 1) % n
-            self._buf[self._head] = x
+            head = self._head + 1
+            if head == self._w.size:
+                head = 0
+            self._head = head
+            buf[head] = x
         # Σ_j w_j x_j as a running sum over the taps (slot order), not a BLAS product or a
         # pairwise reduction: every column is summed in the same order whatever the number
         # of columns, so a sample's result does not depend on how samples are batched.
-        terms = self._ring_w[self._head][:, None] * self._buf.reshape(n, -1)
-        return np.cumsum(terms, axis=0)[-1].reshape(x.shape)
+        terms = self._ring_w_col[head] * self._flat
+        return terms.cumsum(axis=0)[-1].reshape(x.shape)

@@ -40,6 +40,10 @@ def _beyond_play(stretch: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.n
     return stretch - np.minimum(np.maximum(stretch, low), high)
 
 
+def _intp(index: np.ndarray) -> np.ndarray:
+    return np.asarray(index, dtype=np.intp)
+
+
 def _ids(model: mujoco.MjModel, objtype: mujoco.mjtObj, names: np.ndarray) -> np.ndarray:
     return np.vectorize(lambda n: mujoco.mj_name2id(model, objtype, n), otypes=[int])(names)
 
@@ -79,20 +83,22 @@ class Plant:
         rotor_j = _ids(m, mujoco.mjtObj.mjOBJ_JOINT, name(grid, "rotor_joint"))
         motor_a = _ids(m, mujoco.mjtObj.mjOBJ_ACTUATOR, name(grid, "motor_actuator"))
         sens = _ids(m, mujoco.mjtObj.mjOBJ_SENSOR, name(grid, "link_sensor"))
-        self.link_qpos = m.jnt_qposadr[link_j]
-        self.link_dof = m.jnt_dofadr[link_j]
-        self.rotor_qpos = m.jnt_qposadr[rotor_j]
-        self.rotor_dof = m.jnt_dofadr[rotor_j]
+        # index arrays as intp: numpy indexes with them ≈ 3× faster than with MuJoCo's int32
+        self.link_qpos = _intp(m.jnt_qposadr[link_j])
+        self.link_dof = _intp(m.jnt_dofadr[link_j])
+        self.rotor_qpos = _intp(m.jnt_qposadr[rotor_j])
+        self.rotor_dof = _intp(m.jnt_dofadr[rotor_j])
         self.motor_actuator = motor_a
-        self.ctrl_adr = m.actuator_ctrladr[motor_a]
+        self.ctrl_adr = _intp(m.actuator_ctrladr[motor_a])
         # dcmotor activations: [integrator (if the driver has K_I), winding temperature
         # (if thermal), current]
         actnum = m.actuator_actnum[motor_a]
         thermal = has_thermal(m, motor_a)
-        self.current_adr = m.actuator_actadr[motor_a] + actnum - 1
-        self.integrator_adr = np.where(actnum - thermal > 1, m.actuator_actadr[motor_a], -1)
+        self.current_adr = _intp(m.actuator_actadr[motor_a] + actnum - 1)
+        self.integrator_adr = _intp(np.where(actnum - thermal > 1, m.actuator_actadr[motor_a],
+                                             -1))
         self._has_integrator = self.integrator_adr >= 0
-        self.link_sensor_adr = m.sensor_adr[sens]
+        self.link_sensor_adr = _intp(m.sensor_adr[sens])
         self.link_sensor_id = sens
         self.sensor_delay_steps = np.vectorize(lambda el: el.sensor_delay_steps, otypes=[int])(grid)
         self._encoder_from_state = self.sensor_delay_steps == 0
@@ -100,6 +106,9 @@ class Plant:
         self._encoder_source = ("state" if self._encoder_from_state.all() else
                                 "sensor" if not self._encoder_from_state.any() else "mixed")
         self._triplet_adr = np.stack([self.ctrl_adr, self.ctrl_adr + 1, self.ctrl_adr + 2])
+        self._ctrl_index = tuple(_as_slice(a) for a in self._triplet_adr)
+        """Where :meth:`set_command` writes r, ṙ, u_ff in ``ctrl`` (flat order; slices when
+        evenly spaced: a write through a slice skips numpy's fancy indexing)."""
         self.closed_loop = bool(grid.flat[0].closed_loop)
         maps = name(grid, "motor_map")
         get = np.vectorize(lambda mm, attr: getattr(mm, attr), otypes=[float])
@@ -111,7 +120,7 @@ class Plant:
         self.voltage_limit = get(maps, "voltage_limit")
         self.supply_scaled = get(maps, "supply_scaled")
         tendon = _ids(m, mujoco.mjtObj.mjOBJ_TENDON, name(grid, "spring_tendon"))
-        self.tendon = tendon
+        self.tendon = tendon = _intp(tendon)
         self.stiffness = m.tendon_stiffness[tendon]
         self.resistance = m.actuator_gainprm[motor_a, 0]
         self._r_over_k = self.resistance / self.motor_constant
@@ -322,9 +331,10 @@ class Plant:
         """
         r, r_dot, u_ff = self.law.controls(position_rad, velocity_rad_s, acceleration_rad_s2)
         ctrl = self.data.ctrl
-        ctrl[self.ctrl_adr] = r
-        ctrl[self.ctrl_adr + 1] = r_dot
-        ctrl[self.ctrl_adr + 2] = u_ff
+        pos, vel, ff = self._ctrl_index
+        ctrl[pos] = r.reshape(-1)
+        ctrl[vel] = r_dot.reshape(-1)
+        ctrl[ff] = u_ff.reshape(-1)
 
     def set_voltage_modulation(self, u_m: np.ndarray) -> None:
         """Open-loop drivers: terminal voltage E·u_m, u_m clipped to the modulation limit."""

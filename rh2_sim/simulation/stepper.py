@@ -48,6 +48,14 @@ def _check_mujoco_reset(plant: Plant, seen: int, t: float, raise_on_divergence: 
     return int(w.number)
 
 
+def _max_abs(values: np.ndarray) -> float:
+    """max |values| (NaN if any is NaN), without ``ndarray.max``'s Python wrapper."""
+    return _maximum_reduce(np.abs(values), axis=None)
+
+
+_maximum_reduce = np.maximum.reduce
+
+
 def _runaway(values: np.ndarray, limit: float, quantity: str, unit: str, t: float,
              raise_on_divergence: bool) -> np.ndarray | None:
     """None if every |value| <= limit; else raise, or return the mask of runaway drives."""
@@ -62,6 +70,15 @@ def _runaway(values: np.ndarray, limit: float, quantity: str, unit: str, t: floa
             f"{values[i, j]:.3g} {unit} (limit ±{limit:g} {unit})",
             time_s=t, where=f"drive ({i}, {j})")
     return bad
+
+
+def _scalar_instants(reference: ReferenceSignal, shape: tuple[int, int], t_sc: np.ndarray,
+                     t_ca: np.ndarray) -> bool:
+    """True when the reference may be asked at float instants t ∓ T (one row, every drive
+    with the same T_sc and the same T_ca, a reference that declares ``scalar_instant``):
+    the same numbers as the arrays of instants, without forming and checking them."""
+    return (shape[0] == 1 and bool(getattr(reference, "scalar_instant", False))
+            and bool(np.all(t_sc == t_sc.flat[0])) and bool(np.all(t_ca == t_ca.flat[0])))
 
 
 class ClosedLoopStepper:
@@ -130,6 +147,8 @@ class ClosedLoopStepper:
         self.physics_step_s = timing.physics_step_s
         self.cycle_s = timing.cycle_s
         self._t_sc, self._t_ca = timing.sensor_delay_s, timing.actuator_delay_s
+        if _scalar_instants(reference, plant.shape, self._t_sc, self._t_ca):
+            self._t_sc, self._t_ca = float(self._t_sc.flat[0]), float(self._t_ca.flat[0])
         self.faults: FaultInjector | None = None
 
     def ticks_in(self, duration_s: float) -> int:
@@ -197,12 +216,15 @@ class ClosedLoopStepper:
         self.link_rad = link = plant.link_position()
         demand = self.voltage_demand = plant.driver_voltage_demand(self.commands.in_effect(step))
         self.voltage_modulation, self.saturated = plant.driver_modulation(demand)
-        for values, limit, quantity, unit in (
-                (link, RUNAWAY_LINK_RAD, "link angle θ_l", "rad"),
-                (plant.link_velocity(), RUNAWAY_LINK_RAD_S, "link velocity ω_l", "rad/s")):
-            bad = _runaway(values, limit, quantity, unit, t, self.raise_on_divergence)
-            if bad is not None:
-                self.diverged |= bad
+        velocity = plant.link_velocity()
+        # |x| <= limit is False for NaN too: one reduction per quantity covers both checks
+        if not (_max_abs(link) <= RUNAWAY_LINK_RAD and _max_abs(velocity) <= RUNAWAY_LINK_RAD_S):
+            for values, limit, quantity, unit in (
+                    (link, RUNAWAY_LINK_RAD, "link angle θ_l", "rad"),
+                    (velocity, RUNAWAY_LINK_RAD_S, "link velocity ω_l", "rad/s")):
+                bad = _runaway(values, limit, quantity, unit, t, self.raise_on_divergence)
+                if bad is not None:
+                    self.diverged |= bad
 
     def _replace_bad_command(self, obs: Observation, t: float) -> None:
         """A non-finite set-point: raise, or flag the drive and hold the reference there."""

@@ -63,6 +63,18 @@ class PlanReference:
         self._exponents = np.arange(6)
         self._shapes: dict[tuple[int, ...], tuple[int, ...]] = {}
 
+    def _at_instant(self, t_s: float, shape: tuple[int, ...]) -> Reference:
+        """The reference at one instant ``t_s`` [s] for every joint, shaped ``shape``."""
+        x = (t_s - self.t0_s) / self.h_s
+        k0 = min(max(math.floor(x), 0), self.n_t - 2)
+        s0 = min(max(x - k0, 0.0), 1.0)
+        out = self._table[k0] @ (s0 ** self._exponents)  # (n_joint, 3)
+        if x < 0.0 or x > self.n_t - 1:
+            out[:, 1:] = 0.0
+        rows = out.T.reshape(3, *shape) if shape[0] == 1 else \
+            np.broadcast_to(out.T[:, None, :], (3, *shape))
+        return Reference(rows[0], rows[1], rows[2])
+
     def _at(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         x = (t - self.t0_s) / self.h_s
         k = np.clip(np.floor(x).astype(int), 0, self.n_t - 2)
@@ -70,24 +82,24 @@ class PlanReference:
         held = (x < 0.0) | (x > self.n_t - 1)
         return k, s, held
 
-    def __call__(self, t_s: np.ndarray) -> Reference:
+    scalar_instant = True
+    """A float ``t_s`` is one instant for every joint: the result is shaped (1, n_joint),
+    the same numbers as for an array of that shape holding the instant (the closed loop
+    passes floats when every drive has the same bus delays,
+    :class:`~rh2_sim.simulation.stepper.ClosedLoopStepper`)."""
+
+    def __call__(self, t_s: np.ndarray | float) -> Reference:
         """Reference at ``t_s`` [s]: element (i, j) of the result is joint j at
         ``t_s[i, j]``; ``t_s`` broadcasts to (n_sim, n_joint)."""
+        if type(t_s) is float:
+            return self._at_instant(t_s, (1, self.n_joint))
         t = np.asarray(t_s, dtype=float)
         shape = self._shapes.get(t.shape)
         if shape is None:
             shape = self._shapes[t.shape] = np.broadcast_shapes(t.shape, (1, self.n_joint))
         first = float(t.flat[0]) if t.size else 0.0
         if t.size and (t.size == 1 or (t == first).all()):  # one instant for every joint
-            x = (first - self.t0_s) / self.h_s
-            k0 = min(max(math.floor(x), 0), self.n_t - 2)
-            s0 = min(max(x - k0, 0.0), 1.0)
-            out = self._table[k0] @ (s0 ** self._exponents)  # (n_joint, 3)
-            if x < 0.0 or x > self.n_t - 1:
-                out[:, 1:] = 0.0
-            rows = out.T.reshape(3, *shape) if shape[0] == 1 else \
-                np.broadcast_to(out.T[:, None, :], (3, *shape))
-            return Reference(rows[0], rows[1], rows[2])
+            return self._at_instant(first, shape)
         t = np.broadcast_to(t, shape)
         k, s, held = self._at(t)
         c = self._coef[k, np.broadcast_to(np.arange(self.n_joint), shape)]

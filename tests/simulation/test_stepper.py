@@ -167,3 +167,70 @@ def test_the_driver_law_acts_on_the_command_in_effect_not_the_last_sent():
                     recorders=(law,), raise_on_divergence=False,
                     fault_rng=np.random.default_rng(2))
     assert law.result() < 1e-12
+
+
+class _ArrayInstantsOnly:
+    """The same reference without ``scalar_instant``: asked at arrays of instants."""
+
+    def __init__(self, base):
+        self.base = base
+
+    def __call__(self, t_s):
+        assert not isinstance(t_s, float)
+        return self.base(t_s)
+
+
+def _smooth_plan_reference():
+    from rh2_sim.walk import PlanReference
+
+    t = np.arange(0.0, 0.3, 0.01)
+    w = 2 * np.pi * 3.0
+    q = 0.05 * np.sin(w * t)[:, None] * (1 - np.cos(2 * np.pi * t / 0.3))[:, None]
+    qd = np.gradient(q, t, axis=0)
+    return PlanReference(t, q, qd, np.gradient(qd, t, axis=0), time_offset_s=0.02)
+
+
+def test_plan_reference_at_a_float_instant_is_the_array_of_that_instant():
+    ref = _smooth_plan_reference()
+    for t in (-0.01, 0.0, 0.0213, 0.15, 0.3199, 0.33, 0.5):  # before, inside, after the plan
+        a, b = ref(t), ref(np.full((1, 1), t))
+        for name in ("position_rad", "velocity_rad_s", "acceleration_rad_s2"):
+            assert getattr(a, name).shape == (1, 1)
+            assert np.array_equal(getattr(a, name), getattr(b, name)), (t, name)
+
+
+def test_float_instants_give_the_closed_loop_of_arrays_of_instants_bit_for_bit():
+    """One row with common bus delays: the stepper asks a ``scalar_instant`` reference at
+    floats t ∓ T (no array formed); the i-PID around it records the same bits as when the
+    reference is asked at arrays of instants."""
+    from rh2_sim.control import make_controller
+    from rh2_sim.control.around_reference import AroundReference
+    from rh2_sim.simulation.stepper import _scalar_instants
+
+    bus = BusParams()
+    recs = []
+    for wrap in (False, True):
+        plant = build_fixture(JointFixtureParams(), bus, n_sim=1)
+        timing = BusTiming.build(bus, plant.shape, DT)
+        reference = _smooth_plan_reference()
+        assert _scalar_instants(reference, plant.shape, timing.sensor_delay_s,
+                                timing.actuator_delay_s)
+        controller = AroundReference(make_controller("ipid", {"setpoint_rate": "reference"}))
+        rec, _ = run_closed_loop(plant, controller,
+                                 _ArrayInstantsOnly(reference) if wrap else reference,
+                                 timing, EncoderNoise(5e-5, np.random.default_rng(0)), 0.35)
+        recs.append(rec)
+    for name in ("link_rad", "encoder_rad", "setpoint_rad", "voltage_modulation",
+                 "current_a", "spring_torque_nm", "reference_rad"):
+        assert np.array_equal(getattr(recs[0], name), getattr(recs[1], name)), name
+    assert np.ptp(recs[0].setpoint_rad) > 0.01  # the reference moved the joint
+
+
+def test_scalar_instants_only_for_one_row_with_common_delays():
+    from rh2_sim.simulation.stepper import _scalar_instants
+
+    ref, same = _smooth_plan_reference(), np.full((1, 3), 0.002)
+    assert _scalar_instants(ref, (1, 3), same, same)
+    assert not _scalar_instants(ref, (2, 3), np.full((2, 3), 0.002), np.full((2, 3), 0.002))
+    assert not _scalar_instants(ref, (1, 3), np.array([[0.002, 0.002, 0.0024]]), same)
+    assert not _scalar_instants(_ArrayInstantsOnly(ref), (1, 3), same, same)

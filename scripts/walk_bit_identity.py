@@ -1,0 +1,73 @@
+"""Check that a change to the walk's per-tick code leaves every recorded number unchanged.
+
+    python scripts/walk_bit_identity.py --save BEFORE.npz [--controller ipid] [--stabilizer]
+    python scripts/walk_bit_identity.py --compare BEFORE.npz [--controller ipid] [--stabilizer]
+
+Runs the default walk (``gaits/acyclic_step.toml``, the given controller, seed 0) and saves,
+or compares with ``np.array_equal`` (NaN equal to NaN), every array of its joint, body and
+sensor recordings (and the stabilizer's, when on) plus the final MuJoCo state. Run
+``--save`` on the code before the change and ``--compare`` after: the exit status is 1 and
+the differing arrays are listed when any bit moved.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import fields, replace
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def walk_arrays(controller: str, stabilizer: bool) -> dict[str, np.ndarray]:
+    """Every recorded array of one default walk, by a ``group.name`` key."""
+    from rh2_sim.planning import load_scenario, plan_gait
+    from rh2_sim.walk import WalkConfig, run_walk
+
+    scenario = load_scenario(ROOT / "gaits" / "acyclic_step.toml")
+    if stabilizer:
+        scenario = replace(scenario, stabilizer=replace(scenario.stabilizer, enabled=True))
+    plan = plan_gait(scenario)
+    result = run_walk(WalkConfig(scenario=scenario, controller=controller), plan)
+    out = {f"joints.{f.name}": getattr(result.joints, f.name) for f in fields(result.joints)}
+    out.update({f"bodies.{k}": v for k, v in result.bodies.arrays().items()})
+    out.update({f"sensors.{k}": v for k, v in result.sensors.arrays().items()})
+    if result.stabilizer is not None:
+        out.update({f"stabilizer.{f.name}": getattr(result.stabilizer, f.name)
+                    for f in fields(result.stabilizer)})
+    d = result.legs.plant.data
+    out.update({"final.qpos": d.qpos.copy(), "final.qvel": d.qvel.copy(),
+                "final.act": d.act.copy(), "final.ctrl": d.ctrl.copy()})
+    return {k: np.asarray(v) for k, v in out.items()}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    group = ap.add_mutually_exclusive_group(required=True)
+    group.add_argument("--save", type=Path, metavar="NPZ")
+    group.add_argument("--compare", type=Path, metavar="NPZ")
+    ap.add_argument("--controller", default="ipid")
+    ap.add_argument("--stabilizer", action="store_true", help="the balance stabilizer on")
+    args = ap.parse_args()
+    arrays = walk_arrays(args.controller, args.stabilizer)
+    if args.save is not None:
+        np.savez(args.save, **arrays)
+        print(f"{len(arrays)} arrays -> {args.save}")
+        return 0
+    before = dict(np.load(args.compare))
+    differ = sorted(k for k in before.keys() | arrays.keys()
+                    if k not in before or k not in arrays
+                    or not np.array_equal(before[k], arrays[k], equal_nan=before[k].dtype.kind
+                                          in "fc"))
+    for k in differ:
+        print(f"DIFFERS: {k}")
+    print(f"{len(arrays)} arrays compared: "
+          + ("bit-identical" if not differ else f"{len(differ)} differ"))
+    return 1 if differ else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
