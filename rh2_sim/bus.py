@@ -102,21 +102,24 @@ class EncoderNoise:
         self.rng = rng
         self.block_values = block_values
         self._cache: np.ndarray | None = None
+        self._scaled = np.empty(0)
         self._next = 0
 
     def __call__(self, reading_rad: np.ndarray) -> np.ndarray:
         """``reading_rad`` plus one fresh noise sample per element."""
-        shape = np.shape(reading_rad)
+        shape = reading_rad.shape if type(reading_rad) is np.ndarray else np.shape(reading_rad)
         cache = self._cache
         if cache is None or self._next == cache.shape[0] or cache.shape[1:] != shape:
             if cache is not None and self._next < cache.shape[0]:
                 raise ValueError("EncoderNoise: the reading's shape changed mid-block")
             ticks = max(1, min(256, self.block_values // max(1, int(np.prod(shape)))))
             cache = self._cache = self.rng.standard_normal((ticks, *shape))
+            # σ times the draws for the whole block at once: the same products as tick by tick
+            self._scaled = self.sigma_rad * cache
             self._next = 0
-        draw = cache[self._next]
+        noise = self._scaled[self._next]
         self._next += 1
-        return reading_rad + self.sigma_rad * draw
+        return reading_rad + noise
 
 
 class PerRowNoise:

@@ -526,8 +526,14 @@ class Plant:
         voltage], shape (n_sim, n_joint); ``V' / voltage_limit`` is the demand relative to
         the clamp.
         """
-        return self.law.voltage_demand(controls, self.motor_encoder(), self.motor_velocity(),
-                                       self.driver_integrator())
+        return self.law.voltage_demand(controls, *self.driver_law_inputs())
+
+    def driver_law_inputs(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """What the drivers' voltage law reads from the state besides the controls: the
+        motor encoder q(θ_m) [rad], θ̇_m [rad/s] and the integral state [rad·s] (0 where
+        there is none), each (n_sim, n_joint): ``law.voltage_demand(controls, *inputs)``
+        is :meth:`driver_voltage_demand` (element-wise, so also over stacked ticks)."""
+        return self.motor_encoder(), self.motor_velocity(), self.driver_integrator()
 
     def driver_modulation(self, demand_v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The driver's output for the demand ``demand_v`` [V, MuJoCo side]: the voltage

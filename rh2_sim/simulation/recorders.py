@@ -50,6 +50,16 @@ class JointRecorder:
         self._load = stepper.load
         if self._load is None:
             self.load[:] = 0.0
+        # the drivers' law (u_m, clamp) is evaluated over blocks of ticks from its inputs
+        # noted at each tick: element-wise, the same numbers as tick by tick
+        block = (min(self.law_block_ticks, n_tick), *stepper.shape)
+        self._law_controls = np.empty((3, *block))
+        self._law_inputs = tuple(np.empty(block) for _ in range(3))
+        self._law_from = 0  # first tick whose law is not evaluated yet
+        self._recorded = 0
+
+    law_block_ticks = 256
+    """Ticks of driver-law inputs kept before they are evaluated together."""
 
     def record(self, k: int, stepper: ClosedLoopStepper) -> None:
         plant = stepper.plant
@@ -57,18 +67,34 @@ class JointRecorder:
         self.encoder[k] = stepper.encoder_rad
         np.divide(plant.motor_position(), plant.gear_ratio, out=self.motor[k])
         self.current[k] = plant.current_a()
-        self.u_m[k] = stepper.voltage_modulation
         self.spring[k] = plant.spring_torque_nm()
         if self._load is not None:
             self.load[k] = self._load(stepper.t_s)
         self.setpoint[k] = stepper.setpoint[0]
-        self.saturated[k] = stepper.saturated
+        slot = k - self._law_from
+        self._law_controls[:, slot] = stepper.controls_in_effect
+        encoder, velocity, integral = self._law_inputs
+        encoder[slot], velocity[slot], integral[slot] = plant.driver_law_inputs()
+        self._recorded = k + 1
+        if slot + 1 == encoder.shape[0]:
+            self._evaluate_law(k + 1)
         if self._faults:
             self.valid[k] = stepper.sample_valid
             self.delivered[k] = stepper.command_delivered
 
+    def _evaluate_law(self, stop: int) -> None:
+        """u_m and the clamp flag of ticks [first not evaluated, ``stop``)."""
+        start, n = self._law_from, stop - self._law_from
+        if n > 0:
+            law = self.stepper.plant.law
+            demand = law.voltage_demand(self._law_controls[:, :n],
+                                        *(a[:n] for a in self._law_inputs))
+            self.u_m[start:stop], self.saturated[start:stop] = law.modulation(demand)
+        self._law_from = stop
+
     def result(self) -> Recording:
         """The recording; θ_d at the ticks is evaluated once over the whole tick grid."""
+        self._evaluate_law(self._recorded)
         reference = np.empty(self.link.shape)
         reference[:] = self.stepper.reference(
             np.broadcast_to(self.time_s[:, None, None], reference.shape)).position_rad

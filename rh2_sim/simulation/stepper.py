@@ -87,7 +87,9 @@ class ClosedLoopStepper:
     A tick k (t_k = k · cycle) is :meth:`send` then :meth:`advance` (:meth:`tick` does
     both): :meth:`send` reads the delayed encoder through the bus, runs the controller,
     writes its command into the drivers and the bus's :class:`~rh2_sim.bus.CommandBuffer`
-    and evaluates the drivers' voltage law for the command in effect; :meth:`advance` steps
+    and notes the command in effect (the drivers' voltage law for it is evaluated when
+    :attr:`voltage_demand`, :attr:`voltage_modulation` or :attr:`saturated` is first read
+    before :meth:`advance`); :meth:`advance` steps
     the physics over one control period. Between the two the state is the tick's, and the
     attributes below hold what the tick computed (recorders read them there).
 
@@ -109,13 +111,10 @@ class ClosedLoopStepper:
     [rad, rad/s, rad/s²] (non-finite set-points replaced by the actuation-time reference)."""
     link_rad: np.ndarray
     """True link angle θ_l at the tick [rad]."""
-    voltage_demand: np.ndarray
-    """The drivers' voltage demand before the clamp [V, MuJoCo side]
-    (:meth:`~rh2_sim.plant.Plant.driver_voltage_demand`)."""
-    voltage_modulation: np.ndarray
-    """u_m after the clamp [-]."""
-    saturated: np.ndarray
-    """True where the driver's voltage is clamped."""
+    controls_in_effect: np.ndarray
+    """The motor-side controls (r, ṙ, u_ff) the drivers use at the tick, shape
+    (3, n_sim, n_joint) (:meth:`~rh2_sim.bus.CommandBuffer.in_effect`; valid until the next
+    :meth:`send`)."""
     sample_valid: np.ndarray
     """False where the controller got no valid encoder sample this tick."""
     command_delivered: np.ndarray
@@ -173,6 +172,8 @@ class ClosedLoopStepper:
         self.diverged = np.zeros(shape, dtype=bool)
         self.setpoint = np.empty((3, *shape))
         self._resets = int(plant.data.warning[_BAD_QACC].number)
+        self._law: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._law_open = False
         self._step = 0
         self.t_s = 0.0
 
@@ -182,8 +183,8 @@ class ClosedLoopStepper:
         self.advance()
 
     def send(self, k: int) -> None:
-        """At t_k: sense through the bus, run the controller, send its command, evaluate the
-        drivers' voltage law; check for runaways. The physics does not move."""
+        """At t_k: sense through the bus, run the controller, send its command, note the
+        command in effect; check for runaways. The physics does not move."""
         plant, faults, parts = self.plant, self.faults, self.setpoint
         step = k * self.cycle_steps
         t = step * self.physics_step_s
@@ -214,8 +215,9 @@ class ClosedLoopStepper:
             plant.restore_commands(previous, ~self.command_delivered)
         self.commands.push(step, plant.command_triplets())
         self.link_rad = link = plant.link_position()
-        demand = self.voltage_demand = plant.driver_voltage_demand(self.commands.in_effect(step))
-        self.voltage_modulation, self.saturated = plant.driver_modulation(demand)
+        self.controls_in_effect = self.commands.in_effect(step)
+        self._law = None  # the drivers' law at this tick, evaluated when first read
+        self._law_open = True
         velocity = plant.link_velocity()
         # |x| <= limit is False for NaN too: one reduction per quantity covers both checks
         if not (_max_abs(link) <= RUNAWAY_LINK_RAD and _max_abs(velocity) <= RUNAWAY_LINK_RAD_S):
@@ -225,6 +227,38 @@ class ClosedLoopStepper:
                 bad = _runaway(values, limit, quantity, unit, t, self.raise_on_divergence)
                 if bad is not None:
                     self.diverged |= bad
+
+    @property
+    def voltage_demand(self) -> np.ndarray:
+        """The drivers' voltage demand before the clamp at the tick [V, MuJoCo side]
+        (:meth:`~rh2_sim.plant.Plant.driver_voltage_demand` for
+        :attr:`controls_in_effect`)."""
+        return self._driver_law()[0]
+
+    @property
+    def voltage_modulation(self) -> np.ndarray:
+        """u_m after the clamp at the tick [-]."""
+        return self._driver_law()[1]
+
+    @property
+    def saturated(self) -> np.ndarray:
+        """True where the driver's voltage is clamped at the tick."""
+        return self._driver_law()[2]
+
+    def _driver_law(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(demand, u_m, clamped) of this tick, evaluated at the first read between
+        :meth:`send` and :meth:`advance` (the state is then the tick's): nothing in the
+        loop needs them, so a tick whose recorders do not read them does not pay for them
+        (the joint recorder evaluates the law once over all ticks,
+        :class:`~rh2_sim.simulation.recorders.JointRecorder`)."""
+        law = self._law
+        if law is None:
+            if not self._law_open:
+                raise RuntimeError("the drivers' law of a tick is read between the "
+                                   "stepper's send and advance")
+            demand = self.plant.driver_voltage_demand(self.controls_in_effect)
+            law = self._law = (demand, *self.plant.driver_modulation(demand))
+        return law
 
     def _replace_bad_command(self, obs: Observation, t: float) -> None:
         """A non-finite set-point: raise, or flag the drive and hold the reference there."""
@@ -246,6 +280,7 @@ class ClosedLoopStepper:
         exact physics steps, :class:`~rh2_sim.simulation.pushes.PushSchedule`); flag a
         MuJoCo reset."""
         plant, cyc, step = self.plant, self.cycle_steps, self._step
+        self._law_open = False
         pushes = self.pushes
         if pushes is not None and pushes.touches(step, cyc):
             pushes.step(plant, step, cyc)

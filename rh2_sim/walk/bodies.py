@@ -80,6 +80,9 @@ class BodyRecording:
                 if isinstance(getattr(self, f.name), np.ndarray)}
 
 
+_sum = np.add.reduce
+
+
 class BodyRecorder:
     """Fills a :class:`BodyRecording` from the stepper's plant (a walk's legs: one MuJoCo
     model with a ``trunk`` body, ``left_sole``/``right_sole`` sites and geoms and the
@@ -108,24 +111,30 @@ class BodyRecorder:
         self._xpos, self._xquat = data.xpos[1:], data.xquat[1:]
         self._site_xpos, self._com = data.site_xpos, data.subtree_com[self.trunk]
         self._xmat = data.xmat
+        a, b = (int(i) for i in self.sites)
+        self._soles = (data.site_xpos[a:a + 2] if b == a + 1 else None)
+        """The two sole sites as one view when their ids are consecutive (no gather)."""
+        self._trunk_zz = data.xmat[self.trunk, 8:9]  # cos(tilt): the trunk's z·z
+        self._left_geom, self._right_geom = (int(g) for g in self.sole_geoms)
 
     def record(self, k: int, stepper: ClosedLoopStepper) -> None:
         """Keep tick ``k`` of the data's current state."""
         d = self.d
         self.pos[k] = self._xpos
         self.quat[k] = self._xquat
-        self.soles[k] = self._site_xpos[self.sites]
+        self.soles[k] = self._site_xpos[self.sites] if self._soles is None else self._soles
         self.com[k] = self._com
-        self.tilt[k] = np.arccos(min(max(self._xmat[self.trunk, 8], -1.0), 1.0))
+        self.tilt[k] = np.arccos(min(max(float(self._trunk_zz[0]), -1.0), 1.0))
         if d.ncon:
             con = d.contact
             geom = con.geom
-            other = np.where(geom[:, 0] == self.floor, geom[:, 1], geom[:, 0])
+            first = geom[:, 0]
+            other = np.where(first == self.floor, geom[:, 1], first)
             # elliptic cones: the first row of a contact's constraint block is its normal
             normal = d.efc_force[con.efc_address]
-            left, right = other == self.sole_geoms[0], other == self.sole_geoms[1]
-            self.fn[k, 0] = normal[left].sum()
-            self.fn[k, 1] = normal[right].sum()
+            left, right = other == self._left_geom, other == self._right_geom
+            self.fn[k, 0] = _sum(normal[left])  # ndarray.sum without its Python wrapper
+            self.fn[k, 1] = _sum(normal[right])
             foreign = other[~(left | right)]
             if foreign.size:
                 self.foreign[k] = self.m.geom_bodyid[foreign[0]]

@@ -234,3 +234,49 @@ def test_scalar_instants_only_for_one_row_with_common_delays():
     assert not _scalar_instants(ref, (2, 3), np.full((2, 3), 0.002), np.full((2, 3), 0.002))
     assert not _scalar_instants(ref, (1, 3), np.array([[0.002, 0.002, 0.0024]]), same)
     assert not _scalar_instants(_ArrayInstantsOnly(ref), (1, 3), same, same)
+
+
+class _LawPerTick:
+    """The stepper's u_m and clamp flag read at every tick (the law evaluated there)."""
+
+    def start(self, n_tick, stepper):
+        self.u_m = np.full((n_tick, *stepper.shape), np.nan)
+        self.saturated = np.zeros((n_tick, *stepper.shape), dtype=bool)
+
+    def record(self, k, stepper):
+        self.u_m[k] = stepper.voltage_modulation
+        self.saturated[k] = stepper.saturated
+
+    def result(self):
+        return self.u_m, self.saturated
+
+
+@pytest.mark.parametrize("block_ticks", [1, 7, 256])
+def test_joint_recorders_blockwise_driver_law_is_the_law_at_every_tick(block_ticks,
+                                                                       monkeypatch):
+    # lost commands and per-drive T_ca: the command in effect changes irregularly
+    monkeypatch.setattr(JointRecorder, "law_block_ticks", block_ticks)
+    s = _stepper(BusFaults(command_frame_loss=0.3))
+    per_tick = _LawPerTick()
+    rec, _ = run_closed_loop(s.plant, s.controller, s.reference, s.timing, s.noise, 0.2,
+                             recorders=(per_tick,), raise_on_divergence=False,
+                             fault_rng=np.random.default_rng(2))
+    u_m, saturated = per_tick.result()
+    assert rec.time_s.size % 7 and rec.time_s.size > 7  # a last, partial block
+    assert np.array_equal(rec.voltage_modulation, u_m)
+    assert np.array_equal(rec.saturated, saturated) and saturated.any()
+
+
+def test_the_drivers_law_is_read_between_send_and_advance_only():
+    s = _stepper()
+    s.reset()
+    with pytest.raises(RuntimeError, match="between"):
+        s.voltage_demand  # noqa: B018 (before the first send)
+    s.send(0)
+    s.advance()
+    with pytest.raises(RuntimeError, match="between"):
+        s.voltage_modulation  # noqa: B018 (the state moved on: no stale law)
+    s.send(1)
+    before = s.voltage_demand.copy()
+    s.advance()
+    assert np.array_equal(s.voltage_demand, before)  # read in the tick: that tick's law
