@@ -9,7 +9,10 @@ Sections (``bench.json`` keys):
   stepping the same compiled model from the same initial state for the same number of
   steps, in the same chunks (one ``mj_step(m, d, n)`` per control tick) with constant
   controls (the reset command): the physical limit of this design. Wall and CPU time,
-  median over repeats of the per-repeat ratio; every controller's walk too.
+  median over repeats of the per-repeat ratio; every controller's walk too;
+  ``batch_of_one_overhead_vs_bare_cpu``: the same walk through the batched loop
+  (:func:`rh2_sim.walk.batch.run_walk_batch` with one walk, one thread) against the same
+  bare run.
 - ``walk_batch``: many paper steps (i-PID), each with its own draw (bus delays and noise,
   payload, floor friction, spring and friction scales), simulated together
   (:func:`rh2_sim.walk.batch.run_walk_batch`) against bare MuJoCo stepping the same models
@@ -110,6 +113,22 @@ def _timed_walk(config, plan):
     return result, result.wall_time_s, cpu[0]
 
 
+def _batch_of_one_cpu(config, plan) -> float:
+    """CPU time [s] of the same walk through the batched loop
+    (:func:`rh2_sim.walk.batch.run_walk_batch`, one walk, one thread), from its first
+    tick to its results (its setup excluded, as the single walk's)."""
+    from rh2_sim.walk.batch import run_walk_batch
+
+    stamp = []
+
+    def first_tick(k, t):
+        if k == 0:
+            stamp.append(time.process_time())
+
+    run_walk_batch([config], plan, threads=1, on_tick=first_tick)
+    return time.process_time() - stamp[0]
+
+
 def _bare(result, plan) -> tuple[float, float]:
     """Bare MuJoCo on the walk's model: same start, same steps and chunks, constant
     controls. Returns (wall_s, cpu_s)."""
@@ -134,11 +153,12 @@ def bench_walk(repeats: int) -> dict:
     from rh2_sim.walk import WalkConfig
 
     scenario, plan = _plan()
-    rows = []
+    rows, batch_of_one = [], []
     for _ in range(repeats):
         result, wall, cpu = _timed_walk(WalkConfig(scenario=scenario), plan)
         bare_wall, bare_cpu = _bare(result, plan)
         rows.append((wall, cpu, bare_wall, bare_cpu))
+        batch_of_one.append(_batch_of_one_cpu(WalkConfig(scenario=scenario), plan) / bare_cpu)
     wall, cpu, bare_wall, bare_cpu = (np.array(c) for c in zip(*rows, strict=True))
     sim_s = result.sim_time_s
     out = {
@@ -153,6 +173,7 @@ def bench_walk(repeats: int) -> dict:
         "bare_realtime_factor": float(np.median(sim_s / bare_wall)),
         "overhead_vs_bare": float(np.median(wall / bare_wall)),
         "overhead_vs_bare_cpu": float(np.median(cpu / bare_cpu)),
+        "batch_of_one_overhead_vs_bare_cpu": float(np.median(batch_of_one)),
         "targets": {"realtime_factor_min": WALK_RTF_TARGET,
                     "overhead_vs_bare_max": WALK_OVERHEAD_TARGET},
     }

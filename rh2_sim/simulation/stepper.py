@@ -13,6 +13,7 @@ applied); between ticks ``mj_step(m, d, n)`` advances the physics.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import mujoco
@@ -54,6 +55,15 @@ def _max_abs(values: np.ndarray) -> float:
 
 
 _maximum_reduce = np.maximum.reduce
+
+
+def _all_finite(values: np.ndarray) -> bool:
+    """True when every value is finite: a finite sum says so in one reduction (NaN and ±inf
+    propagate into it); only a non-finite sum (or one that overflowed) looks further."""
+    return math.isfinite(_add_reduce(values, axis=None)) or bool(np.isfinite(values).all())
+
+
+_add_reduce = np.add.reduce
 
 
 def _runaway(values: np.ndarray, limit: float, quantity: str, unit: str, t: float,
@@ -171,7 +181,8 @@ class ClosedLoopStepper:
         self.command_delivered = np.ones(shape, dtype=bool)
         self.diverged = np.zeros(shape, dtype=bool)
         self.setpoint = np.empty((3, *shape))
-        self._resets = int(plant.data.warning[_BAD_QACC].number)
+        self._bad_qacc = plant.data.warning[_BAD_QACC]  # a live view of MjData's counter
+        self._resets = int(self._bad_qacc.number)
         self._law: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self._law_open = False
         self._step = 0
@@ -204,7 +215,7 @@ class ClosedLoopStepper:
         parts[0] = cmd.position_rad
         parts[1] = cmd.velocity_rad_s
         parts[2] = cmd.acceleration_rad_s2
-        if not np.isfinite(parts).all():
+        if not _all_finite(parts):
             self._replace_bad_command(obs, t)
         if faults is None:
             plant.set_command(parts[0], parts[1], parts[2])
@@ -288,7 +299,7 @@ class ClosedLoopStepper:
             plant.step(cyc)
         else:
             plant.step_with_load(self.load((step + np.arange(cyc)) * self.physics_step_s))
-        if plant.data.warning[_BAD_QACC].number > self._resets:
+        if self._bad_qacc.number > self._resets:
             self._resets = _check_mujoco_reset(plant, self._resets,
                                                self.t_s + cyc * self.physics_step_s,
                                                self.raise_on_divergence)
