@@ -76,7 +76,7 @@ def main() -> None:
     parts = _parts()
     if args.frozen:
         Plant.step = lambda self, n_steps=1: None
-        parts = tuple(p for p in parts if p[0] is not Plant)
+        parts = tuple(p for p in parts if (p[0], p[1]) != (Plant, "step"))
     for cls, name, label in parts:
         wrap(cls, name, label)
     scenario = load_scenario(ROOT / "gaits" / "acyclic_step.toml")
