@@ -116,6 +116,8 @@ class BodyRecorder:
         """The two sole sites as one view when their ids are consecutive (no gather)."""
         self._trunk_zz = data.xmat[self.trunk, 8:9]  # cos(tilt): the trunk's z·z
         self._left_geom, self._right_geom = (int(g) for g in self.sole_geoms)
+        self._contact_key: bytes | None = None  # the last classified contacts' geom pairs
+        self._contacts: tuple[np.ndarray, np.ndarray, int] = (np.empty(0, bool),) * 2 + (-1,)
 
     def record(self, k: int, stepper: ClosedLoopStepper) -> None:
         """Keep tick ``k`` of the data's current state."""
@@ -128,17 +130,27 @@ class BodyRecorder:
         if d.ncon:
             con = d.contact
             geom = con.geom
-            first = geom[:, 0]
-            other = np.where(first == self.floor, geom[:, 1], first)
+            key = geom.tobytes()
+            if key != self._contact_key:  # other geom pairs than the last tick's
+                self._contact_key, self._contacts = key, self._classify(geom)
+            left, right, foreign_body = self._contacts
             # elliptic cones: the first row of a contact's constraint block is its normal
             normal = d.efc_force[con.efc_address]
-            left, right = other == self._left_geom, other == self._right_geom
             self.fn[k, 0] = _sum(normal[left])  # ndarray.sum without its Python wrapper
             self.fn[k, 1] = _sum(normal[right])
-            foreign = other[~(left | right)]
-            if foreign.size:
-                self.foreign[k] = self.m.geom_bodyid[foreign[0]]
+            if foreign_body >= 0:
+                self.foreign[k] = foreign_body
         self.n = k + 1
+
+    def _classify(self, geom: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
+        """For contacts' geom pairs (ncon, 2): which touch the left sole, which the right,
+        and the body of the first other geom touching (−1 if none). Kept while the pairs
+        stay the same from tick to tick."""
+        first = geom[:, 0]
+        other = np.where(first == self.floor, geom[:, 1], first)
+        left, right = other == self._left_geom, other == self._right_geom
+        foreign = other[~(left | right)]
+        return left, right, int(self.m.geom_bodyid[foreign[0]]) if foreign.size else -1
 
     def result(self) -> BodyRecording:
         n = self.n
