@@ -189,7 +189,8 @@ def _load() -> tuple[ctypes.CDLL, int] | None:
         return None
     lib.rh2_steps.argtypes = [ctypes.POINTER(_PlantStruct), _L, _P]
     lib.rh2_steps.restype = None
-    return lib, ctypes.cast(lib_mj.mj_step, _P).value
+    address = ctypes.cast(lib_mj.mj_step, _P).value
+    return None if address is None else (lib, address)
 
 
 def _intp(a) -> np.ndarray:

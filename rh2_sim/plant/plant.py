@@ -31,6 +31,10 @@ def _beyond_play(stretch: np.ndarray, low: np.ndarray, high: np.ndarray) -> np.n
     return stretch - np.minimum(np.maximum(stretch, low), high)
 
 
+def _intp(index: np.ndarray) -> np.ndarray:
+    return np.asarray(index, dtype=np.intp)
+
+
 def _ids(model: mujoco.MjModel, objtype: mujoco.mjtObj, names: np.ndarray) -> np.ndarray:
     return np.vectorize(lambda n: mujoco.mj_name2id(model, objtype, n), otypes=[int])(names)
 
@@ -70,20 +74,22 @@ class Plant:
         rotor_j = _ids(m, mujoco.mjtObj.mjOBJ_JOINT, name(grid, "rotor_joint"))
         motor_a = _ids(m, mujoco.mjtObj.mjOBJ_ACTUATOR, name(grid, "motor_actuator"))
         sens = _ids(m, mujoco.mjtObj.mjOBJ_SENSOR, name(grid, "link_sensor"))
-        self.link_qpos = m.jnt_qposadr[link_j]
-        self.link_dof = m.jnt_dofadr[link_j]
-        self.rotor_qpos = m.jnt_qposadr[rotor_j]
-        self.rotor_dof = m.jnt_dofadr[rotor_j]
+        # index arrays as intp: numpy indexes with them ≈ 3× faster than with MuJoCo's int32
+        self.link_qpos = _intp(m.jnt_qposadr[link_j])
+        self.link_dof = _intp(m.jnt_dofadr[link_j])
+        self.rotor_qpos = _intp(m.jnt_qposadr[rotor_j])
+        self.rotor_dof = _intp(m.jnt_dofadr[rotor_j])
         self.motor_actuator = motor_a
-        self.ctrl_adr = m.actuator_ctrladr[motor_a]
+        self.ctrl_adr = _intp(m.actuator_ctrladr[motor_a])
         # dcmotor activations: [integrator (if the driver has K_I), winding temperature
         # (if thermal), current]
         actnum = m.actuator_actnum[motor_a]
         thermal = has_thermal(m, motor_a)
-        self.current_adr = m.actuator_actadr[motor_a] + actnum - 1
-        self.integrator_adr = np.where(actnum - thermal > 1, m.actuator_actadr[motor_a], -1)
+        self.current_adr = _intp(m.actuator_actadr[motor_a] + actnum - 1)
+        self.integrator_adr = _intp(np.where(actnum - thermal > 1, m.actuator_actadr[motor_a],
+                                             -1))
         self._has_integrator = self.integrator_adr >= 0
-        self.link_sensor_adr = m.sensor_adr[sens]
+        self.link_sensor_adr = _intp(m.sensor_adr[sens])
         self.link_sensor_id = sens
         self.sensor_delay_steps = np.vectorize(lambda el: el.sensor_delay_steps, otypes=[int])(grid)
         self._encoder_from_state = self.sensor_delay_steps == 0
@@ -91,6 +97,9 @@ class Plant:
         self._encoder_source = ("state" if self._encoder_from_state.all() else
                                 "sensor" if not self._encoder_from_state.any() else "mixed")
         self._triplet_adr = np.stack([self.ctrl_adr, self.ctrl_adr + 1, self.ctrl_adr + 2])
+        self._ctrl_index = tuple(_as_slice(a) for a in self._triplet_adr)
+        """Where :meth:`set_command` writes r, ṙ, u_ff in ``ctrl`` (flat order; slices when
+        evenly spaced: a write through a slice skips numpy's fancy indexing)."""
         self.closed_loop = bool(grid.flat[0].closed_loop)
         maps = name(grid, "motor_map")
         get = np.vectorize(lambda mm, attr: getattr(mm, attr), otypes=[float])
@@ -102,7 +111,7 @@ class Plant:
         self.voltage_limit = get(maps, "voltage_limit")
         self.supply_scaled = get(maps, "supply_scaled")
         tendon = _ids(m, mujoco.mjtObj.mjOBJ_TENDON, name(grid, "spring_tendon"))
-        self.tendon = tendon
+        self.tendon = tendon = _intp(tendon)
         self.stiffness = m.tendon_stiffness[tendon]
         self.resistance = m.actuator_gainprm[motor_a, 0]
         self._r_over_k = self.resistance / self.motor_constant
@@ -142,8 +151,6 @@ class Plant:
         self._current_i = flat(self.current_adr.reshape(-1))
         self._integrator_i = flat(self.integrator_adr.reshape(-1))
         self._tendon_i = flat(np.reshape(self.tendon, -1))
-        self._command_index = tuple(_as_slice(a) for a in self._triplet_adr)
-        """Where :meth:`set_command` writes r, ṙ, u_ff (slices where evenly spaced)."""
         self._kernel = self._step_kernel()
         self._timestep_s = float(model.opt.timestep)
         self._segments: tuple[Any, dict] = (None, {})
@@ -287,6 +294,7 @@ class Plant:
         bit-identical): one call per run of steps over which no drive's command in effect
         changes (the command is taken at the run's first step, as the Python loop does)."""
         ctrl, run, span = self.data.ctrl, self._kernel, self._native_ctrl_span
+        assert run is not None  # called only where the compiled loop was built
         sent = ctrl[span].copy()  # only the loop writes controls until it ends
         step = int(round(self.data.time / self._timestep_s))
         if self._segments[0] is not commands:
@@ -372,7 +380,8 @@ class Plant:
         The driver tracks r = N v on the motor encoder with N dv/dt, N d²v/dt² feedforward.
         """
         r, r_dot, u_ff = self.law.controls(position_rad, velocity_rad_s, acceleration_rad_s2)
-        ctrl, (pos, vel, ff) = self.data.ctrl, self._command_index
+        ctrl = self.data.ctrl
+        pos, vel, ff = self._ctrl_index
         ctrl[pos] = r.reshape(-1)
         ctrl[vel] = r_dot.reshape(-1)
         ctrl[ff] = u_ff.reshape(-1)
@@ -589,8 +598,14 @@ class Plant:
         voltage], shape (n_sim, n_joint); ``V' / voltage_limit`` is the demand relative to
         the clamp.
         """
-        return self.law.voltage_demand(controls, self.motor_encoder(), self.motor_velocity(),
-                                       self.driver_integrator())
+        return self.law.voltage_demand(controls, *self.driver_law_inputs())
+
+    def driver_law_inputs(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """What the drivers' voltage law reads from the state besides the controls: the
+        motor encoder q(θ_m) [rad], θ̇_m [rad/s] and the integral state [rad·s] (0 where
+        there is none), each (n_sim, n_joint): ``law.voltage_demand(controls, *inputs)``
+        is :meth:`driver_voltage_demand` (element-wise, so also over stacked ticks)."""
+        return self.motor_encoder(), self.motor_velocity(), self.driver_integrator()
 
     def driver_modulation(self, demand_v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The driver's output for the demand ``demand_v`` [V, MuJoCo side]: the voltage

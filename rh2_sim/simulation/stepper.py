@@ -13,7 +13,9 @@ applied); between ticks ``mj_step(m, d, n)`` advances the physics.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -48,6 +50,23 @@ def _check_mujoco_reset(plant: Plant, seen: int, t: float, raise_on_divergence: 
     return int(w.number)
 
 
+def _max_abs(values: np.ndarray) -> float:
+    """max |values| (NaN if any is NaN), without ``ndarray.max``'s Python wrapper."""
+    return _maximum_reduce(np.abs(values), axis=None)
+
+
+_maximum_reduce = np.maximum.reduce
+
+
+def _all_finite(values: np.ndarray) -> bool:
+    """True when every value is finite: a finite sum says so in one reduction (NaN and ±inf
+    propagate into it); only a non-finite sum (or one that overflowed) looks further."""
+    return math.isfinite(_add_reduce(values, axis=None)) or bool(np.isfinite(values).all())
+
+
+_add_reduce = np.add.reduce
+
+
 def _runaway(values: np.ndarray, limit: float, quantity: str, unit: str, t: float,
              raise_on_divergence: bool) -> np.ndarray | None:
     """None if every |value| <= limit; else raise, or return the mask of runaway drives."""
@@ -64,13 +83,24 @@ def _runaway(values: np.ndarray, limit: float, quantity: str, unit: str, t: floa
     return bad
 
 
+def _scalar_instants(reference: ReferenceSignal, shape: tuple[int, int], t_sc: np.ndarray,
+                     t_ca: np.ndarray) -> bool:
+    """True when the reference may be asked at float instants t ∓ T (one row, every drive
+    with the same T_sc and the same T_ca, a reference that declares ``scalar_instant``):
+    the same numbers as the arrays of instants, without forming and checking them."""
+    return (shape[0] == 1 and bool(getattr(reference, "scalar_instant", False))
+            and bool(np.all(t_sc == t_sc.flat[0])) and bool(np.all(t_ca == t_ca.flat[0])))
+
+
 class ClosedLoopStepper:
     """Plant + bus + controller, advanced one control tick at a time.
 
     A tick k (t_k = k · cycle) is :meth:`send` then :meth:`advance` (:meth:`tick` does
     both): :meth:`send` reads the delayed encoder through the bus, runs the controller,
     writes its command into the drivers and the bus's :class:`~rh2_sim.bus.CommandBuffer`
-    and evaluates the drivers' voltage law for the command in effect; :meth:`advance` steps
+    and notes the command in effect (the drivers' voltage law for it is evaluated when
+    :attr:`voltage_demand`, :attr:`voltage_modulation` or :attr:`saturated` is first read
+    before :meth:`advance`); :meth:`advance` steps
     the physics over one control period. Between the two the state is the tick's, and the
     attributes below hold what the tick computed (recorders read them there).
 
@@ -92,13 +122,10 @@ class ClosedLoopStepper:
     [rad, rad/s, rad/s²] (non-finite set-points replaced by the actuation-time reference)."""
     link_rad: np.ndarray
     """True link angle θ_l at the tick [rad]."""
-    voltage_demand: np.ndarray
-    """The drivers' voltage demand before the clamp [V, MuJoCo side]
-    (:meth:`~rh2_sim.plant.Plant.driver_voltage_demand`)."""
-    voltage_modulation: np.ndarray
-    """u_m after the clamp [-]."""
-    saturated: np.ndarray
-    """True where the driver's voltage is clamped."""
+    controls_in_effect: np.ndarray
+    """The motor-side controls (r, ṙ, u_ff) the drivers use at the tick, shape
+    (3, n_sim, n_joint) (:meth:`~rh2_sim.bus.CommandBuffer.in_effect`; valid until the next
+    :meth:`send`)."""
     sample_valid: np.ndarray
     """False where the controller got no valid encoder sample this tick."""
     command_delivered: np.ndarray
@@ -129,7 +156,12 @@ class ClosedLoopStepper:
         self.cycle_steps = timing.cycle_steps
         self.physics_step_s = timing.physics_step_s
         self.cycle_s = timing.cycle_s
-        self._t_sc, self._t_ca = timing.sensor_delay_s, timing.actuator_delay_s
+        # arrays, or floats where every drive has the same delays and the reference
+        # answers float instants (_scalar_instants)
+        self._t_sc: Any = timing.sensor_delay_s
+        self._t_ca: Any = timing.actuator_delay_s
+        if _scalar_instants(reference, plant.shape, self._t_sc, self._t_ca):
+            self._t_sc, self._t_ca = float(self._t_sc.flat[0]), float(self._t_ca.flat[0])
         self.faults: FaultInjector | None = None
 
     def ticks_in(self, duration_s: float) -> int:
@@ -153,7 +185,10 @@ class ClosedLoopStepper:
         self.command_delivered = np.ones(shape, dtype=bool)
         self.diverged = np.zeros(shape, dtype=bool)
         self.setpoint = np.empty((3, *shape))
-        self._resets = int(plant.data.warning[_BAD_QACC].number)
+        self._bad_qacc = plant.data.warning[_BAD_QACC]  # a live view of MjData's counter
+        self._resets = int(self._bad_qacc.number)
+        self._law: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._law_open = False
         self._step = 0
         self.t_s = 0.0
 
@@ -163,8 +198,8 @@ class ClosedLoopStepper:
         self.advance()
 
     def send(self, k: int) -> None:
-        """At t_k: sense through the bus, run the controller, send its command, evaluate the
-        drivers' voltage law; check for runaways. The physics does not move."""
+        """At t_k: sense through the bus, run the controller, send its command, note the
+        command in effect; check for runaways. The physics does not move."""
         plant, faults, parts = self.plant, self.faults, self.setpoint
         step = k * self.cycle_steps
         t = step * self.physics_step_s
@@ -184,7 +219,7 @@ class ClosedLoopStepper:
         parts[0] = cmd.position_rad
         parts[1] = cmd.velocity_rad_s
         parts[2] = cmd.acceleration_rad_s2
-        if not np.isfinite(parts).all():
+        if not _all_finite(parts):
             self._replace_bad_command(obs, t)
         if faults is None:
             plant.set_command(parts[0], parts[1], parts[2])
@@ -195,14 +230,50 @@ class ClosedLoopStepper:
             plant.restore_commands(previous, ~self.command_delivered)
         self.commands.push(step, plant.command_triplets())
         self.link_rad = link = plant.link_position()
-        demand = self.voltage_demand = plant.driver_voltage_demand(self.commands.in_effect(step))
-        self.voltage_modulation, self.saturated = plant.driver_modulation(demand)
-        for values, limit, quantity, unit in (
-                (link, RUNAWAY_LINK_RAD, "link angle θ_l", "rad"),
-                (plant.link_velocity(), RUNAWAY_LINK_RAD_S, "link velocity ω_l", "rad/s")):
-            bad = _runaway(values, limit, quantity, unit, t, self.raise_on_divergence)
-            if bad is not None:
-                self.diverged |= bad
+        self.controls_in_effect = self.commands.in_effect(step)
+        self._law = None  # the drivers' law at this tick, evaluated when first read
+        self._law_open = True
+        velocity = plant.link_velocity()
+        # |x| <= limit is False for NaN too: one reduction per quantity covers both checks
+        if not (_max_abs(link) <= RUNAWAY_LINK_RAD and _max_abs(velocity) <= RUNAWAY_LINK_RAD_S):
+            for values, limit, quantity, unit in (
+                    (link, RUNAWAY_LINK_RAD, "link angle θ_l", "rad"),
+                    (velocity, RUNAWAY_LINK_RAD_S, "link velocity ω_l", "rad/s")):
+                bad = _runaway(values, limit, quantity, unit, t, self.raise_on_divergence)
+                if bad is not None:
+                    self.diverged |= bad
+
+    @property
+    def voltage_demand(self) -> np.ndarray:
+        """The drivers' voltage demand before the clamp at the tick [V, MuJoCo side]
+        (:meth:`~rh2_sim.plant.Plant.driver_voltage_demand` for
+        :attr:`controls_in_effect`)."""
+        return self._driver_law()[0]
+
+    @property
+    def voltage_modulation(self) -> np.ndarray:
+        """u_m after the clamp at the tick [-]."""
+        return self._driver_law()[1]
+
+    @property
+    def saturated(self) -> np.ndarray:
+        """True where the driver's voltage is clamped at the tick."""
+        return self._driver_law()[2]
+
+    def _driver_law(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(demand, u_m, clamped) of this tick, evaluated at the first read between
+        :meth:`send` and :meth:`advance` (the state is then the tick's): nothing in the
+        loop needs them, so a tick whose recorders do not read them does not pay for them
+        (the joint recorder evaluates the law once over all ticks,
+        :class:`~rh2_sim.simulation.recorders.JointRecorder`)."""
+        law = self._law
+        if law is None:
+            if not self._law_open:
+                raise RuntimeError("the drivers' law of a tick is read between the "
+                                   "stepper's send and advance")
+            demand = self.plant.driver_voltage_demand(self.controls_in_effect)
+            law = self._law = (demand, *self.plant.driver_modulation(demand))
+        return law
 
     def _replace_bad_command(self, obs: Observation, t: float) -> None:
         """A non-finite set-point: raise, or flag the drive and hold the reference there."""
@@ -224,6 +295,7 @@ class ClosedLoopStepper:
         exact physics steps, :class:`~rh2_sim.simulation.pushes.PushSchedule`); flag a
         MuJoCo reset."""
         plant, cyc, step = self.plant, self.cycle_steps, self._step
+        self._law_open = False
         pushes = self.pushes
         if pushes is not None and pushes.touches(step, cyc):
             pushes.step(plant, step, cyc)
@@ -231,7 +303,7 @@ class ClosedLoopStepper:
             plant.step(cyc)
         else:
             plant.step_with_load(self.load((step + np.arange(cyc)) * self.physics_step_s))
-        if plant.data.warning[_BAD_QACC].number > self._resets:
+        if self._bad_qacc.number > self._resets:
             self._resets = _check_mujoco_reset(plant, self._resets,
                                                self.t_s + cyc * self.physics_step_s,
                                                self.raise_on_divergence)
