@@ -7,7 +7,10 @@ Per control tick of length dt (equations in ``docs/walking.md``, "Stabilizer"):
    α = 1 − exp(−2π f_c dt); the DCM error e_ξ = ê_c + ė/ω (Englsberger's capture point);
    the measured ZMP error Δp_meas through the same filter.
 2. DCM tracking (Englsberger 2015, Kajita 2010): ξ̇ = ω(ξ − p), so the desired ZMP
-   Δp_d = (1 + k_ξ/ω) e_ξ makes ė_ξ = −k_ξ e_ξ (clipped to ±max_zmp_shift).
+   Δp_d = (1 + k_ξ/ω) e_ξ makes ė_ξ = −k_ξ e_ξ (clipped to ±max_zmp_shift); with
+   k_i > 0 (Caron's DCM-PI) plus k_i I, I the leaky integral of e_ξ (İ = e_ξ − I/T_leak,
+   from the plan's start, held so that |k_i I| ≤ max_zmp_shift): a steady DCM bias moves
+   the desired ZMP until it is gone.
 3. CoM correction with ZMP feedback (Choi et al. 2007 / Kajita 2010's CoM–ZMP law):
    Δċ = k_p (Δp_meas − Δp_d) − k_c ê_c − Δc/T_leak, Δc clipped to ±max_com_offset.
 4. Ankle CoP admittance (damping control, Caron et al. 2019): per loaded foot, the CoP error
@@ -39,7 +42,8 @@ class StabilizerLaw:
     """State and update of the law for ``n`` walks at once (module docstring).
 
     Attributes after :meth:`step` (shapes for n walks): ``com_error_m`` (n, 2) filtered
-    ê_c, ``com_rate_m_s`` (n, 2), ``dcm_error_m`` (n, 2), ``zmp_shift_m`` (n, 2) Δp_d,
+    ê_c, ``com_rate_m_s`` (n, 2), ``dcm_error_m`` (n, 2), ``dcm_integral_m_s`` (n, 2) I
+    [m·s], ``zmp_shift_m`` (n, 2) Δp_d,
     ``com_offset_m`` (n, 2) Δc and ``com_offset_rate_m_s``, ``ankle_offset_rad`` (n, 2
     feet, 2: roll, pitch) and ``ankle_rate_rad_s``.
     """
@@ -58,6 +62,7 @@ class StabilizerLaw:
         self.com_rate_m_s = np.zeros((n, 2))
         self.dcm_error_m = np.zeros((n, 2))
         self.zmp_shift_m = np.zeros((n, 2))
+        self.dcm_integral_m_s = np.zeros((n, 2))
         self.com_offset_m = np.zeros((n, 2))
         self.com_offset_rate_m_s = np.zeros((n, 2))
         self.ankle_offset_rad = np.zeros((n, 2, 2))
@@ -82,8 +87,15 @@ class StabilizerLaw:
         self.com_rate_m_s += a * ((self.com_error_m - previous) / dt - self.com_rate_m_s)
         self.dcm_error_m = self.com_error_m + self.com_rate_m_s / w
         limit = p.max_zmp_shift_m
-        self.zmp_shift_m = np.clip(desired_zmp_shift_m(self.dcm_error_m, w, p.dcm_gain_per_s),
-                                   -limit, limit)
+        shift = desired_zmp_shift_m(self.dcm_error_m, w, p.dcm_gain_per_s)
+        if p.dcm_integral_gain_per_s > 0 and correct:
+            # leaky integral of the DCM error; held where k_i·I would exceed the ZMP limit
+            ki = p.dcm_integral_gain_per_s
+            integral = self.dcm_integral_m_s + dt * (self.dcm_error_m
+                                                     - self.dcm_integral_m_s / p.leak_time_s)
+            self.dcm_integral_m_s = np.clip(integral, -limit / ki, limit / ki)
+            shift = shift + ki * self.dcm_integral_m_s
+        self.zmp_shift_m = np.clip(shift, -limit, limit)
         zmp = np.asarray(zmp_error_m, dtype=float)
         measured = np.isfinite(zmp).all(axis=-1, keepdims=True)
         # the measured ZMP error through the same filter (held while unmeasured)

@@ -42,14 +42,19 @@ class StabilizerParams:
     """Largest shift of the desired ZMP from the plan's per axis [m]."""
     velocity_cutoff_hz: float = 2.0
     """Cut-off of the first-order filters on the estimated CoM error and its rate [Hz]."""
+    dcm_integral_gain_per_s: float = 0.0
+    """k_i: the desired ZMP also moves by k_i·I, I the leaky integral of the DCM error
+    (İ = e_ξ − I/T_leak) [1/s] (Caron's DCM-PI); 0 (the default): no integral term."""
 
     def __post_init__(self) -> None:
         if self.enabled is not None and not isinstance(self.enabled, bool):
             raise ParameterError("stabilizer.enabled", self.enabled, "true or false")
         for name in ("dcm_gain_per_s", "zmp_gain_per_s", "com_gain_per_s",
-                     "ankle_admittance_rad_per_n_m_s"):
+                     "ankle_admittance_rad_per_n_m_s", "dcm_integral_gain_per_s"):
             check_nonnegative(f"stabilizer.{name}", getattr(self, name))
         check_range("stabilizer.dcm_gain_per_s", self.dcm_gain_per_s, 0.0, 50.0)
+        check_range("stabilizer.dcm_integral_gain_per_s", self.dcm_integral_gain_per_s,
+                    0.0, 50.0)
         check_positive("stabilizer.leak_time_s", self.leak_time_s)
         check_range("stabilizer.max_com_offset_m", self.max_com_offset_m, 0.0, 0.1)
         check_range("stabilizer.max_ankle_offset_rad", self.max_ankle_offset_rad, 0.0, 0.3)

@@ -88,3 +88,43 @@ def test_the_law_is_batched():
     law.step(e, np.zeros((3, 2)), np.full((3, 2), 300.0), np.zeros((3, 2)))
     assert law.zmp_shift_m[0, 0] > 0 and law.zmp_shift_m[1, 0] == 0 and law.zmp_shift_m[2, 0] < 0
     np.testing.assert_allclose(law.com_offset_m[0], -law.com_offset_m[2])
+
+
+def test_the_dcm_integral_adds_k_i_times_the_leaky_integral_to_the_desired_zmp():
+    """A constant DCM error e (CoM error, no rate): İ = e − I/T_leak from 0, so after N
+    ticks I = e·T(1 − (1 − dt/T)^N) and Δp_d = (1 + k_ξ/ω) e + k_i I (Caron's DCM-PI)."""
+    ki, kx, leak, e = 2.0, 1.0, 1.0, np.array([[0.004, -0.002]])
+    law = _law(dcm_integral_gain_per_s=ki, dcm_gain_per_s=kx, leak_time_s=leak)
+    n = 200
+    for _ in range(n):
+        law.step(e, np.full((1, 2), np.nan), np.zeros((1, 2)), np.zeros((1, 2)))
+    integral = e * leak * (1.0 - (1.0 - DT / leak) ** n)
+    np.testing.assert_allclose(law.dcm_integral_m_s, integral, rtol=1e-9)
+    np.testing.assert_allclose(law.zmp_shift_m, (1 + kx / OMEGA) * e + ki * integral,
+                               rtol=1e-9)
+    # a bias the proportional term leaves: the integral keeps moving the ZMP toward it
+    assert np.all(np.abs(law.zmp_shift_m) > np.abs(desired_zmp_shift_m(e, OMEGA, kx)))
+
+
+def test_the_dcm_integral_is_bounded_by_the_zmp_limit_and_off_by_default():
+    law = _law(dcm_integral_gain_per_s=5.0, max_zmp_shift_m=0.01, dcm_gain_per_s=0.0)
+    for _ in range(2000):
+        law.step(np.array([[0.009, 0.0]]), np.full((1, 2), np.nan), np.zeros((1, 2)),
+                 np.zeros((1, 2)))
+    assert 5.0 * law.dcm_integral_m_s[0, 0] == pytest.approx(0.01)  # held at the limit
+    assert law.zmp_shift_m[0, 0] == pytest.approx(0.01)
+    off = _law()  # default k_i = 0: the integral never runs, Δp_d is the proportional one
+    off.step(np.array([[0.01, 0.0]]), np.full((1, 2), np.nan), np.zeros((1, 2)),
+             np.zeros((1, 2)))
+    np.testing.assert_array_equal(off.dcm_integral_m_s, 0.0)
+    np.testing.assert_array_equal(off.zmp_shift_m, desired_zmp_shift_m(off.dcm_error_m,
+                                                                       OMEGA, 1.0))
+
+
+def test_the_dcm_integral_waits_for_the_corrections():
+    """Before the plan starts (``correct=False``) the integral does not wind up."""
+    law = _law(dcm_integral_gain_per_s=2.0)
+    for _ in range(50):
+        law.step(np.array([[0.01, 0.01]]), np.full((1, 2), np.nan), np.zeros((1, 2)),
+                 np.zeros((1, 2)), correct=False)
+    np.testing.assert_array_equal(law.dcm_integral_m_s, 0.0)

@@ -27,7 +27,9 @@ def test_unknown_key_is_refused_with_did_you_mean():
 
 @pytest.mark.parametrize("key, value", [("zmp_gain_per_s", -1.0), ("leak_time_s", 0.0),
                                         ("velocity_cutoff_hz", float("nan")),
-                                        ("max_com_offset_m", 0.5), ("enabled", 1)])
+                                        ("max_com_offset_m", 0.5), ("enabled", 1),
+                                        ("dcm_integral_gain_per_s", -0.5),
+                                        ("dcm_integral_gain_per_s", float("inf"))])
 def test_bad_values_name_the_field(key, value):
     with pytest.raises(ParameterError, match=f"stabilizer.{key}"):
         StabilizerParams(**{key: value})

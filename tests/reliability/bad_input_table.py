@@ -150,6 +150,8 @@ FILES: dict[str, str | bytes] = {
     # -- walk scenario encoder counts (issue 17) --
     "walk_plant_encoder_negative": "[plant]\nlink_encoder_counts_per_rev = -4\n",
     "walk_plant_encoder_nan": "[plant]\nmotor_encoder_counts_per_rev = nan\n",
+    # -- stabilizer DCM integral (issue 13) --
+    "stab_negative_integral": "[stabilizer]\ndcm_integral_gain_per_s = -1.0\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -629,6 +631,9 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("walk-study: realistic actuators (per-step drive options)",
      ["walk-study", "acyclic_step_real_actuators"],
      "plant.load_friction_coefficient = 0.05 is not supported by walk-study yet; allowed: 0", 2),
+    # -- stabilizer DCM integral (issue 13) --
+    ("walk: a negative stabilizer DCM integral gain", ["walk", "{stab_negative_integral}"],
+     "stabilizer.dcm_integral_gain_per_s = -1.0 is invalid; allowed: a finite number >= 0", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
