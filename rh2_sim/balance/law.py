@@ -17,6 +17,14 @@ Per control tick of length dt (equations in ``docs/walking.md``, "Stabilizer"):
    in the sole frame d = R(−ψ)(Δp_d − Δp_meas) times F_z gives the ankle torque error;
    pitch rate = +A F_z d_x (toes down moves the CoP forward), roll rate = −A F_z d_y, minus
    the leak; unloaded feet only leak back.
+5. Foot force difference control (Kajita et al. 2010), :meth:`StabilizerLaw.foot_force_step`:
+   the desired split of the measured total normal force F = F_L + F_R puts the desired ZMP
+   p_d on the segment between the planned soles, α = clip((p_d − p_R)·(p_L − p_R) /
+   |p_L − p_R|², 0, 1), ΔF_d = (2α − 1) F; the soles' height difference (relative to the
+   trunk, left raised by Δz/2, right lowered by Δz/2) moves at
+   Δż = K_f ((F_L − F_R) − ΔF_d) − Δz/T_leak while the plan keeps both feet down and one of
+   them carries ≥ :data:`FOOT_FORCE_MIN_N`, or both do (an early landing), else it only
+   leaks back; |Δz| ≤ max_foot_height_difference.
 
 Nothing here knows MuJoCo, the robot or where the inputs come from.
 """
@@ -29,7 +37,11 @@ import numpy as np
 
 from rh2_sim.params.stabilizer import StabilizerParams
 
-__all__ = ["StabilizerLaw", "desired_zmp_shift_m"]
+__all__ = ["FOOT_FORCE_MIN_N", "StabilizerLaw", "desired_zmp_shift_m"]
+
+FOOT_FORCE_MIN_N = 30.0
+"""A foot carrying at least this normal force [N] counts as loaded for the foot force
+difference control."""
 
 
 def desired_zmp_shift_m(dcm_error_m: np.ndarray, omega_per_s: float,
@@ -45,7 +57,8 @@ class StabilizerLaw:
     ê_c, ``com_rate_m_s`` (n, 2), ``dcm_error_m`` (n, 2), ``dcm_integral_m_s`` (n, 2) I
     [m·s], ``zmp_shift_m`` (n, 2) Δp_d,
     ``com_offset_m`` (n, 2) Δc and ``com_offset_rate_m_s``, ``ankle_offset_rad`` (n, 2
-    feet, 2: roll, pitch) and ``ankle_rate_rad_s``.
+    feet, 2: roll, pitch) and ``ankle_rate_rad_s``; after :meth:`foot_force_step`
+    ``foot_height_difference_m`` (n,) Δz and ``foot_height_difference_rate_m_s``.
     """
 
     def __init__(self, params: StabilizerParams, omega_per_s: float, dt_s: float, n: int = 1):
@@ -68,6 +81,8 @@ class StabilizerLaw:
         self.ankle_offset_rad = np.zeros((n, 2, 2))
         self.ankle_rate_rad_s = np.zeros((n, 2, 2))
         self.zmp_error_m = np.zeros((n, 2))
+        self.foot_height_difference_m = np.zeros(n)
+        self.foot_height_difference_rate_m_s = np.zeros(n)
         self._started = False
 
     def step(self, com_error_m: np.ndarray, zmp_error_m: np.ndarray, normal_force_n: np.ndarray,
@@ -123,3 +138,27 @@ class StabilizerLaw:
         new_ankle = np.clip(self.ankle_offset_rad + ankle_rate * dt, -limit, limit)
         self.ankle_rate_rad_s = (new_ankle - self.ankle_offset_rad) / dt
         self.ankle_offset_rad = new_ankle
+
+    def foot_force_step(self, normal_force_n: np.ndarray, sole_xy_m: np.ndarray,
+                        planned_zmp_m: np.ndarray, both_planned: np.ndarray) -> None:
+        """The foot force difference control's tick (module docstring, 5), after
+        :meth:`step` (it uses this tick's Δp_d). ``normal_force_n`` (n, 2 feet) measured
+        [N]; ``sole_xy_m`` (n, 2 feet, 2) the planned soles, ``planned_zmp_m`` (n, 2) the
+        plan's ZMP [m]; ``both_planned`` (n,): the plan keeps both feet on the ground."""
+        p, dt = self.params, self.dt
+        fz = np.clip(np.nan_to_num(np.asarray(normal_force_n, dtype=float)), 0.0, None)
+        loaded = fz >= FOOT_FORCE_MIN_N
+        active = (np.asarray(both_planned, dtype=bool) & loaded.any(-1)) | loaded.all(-1)
+        soles = np.asarray(sole_xy_m, dtype=float)
+        left, right = soles[:, 0], soles[:, 1]
+        d = left - right
+        desired = np.asarray(planned_zmp_m, dtype=float) + self.zmp_shift_m
+        alpha = np.clip(np.einsum("ni,ni->n", desired - right, d)
+                        / np.maximum(np.einsum("ni,ni->n", d, d), 1e-12), 0.0, 1.0)
+        error = (fz[:, 0] - fz[:, 1]) - (2.0 * alpha - 1.0) * fz.sum(-1)
+        dz = self.foot_height_difference_m
+        rate = np.where(active, p.foot_force_gain_m_per_n_s * error, 0.0) - dz / p.leak_time_s
+        limit = p.max_foot_height_difference_m
+        new = np.clip(dz + rate * dt, -limit, limit)
+        self.foot_height_difference_rate_m_s = (new - dz) / dt
+        self.foot_height_difference_m = new

@@ -8,8 +8,11 @@ CoM horizontally by Δc relative to both soles while the soles keep their poses 
 each other (each leg's 6 joints solve J_leg δθ = (−δb, 0), the trunk translating by δb,
 then δb = M⁻¹Δc with M = I + ∂c/∂θ · δθ/δb); the joint correction H_f (n_joint × 2) that
 rotates sole f about its own x (roll) and y (pitch) axes relative to its shank (the
-ankle's two joints). Plus the plan's world quantities the estimator compares with: R r_f
-(R the planned trunk orientation), the soles' positions and headings, the cart-table ZMP.
+ankle's two joints); the joint correction V_f (n_joint) that raises sole f by one metre
+along the trunk's z relative to the trunk (its leg's 6 joints, J_leg δθ = (0, 0, 1, 0, 0,
+0)). Plus whether the plan keeps both feet on the ground, and the plan's world quantities
+the estimator compares with: R r_f (R the planned trunk orientation), the soles' positions
+and headings, the cart-table ZMP.
 """
 
 from __future__ import annotations
@@ -46,6 +49,11 @@ class PlanLinearisation:
     ankle_correction: np.ndarray
     """H_f: joint correction per radian of sole roll and pitch [rad/rad],
     (n_s, 2, n_joint, 2)."""
+    sole_lift_correction_rad_per_m: np.ndarray
+    """V_f: joint correction per metre of raising sole f along the trunk's z relative to
+    the trunk [rad/m], (n_s, 2, n_joint) (its own leg's joints only)."""
+    both_feet_planned: np.ndarray
+    """Whether the plan keeps both feet on the ground [bool], (n_s,)."""
     sole_xy_m: np.ndarray
     """Planned sole origins in the world [m], (n_s, 2, 2)."""
     sole_yaw_rad: np.ndarray
@@ -87,7 +95,8 @@ def linearise_plan(plan: GaitPlan, robot: str, sole_frames: tuple[str, str],
     n_s = plan.n_samples
     out = {k: np.zeros(s) for k, s in (
         ("r", (n_s, 2, 3)), ("J", (n_s, 2, 3, n_j)), ("Rr", (n_s, 2, 3)), ("G", (n_s, n_j, 2)),
-        ("H", (n_s, 2, n_j, 2)), ("xy", (n_s, 2, 2)), ("yaw", (n_s, 2)), ("z", (n_s,)))}
+        ("H", (n_s, 2, n_j, 2)), ("V", (n_s, 2, n_j)), ("xy", (n_s, 2, 2)), ("yaw", (n_s, 2)),
+        ("z", (n_s,)))}
     for s in range(n_s):
         q_world = np.array(plan.configuration[s], dtype=float)
         q = q_world.copy()
@@ -112,6 +121,7 @@ def linearise_plan(plan: GaitPlan, robot: str, sole_frames: tuple[str, str],
             rhs = np.zeros((6, 3))
             rhs[:3] = -np.eye(3)
             q_delta[leg] = np.linalg.solve(jf[:, leg], rhs)
+            out["V"][s, f][leg] = -q_delta[leg, 2]  # the trunk down = the sole up
             axes = frame.rotation[:, :2].T  # sole x, y in the trunk frame
             a = axes @ jf[3:, ankles[f]]  # (roll, pitch of the sole) per ankle joint
             out["H"][s, f][ankles[f]] = np.linalg.inv(a)
@@ -123,5 +133,8 @@ def linearise_plan(plan: GaitPlan, robot: str, sole_frames: tuple[str, str],
         joint_names=tuple(joint_names), q_rad=np.asarray(plan.configuration)[:, qj].copy(),
         com_from_sole_m=out["r"], com_jacobian_m_per_rad=out["J"],
         planned_com_from_sole_m=out["Rr"], com_correction_rad_per_m=out["G"],
-        ankle_correction=out["H"], sole_xy_m=out["xy"], sole_yaw_rad=out["yaw"],
+        ankle_correction=out["H"], sole_lift_correction_rad_per_m=out["V"],
+        both_feet_planned=(plan.gait.on_ground("left") & plan.gait.on_ground("right"))[
+            np.asarray(plan.phase)].copy(),
+        sole_xy_m=out["xy"], sole_yaw_rad=out["yaw"],
         zmp_m=np.asarray(plan.zmp_m, dtype=float).copy(), com_height_m=float(out["z"].mean()))

@@ -143,6 +143,14 @@ class Stabilizer:
                              + np.einsum("fjc,nfc->nj", h, law.ankle_offset_rad))
         ref.offset_rate_rad_s[:] = (np.einsum("jc,nc->nj", g, law.com_offset_rate_m_s)
                                     + np.einsum("fjc,nfc->nj", h, law.ankle_rate_rad_s))
+        if self.params.foot_force_gain_m_per_n_s > 0 and t >= self.plan_start_s - 1e-9:
+            law.foot_force_step(fz, lin.sole_xy_m[s][None], lin.zmp_m[s][None],
+                                lin.both_feet_planned[s][None])
+            # left sole raised by Δz/2, right lowered by Δz/2 (relative to the trunk)
+            v = 0.5 * (lin.sole_lift_correction_rad_per_m[s_now, 0]
+                       - lin.sole_lift_correction_rad_per_m[s_now, 1])
+            ref.offset_rad[:] += v * law.foot_height_difference_m[:, None]
+            ref.offset_rate_rad_s[:] += v * law.foot_height_difference_rate_m_s[:, None]
         self._log(k, law, zmp)
 
     def _read(self) -> np.ndarray:

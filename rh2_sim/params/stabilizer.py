@@ -45,12 +45,21 @@ class StabilizerParams:
     dcm_integral_gain_per_s: float = 0.0
     """k_i: the desired ZMP also moves by k_i·I, I the leaky integral of the DCM error
     (İ = e_ξ − I/T_leak) [1/s] (Caron's DCM-PI); 0 (the default): no integral term."""
+    foot_force_gain_m_per_n_s: float = 0.0
+    """K_f: foot force difference control (Kajita 2010): the soles' height difference
+    Δz = z_left − z_right (relative to the trunk) moves at K_f per newton of normal-force
+    difference error, (F_L − F_R) − (F_L − F_R)_desired [m/(N·s)]; 0 (the default): off.
+    The loop gain is K_f times the legs' and contact's vertical stiffness: the shipped RH-2
+    walks set 1e-4; on Talos 1e-4 falls (docs/walking.md)."""
+    max_foot_height_difference_m: float = 0.02
+    """Largest |Δz| of the foot force difference control [m]."""
 
     def __post_init__(self) -> None:
         if self.enabled is not None and not isinstance(self.enabled, bool):
             raise ParameterError("stabilizer.enabled", self.enabled, "true or false")
         for name in ("dcm_gain_per_s", "zmp_gain_per_s", "com_gain_per_s",
-                     "ankle_admittance_rad_per_n_m_s", "dcm_integral_gain_per_s"):
+                     "ankle_admittance_rad_per_n_m_s", "dcm_integral_gain_per_s",
+                     "foot_force_gain_m_per_n_s"):
             check_nonnegative(f"stabilizer.{name}", getattr(self, name))
         check_range("stabilizer.dcm_gain_per_s", self.dcm_gain_per_s, 0.0, 50.0)
         check_range("stabilizer.dcm_integral_gain_per_s", self.dcm_integral_gain_per_s,
@@ -59,6 +68,10 @@ class StabilizerParams:
         check_range("stabilizer.max_com_offset_m", self.max_com_offset_m, 0.0, 0.1)
         check_range("stabilizer.max_ankle_offset_rad", self.max_ankle_offset_rad, 0.0, 0.3)
         check_range("stabilizer.max_zmp_shift_m", self.max_zmp_shift_m, 0.0, 0.2)
+        check_range("stabilizer.foot_force_gain_m_per_n_s", self.foot_force_gain_m_per_n_s,
+                    0.0, 0.01)
+        check_range("stabilizer.max_foot_height_difference_m",
+                    self.max_foot_height_difference_m, 0.0, 0.05)
         check_range("stabilizer.velocity_cutoff_hz", self.velocity_cutoff_hz, 0.1, 100.0)
 
     def enabled_for(self, kind: str) -> bool:

@@ -128,3 +128,51 @@ def test_the_dcm_integral_waits_for_the_corrections():
         law.step(np.array([[0.01, 0.01]]), np.full((1, 2), np.nan), np.zeros((1, 2)),
                  np.zeros((1, 2)), correct=False)
     np.testing.assert_array_equal(law.dcm_integral_m_s, 0.0)
+
+
+def _ffd(law, fz, zmp, both=True):
+    """One foot force tick with the soles at y = ±0.1 m and the plan's ZMP ``zmp``."""
+    law.foot_force_step(np.array([fz], dtype=float),
+                        np.array([[[0.0, 0.1], [0.0, -0.1]]]), np.array([zmp], dtype=float),
+                        np.array([both]))
+
+
+def test_foot_force_difference_raises_the_foot_that_carries_more_than_its_share():
+    """Δż = K_f((F_L − F_R) − (2α − 1)(F_L + F_R)), α from the desired ZMP between the
+    soles (Kajita 2010): ZMP midway (α = ½), 400 N left / 200 N right: Δż = +200 K_f
+    (raise the left); ZMP on the left sole (α = 1): −400 K_f (lower it)."""
+    k = 1e-4
+    law = _law(foot_force_gain_m_per_n_s=k)  # zmp_shift 0: the desired ZMP is the plan's
+    _ffd(law, [400.0, 200.0], [0.0, 0.0])
+    assert law.foot_height_difference_rate_m_s[0] == pytest.approx(200 * k)
+    assert law.foot_height_difference_m[0] == pytest.approx(200 * k * DT)
+    law = _law(foot_force_gain_m_per_n_s=k)
+    _ffd(law, [400.0, 200.0], [0.0, 0.1])
+    assert law.foot_height_difference_rate_m_s[0] == pytest.approx(-400 * k)
+    law = _law(foot_force_gain_m_per_n_s=k)
+    _ffd(law, [400.0, 200.0], [0.0, 0.05])  # α = ¾: ΔF_d = 300 N, error −100 N
+    assert law.foot_height_difference_rate_m_s[0] == pytest.approx(-100 * k)
+
+
+def test_foot_force_difference_acts_in_double_support_or_an_early_landing_only():
+    k, leak = 1e-4, 0.5
+    law = _law(foot_force_gain_m_per_n_s=k, leak_time_s=leak)
+    law.foot_height_difference_m[:] = 0.004
+    _ffd(law, [600.0, 0.0], [0.0, 0.1], both=False)  # single support: only the leak
+    assert law.foot_height_difference_rate_m_s[0] == pytest.approx(-0.004 / leak)
+    law.foot_height_difference_m[:] = 0.0
+    _ffd(law, [500.0, 40.0], [0.0, 0.1], both=False)  # the swing foot already loaded
+    assert law.foot_height_difference_rate_m_s[0] == pytest.approx(-80 * k)
+    law.foot_height_difference_m[:] = 0.0
+    _ffd(law, [0.0, 20.0], [0.0, -0.1], both=True)  # nothing loaded: nothing to do
+    assert law.foot_height_difference_rate_m_s[0] == 0.0
+
+
+def test_foot_force_difference_is_clipped_and_off_at_zero_gain():
+    law = _law(foot_force_gain_m_per_n_s=0.01, max_foot_height_difference_m=0.003)
+    for _ in range(20):
+        _ffd(law, [600.0, 0.0], [0.0, 0.0])
+    assert law.foot_height_difference_m[0] == pytest.approx(0.003)
+    off = _law(foot_force_gain_m_per_n_s=0.0)
+    _ffd(off, [600.0, 0.0], [0.0, 0.0])
+    assert off.foot_height_difference_m[0] == 0.0

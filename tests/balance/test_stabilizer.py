@@ -123,3 +123,40 @@ def test_the_stabilizer_reads_the_recorded_frames_under_bus_faults(step):
     com, dcm = estimated_errors(run)
     np.testing.assert_allclose(com, run.stabilizer.com_error_m, rtol=0, atol=1e-12)
     np.testing.assert_allclose(dcm, run.stabilizer.dcm_error_m, rtol=0, atol=1e-12)
+
+
+def _force_split_error_n(r, lin) -> np.ndarray:
+    """Per tick of the plan's double supports: (F_L − F_R) − (2α − 1)(F_L + F_R) [N], the
+    measured ankle F/T normal forces against the split the desired ZMP asks for."""
+    t = r.time_s
+    dt = r.config.scenario.timing.control_dt_s
+    s = np.clip(np.round((t - r.config.scenario.bus.sensor_delay_s - r.config.settle_s) / dt)
+                .astype(int), 0, lin.n_samples - 1)
+    fz = np.nan_to_num(r.sensors.foot_normal_force_n)
+    left, right = lin.sole_xy_m[s, 0], lin.sole_xy_m[s, 1]
+    d = left - right
+    desired = lin.zmp_m[s] + r.stabilizer.zmp_shift_m
+    alpha = np.clip(np.einsum("ni,ni->n", desired - right, d) / np.einsum("ni,ni->n", d, d),
+                    0, 1)
+    error = (fz[:, 0] - fz[:, 1]) - (2 * alpha - 1) * fz.sum(-1)
+    return error[(t >= r.config.settle_s) & lin.both_feet_planned[s]]
+
+
+def test_foot_force_difference_control_brings_the_force_split_to_the_desired_one(
+        stabilized, step):
+    """The weight shift (double support) with K_f = 1e-4 m/(N·s) against K_f = 0: the
+    measured F/T force difference follows the desired ZMP's split more closely; the
+    correction reaches the reference the errors are measured against."""
+    from rh2_sim.balance.linearisation import linearise_plan
+
+    scenario, plan = step
+    on = replace(scenario, stabilizer=replace(scenario.stabilizer,
+                                              foot_force_gain_m_per_n_s=1e-4))
+    r = run_walk(ShortWalk(scenario=on, stabilizer=True), plan)
+    lin = linearise_plan(plan, r.config.robot, ("left_sole", "right_sole"), r.legs.joint_names)
+    with_ffd = np.sqrt(np.mean(_force_split_error_n(r, lin) ** 2))
+    without = np.sqrt(np.mean(_force_split_error_n(stabilized, lin) ** 2))
+    assert with_ffd < 0.7 * without
+    off = run_walk(ShortWalk(scenario=scenario, stabilizer=False), plan)
+    np.testing.assert_allclose(r.joints.reference_rad[:, 0] - off.joints.reference_rad[:, 0],
+                               r.stabilizer.joint_offset_rad, atol=1e-12)
