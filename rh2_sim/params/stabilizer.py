@@ -50,7 +50,7 @@ class StabilizerParams:
     Δz = z_left − z_right (relative to the trunk) moves at K_f per newton of normal-force
     difference error, (F_L − F_R) − (F_L − F_R)_desired [m/(N·s)]; 0 (the default): off.
     The loop gain is K_f times the legs' and contact's vertical stiffness: the shipped RH-2
-    walks set 1e-4; on Talos 1e-4 falls (docs/walking.md)."""
+    walks set 2e-4; on Talos 1e-4 falls (docs/walking.md)."""
     max_foot_height_difference_m: float = 0.02
     """Largest |Δz| of the foot force difference control [m]."""
 
