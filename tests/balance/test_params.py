@@ -29,7 +29,9 @@ def test_unknown_key_is_refused_with_did_you_mean():
                                         ("velocity_cutoff_hz", float("nan")),
                                         ("max_com_offset_m", 0.5), ("enabled", 1),
                                         ("dcm_integral_gain_per_s", -0.5),
-                                        ("dcm_integral_gain_per_s", float("inf"))])
+                                        ("dcm_integral_gain_per_s", float("inf")),
+                                        ("foot_force_gain_m_per_n_s", -1e-4),
+                                        ("max_foot_height_difference_m", 0.1)])
 def test_bad_values_name_the_field(key, value):
     with pytest.raises(ParameterError, match=f"stabilizer.{key}"):
         StabilizerParams(**{key: value})

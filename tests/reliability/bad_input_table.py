@@ -152,6 +152,7 @@ FILES: dict[str, str | bytes] = {
     "walk_plant_encoder_nan": "[plant]\nmotor_encoder_counts_per_rev = nan\n",
     # -- stabilizer DCM integral (issue 13) --
     "stab_negative_integral": "[stabilizer]\ndcm_integral_gain_per_s = -1.0\n",
+    "stab_foot_force_too_large": "[stabilizer]\nfoot_force_gain_m_per_n_s = 0.5\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -634,6 +635,9 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     # -- stabilizer DCM integral (issue 13) --
     ("walk: a negative stabilizer DCM integral gain", ["walk", "{stab_negative_integral}"],
      "stabilizer.dcm_integral_gain_per_s = -1.0 is invalid; allowed: a finite number >= 0", 2),
+    ("walk: a foot force difference gain beyond its range",
+     ["walk", "{stab_foot_force_too_large}"],
+     "stabilizer.foot_force_gain_m_per_n_s = 0.5 is invalid; allowed: a number in [0, 0.01]", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
