@@ -133,6 +133,14 @@ class Stabilizer:
                 + np.einsum("fjc,nfc->nj", h, np.concatenate([law.ankle_offset_rad,
                                                               law.ankle_rate_rad_s])))
         ref.offset_rad[:], ref.offset_rate_rad_s[:] = both[:1], both[1:]
+        if self.params.foot_force_gain_m_per_n_s > 0 and t >= self.plan_start_s - 1e-9:
+            law.foot_force_step(fz[None], lin.sole_xy_m[s][None], lin.zmp_m[s][None],
+                                lin.both_feet_planned[s][None])
+            # left sole raised by Δz/2, right lowered by Δz/2 (relative to the trunk)
+            v = 0.5 * (lin.sole_lift_correction_rad_per_m[s_now, 0]
+                       - lin.sole_lift_correction_rad_per_m[s_now, 1])
+            ref.offset_rad[:] += v * law.foot_height_difference_m[:, None]
+            ref.offset_rate_rad_s[:] += v * law.foot_height_difference_rate_m_s[:, None]
         if self.heading is not None:  # the swing feet's yaw from the IMU's heading
             self._heading(s, s_now, t, values[:4], fz)
         self._log(k, law, zmp)
