@@ -4,17 +4,26 @@ A command estimates the bytes its recording needs (ticks × channels × bytes pe
 e.g. :meth:`rh2_sim.simulation.recording.Recording.bytes_for`) and calls
 :func:`check_fits`, which compares them with the memory available now (``MemAvailable``
 of ``/proc/meminfo``, else the physical memory from ``os.sysconf``).
+
+A long-lived worker that builds and frees large native objects batch after batch (a walk
+study's MuJoCo data, several MB each) calls :func:`release_freed_memory` after each batch:
+the C allocator otherwise keeps the freed pages, fragmented, and the process's resident
+memory creeps up with the batches it has run instead of staying at one batch's.
 """
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
+import gc
 import math
 import os
 from pathlib import Path
 
 from rh2_sim.errors import ConfigError
 
-__all__ = ["available_memory_bytes", "format_bytes", "format_seconds", "check_fits"]
+__all__ = ["available_memory_bytes", "format_bytes", "format_seconds", "check_fits",
+           "release_freed_memory"]
 
 _MEMINFO = Path("/proc/meminfo")
 
@@ -56,3 +65,28 @@ def check_fits(what: str, n_bytes: float, *, at_least: bool = False,
         raise ConfigError(f"{what} would record {'at least ' if at_least else ''}"
                           f"{format_bytes(n_bytes)}; this machine has {format_bytes(have)} "
                           f"available")
+
+
+def _malloc_trim():
+    """glibc's ``malloc_trim`` (None where the C library has none: musl, macOS)."""
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
+        trim = libc.malloc_trim
+    except (OSError, AttributeError):
+        return None
+    trim.argtypes, trim.restype = [ctypes.c_size_t], ctypes.c_int
+    return trim
+
+
+_TRIM = _malloc_trim()
+
+
+def release_freed_memory() -> bool:
+    """Collect Python's garbage, then give the C heap's free pages back to the system
+    (glibc ``malloc_trim(0)``: every arena, free pages inside the heap too). Changes no
+    live object. Returns whether the allocator could be asked (False: not glibc)."""
+    gc.collect()
+    if _TRIM is None:
+        return False
+    _TRIM(0)
+    return True

@@ -66,3 +66,33 @@ def test_walk_estimate_is_a_lower_bound_of_what_a_walk_fills():
     # a second controller adds its recordings, not a second plan
     assert 0.5 * (joints + bodies) <= walk_recording_bytes(config, 2) - estimate <= (
         joints + bodies)
+
+
+def _rss_bytes() -> int:
+    with open("/proc/self/status") as f:
+        return next(int(x.split()[1]) * 1024 for x in f if x.startswith("VmRSS"))
+
+
+def test_freed_heap_pages_are_given_back_to_the_system():
+    """Blocks freed in the middle of the C heap (the last one kept, so that free() cannot
+    shrink the heap from its top) stay resident until release_freed_memory()."""
+    import ctypes
+    import ctypes.util
+
+    from rh2_sim.memory import release_freed_memory
+
+    libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
+    libc.malloc.restype, libc.malloc.argtypes = ctypes.c_void_p, [ctypes.c_size_t]
+    libc.free.argtypes = [ctypes.c_void_p]
+    block, n = 64 * 1024, 400  # below glibc's mmap threshold: from the heap
+    blocks = [libc.malloc(block) for _ in range(n)]
+    assert all(blocks)
+    for b in blocks:
+        ctypes.memset(b, 1, block)  # resident
+    for b in blocks[:-1]:
+        libc.free(b)
+    held = _rss_bytes()
+    assert release_freed_memory() is True  # glibc (Linux)
+    released = held - _rss_bytes()
+    libc.free(blocks[-1])
+    assert released >= 0.5 * block * (n - 1), released

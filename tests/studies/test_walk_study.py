@@ -134,3 +134,14 @@ def test_resume_after_an_interrupt_gives_the_same_results_and_replay(scenario, t
     drawn = replayed["walk_study_draw"]["values"]
     assert drawn["T_ca"] == table.column("T_ca").to_pylist()[1]
     assert drawn["c.left_knee"] == table.column("c.left_knee").to_pylist()[1]
+
+
+def test_a_batch_gives_its_memory_back_before_returning(scenario, monkeypatch):
+    """A worker runs batch after batch: each returns its freed plants' memory to the
+    system (else the worker's resident memory grows with the batches it has run)."""
+    import rh2_sim.studies.walk_study.study as study_module
+
+    calls = []
+    monkeypatch.setattr(study_module, "release_freed_memory", lambda: calls.append(1))
+    table = run_batch(_study(scenario, samples=1, batch_size=1, max_duration_s=0.024), 0)
+    assert table.num_rows == 1 and calls == [1]

@@ -20,6 +20,7 @@ import numpy as np
 import pyarrow as pa
 
 from rh2_sim.errors import ConfigError
+from rh2_sim.memory import release_freed_memory
 from rh2_sim.params.disturbances import PlantErrors, Push
 from rh2_sim.planning import GaitPlan, Scenario, plan_gait
 from rh2_sim.robot.registry import robot_entry
@@ -143,7 +144,16 @@ def study_plan(study: WalkStudy) -> GaitPlan:
 
 def run_batch(study: WalkStudy, k: int) -> pa.Table:
     """Simulate batch ``k``: one row per (walk, controller), walk-major order. A batch that
-    fails records why in every row of it (``error``), the study goes on."""
+    fails records why in every row of it (``error``), the study goes on. The batch's
+    plants and recordings are freed and their memory given back to the system before
+    returning (:func:`~rh2_sim.memory.release_freed_memory`), so that a worker's memory is
+    one batch's, not growing with the batches it has run."""
+    table = _simulate_batch(study, k)
+    release_freed_memory()
+    return table
+
+
+def _simulate_batch(study: WalkStudy, k: int) -> pa.Table:
     from rh2_sim.studies.walk_study.metrics import nan_row, walk_row
     from rh2_sim.walk.batch import run_walk_batch
 
