@@ -13,25 +13,18 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 import tempfile
 import threading
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from process_tree import tree_memory  # noqa: E402
+
 
 def _tree_rss_bytes(pid: int) -> int:
-    total, stack = 0, [pid]
-    while stack:
-        p = stack.pop()
-        try:
-            with open(f"/proc/{p}/status") as f:
-                total += next(int(x.split()[1]) * 1024 for x in f if x.startswith("VmRSS"))
-            for tid in os.listdir(f"/proc/{p}/task"):
-                with open(f"/proc/{p}/task/{tid}/children") as f:
-                    stack += [int(c) for c in f.read().split()]
-        except (OSError, StopIteration):
-            continue
-    return total
+    return tree_memory(pid)["rss_bytes"]
 
 
 class _PeakMemory(threading.Thread):

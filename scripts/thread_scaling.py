@@ -170,6 +170,44 @@ def _in_processes(pool, jobs, fn) -> tuple[float, float]:
     return max(end for end, _ in got) - start, sum(cpu for _, cpu in got)
 
 
+def _measure(run, repeats: int, before=None, steps: int | None = None) -> dict:
+    """``run(workers) -> (wall_s, cpu_s)`` on 1 and 2 workers, interleaved ``repeats``
+    times (``before()`` ahead of each): median walls, ``scaling`` = wall(1) / wall(2), and
+    the CPU per physics step [µs] if ``steps`` is given (else the CPU time [s])."""
+    walls: dict[int, list[float]] = {1: [], 2: []}
+    cpus: dict[int, list[float]] = {1: [], 2: []}
+    for _ in range(repeats):
+        for w in (1, 2):
+            if before is not None:
+                before()
+            wall, cpu = run(w)
+            walls[w].append(wall)
+            cpus[w].append(cpu)
+    wall = {w: statistics.median(v) for w, v in walls.items()}
+    cpu = {w: statistics.median(v) for w, v in cpus.items()}
+    row = {"wall_s": {str(w): round(v, 4) for w, v in wall.items()},
+           "scaling": round(wall[1] / wall[2], 3),
+           "scaling_each_repeat": [round(a / b, 3) for a, b in
+                                   zip(walls[1], walls[2], strict=True)]}
+    if steps is not None:
+        row["cpu_us_per_step"] = {str(w): round(1e6 * v / steps, 2) for w, v in cpu.items()}
+    else:
+        row["cpu_s"] = {str(w): round(v, 4) for w, v in cpu.items()}
+    return row
+
+
+def spin_scaling(repeats: int = 3) -> dict:
+    """The ``spin`` variant alone (no models): what a second core gives to pure-Python
+    work in a second process on this machine now (``bench.py walk_batch`` records it)."""
+    pool = ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn"))
+    try:
+        _in_processes(pool, [(1000,), (1000,)], _spin_job)  # both workers up
+        return _measure(lambda w: _in_processes(pool, [(SPIN_N * 2 // w,)] * w, _spin_job),
+                        repeats)
+    finally:
+        pool.shutdown()
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--walks", type=int, default=16)
@@ -197,27 +235,10 @@ def main() -> None:
     }
     out = {}
     for name, run in variants.items():
-        walls = {1: [], 2: []}
-        cpus = {1: [], 2: []}
-        for _ in range(args.repeats):
-            for w in (1, 2):
-                _restore(pairs, states)
-                wall, cpu = run(w)
-                walls[w].append(wall)
-                cpus[w].append(cpu)
-        wall = {w: statistics.median(v) for w, v in walls.items()}
-        cpu = {w: statistics.median(v) for w, v in cpus.items()}
-        row = {"wall_s": {str(w): round(v, 4) for w, v in wall.items()},
-               "scaling": round(wall[1] / wall[2], 3),
-               "scaling_each_repeat": [round(a / b, 3) for a, b in
-                                       zip(walls[1], walls[2], strict=True)]}
-        if name != "spin":
-            row["cpu_us_per_step"] = {str(w): round(1e6 * v / steps, 2) for w, v in cpu.items()}
-        else:
-            row["cpu_s"] = {str(w): round(v, 4) for w, v in cpu.items()}
-        out[name] = row
-        print(f"{name:17s} scaling {row['scaling']:.2f}  (wall 1: {wall[1]:.3f} s, "
-              f"2: {wall[2]:.3f} s)", flush=True)
+        out[name] = row = _measure(run, args.repeats, lambda: _restore(pairs, states),
+                                   None if name == "spin" else steps)
+        print(f"{name:17s} scaling {row['scaling']:.2f}  (wall 1: {row['wall_s']['1']:.3f} s, "
+              f"2: {row['wall_s']['2']:.3f} s)", flush=True)
     pool.shutdown()
     doc = {"walks": args.walks, "ticks": args.ticks, "steps_per_tick": cyc,
            "repeats": args.repeats, "variants": out, "cores": os.cpu_count(),
