@@ -154,6 +154,17 @@ def main() -> None:
         print(f"  {r['wall_s']:.1f} s wall, {r['cpu_s']:.1f} s CPU, peak summed RSS "
               f"{r['peak_summed_rss_gb']:.2f} GB (PSS {r['peak_summed_pss_gb']:.2f} GB), "
               f"largest process {r['peak_largest_process_rss_gb']:.2f} GB", flush=True)
+        if args.json is not None:  # what is measured so far survives an interrupt
+            args.json.write_text(json.dumps(_document(runs), indent=1) + "\n")
+    doc = _document(runs)
+    text = json.dumps(doc, indent=1)
+    print(text)
+    if args.json is not None:
+        args.json.write_text(text + "\n")
+
+
+def _document(runs: list[dict]) -> dict:
+    """The runs and their scaling against the first (smallest)."""
     base = runs[0]
     scaling = {str(r["samples"]): {
         "wall_per_walk_ratio": round(r["wall_s_per_walk"] / base["wall_s_per_walk"], 3),
@@ -161,13 +172,9 @@ def main() -> None:
         "peak_summed_rss_ratio": round(r["peak_summed_rss_gb"] / base["peak_summed_rss_gb"], 3),
         "peak_summed_pss_ratio": round(r["peak_summed_pss_gb"] / base["peak_summed_pss_gb"], 3),
     } for r in runs[1:]}
-    doc = {"runs": runs, "scaling_vs": base["samples"], "scaling": scaling,
-           "memory_target_gb": MEMORY_TARGET_GB, "cores": os.cpu_count(),
-           "date": time.strftime("%Y-%m-%d %H:%M:%S")}
-    text = json.dumps(doc, indent=1)
-    print(text)
-    if args.json is not None:
-        args.json.write_text(text + "\n")
+    return {"runs": runs, "scaling_vs": base["samples"], "scaling": scaling,
+            "memory_target_gb": MEMORY_TARGET_GB, "cores": os.cpu_count(),
+            "date": time.strftime("%Y-%m-%d %H:%M:%S")}
 
 
 if __name__ == "__main__":
