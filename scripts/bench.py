@@ -19,11 +19,10 @@ Sections (``bench.json`` keys):
   ``speedup_vs_one_at_a_time`` (the batch on 2 threads against ``run_walk`` one by one
   on a subset, planning excluded, wall time; ``_cpu``: per CPU-second, which a changing
   machine load moves less), ``peak_memory_gb`` (the process's peak RSS); and what the
-  machine lets ``thread_scaling`` be, from the same run: ``bare_cpu_per_step_2_over_1``,
-  ``thread_scaling_expected`` (Amdahl: the batch's serial Python plus bare MuJoCo's own
-  2-thread time), ``thread_scaling_ceiling_ideal_cores`` (the same with a perfect second
-  core) and ``spin_scaling`` (pure Python in 2 processes over 1; ``scripts/thread_scaling.py``
-  takes the models apart further).
+  machine gave ``thread_scaling``, from the same run: ``bare_cpu_per_step_2_over_1``,
+  ``thread_scaling_if_python_serial`` (Amdahl: the batch's Python serial, plus bare
+  MuJoCo's own 2-thread time) and ``spin_scaling`` (pure Python in 2 processes over 1;
+  ``scripts/thread_scaling.py`` takes the models apart further).
 - ``walk_physics``: the default walk with the four actuator options of issue 17 at the
   documented realistic values (thermal on at 25 °C, load friction μ = 0.05, 17-bit link and
   2000-count motor encoders on every joint, backlash 3e-4 rad) against the same walk with
@@ -251,28 +250,23 @@ def _bare_batch(results, plan, threads: int) -> tuple[float, float]:
 
 
 def _walk_batch_scaling_context(r1: dict, r2: dict) -> dict:
-    """What ``thread_scaling`` can be on this machine, from the same run (``r1``, ``r2``:
-    the 1- and 2-thread rows) and a pure-Python probe:
+    """What the machine gave ``thread_scaling`` in this run (``r1``, ``r2``: the 1- and
+    2-thread rows), and a pure-Python probe:
 
     - ``bare_cpu_per_step_2_over_1``: bare MuJoCo's CPU time on 2 threads over 1 (1.0: the
-      two cores do not slow each other; above: they share a physical core, cache or memory
-      bandwidth, and 2 threads cannot give 2x);
-    - ``thread_scaling_expected``: the batch's wall time on 1 thread over its Python part
-      (loop minus bare, which runs on one thread while the physics threads wait) plus bare
-      MuJoCo's 2-thread wall time: what the batch reaches if threading costs it nothing
-      beyond the machine's own scaling (Amdahl);
-    - ``thread_scaling_ceiling_ideal_cores``: the same with a second core that halves bare
-      MuJoCo's wall time: the batch's limit on an ideal 2-core machine while its per-tick
-      Python stays serial;
+      two vCPUs do not slow each other; above: they share a host core, cache or memory
+      bandwidth, or the host runs other work beside them, and 2 threads cannot give 2x);
+    - ``thread_scaling_if_python_serial``: the batch's 1-thread wall time over its Python
+      part (loop minus bare) plus bare MuJoCo's 2-thread wall time: the scaling if none of
+      the batch's Python ran in parallel (Amdahl; a lower bound, each thread's own
+      stepping loop does run in parallel);
     - ``spin_scaling``: a pure-Python loop in 2 processes against 1
       (``scripts/thread_scaling.py``): 2.0 on two independent idle cores."""
     from thread_scaling import spin_scaling
 
     serial = r1["loop_wall_s"] - r1["bare_wall_s"]
     return {"bare_cpu_per_step_2_over_1": r2["bare_cpu_s"] / r1["bare_cpu_s"],
-            "thread_scaling_expected": r1["loop_wall_s"] / (serial + r2["bare_wall_s"]),
-            "thread_scaling_ceiling_ideal_cores":
-                r1["loop_wall_s"] / (serial + r1["bare_wall_s"] / 2),
+            "thread_scaling_if_python_serial": r1["loop_wall_s"] / (serial + r2["bare_wall_s"]),
             "spin_scaling": spin_scaling()["scaling"]}
 
 

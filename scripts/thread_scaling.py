@@ -47,7 +47,11 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-SPIN_N = 3_000_000
+SPIN_N = 20_000_000
+"""Iterations of the ``spin`` loop on 1 worker (≈ 1 s); half each on 2."""
+WARMUP_TICKS = 5
+"""Untimed ticks a worker process steps first (its fresh MjData's pages touched), then
+restores."""
 _STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 
 
@@ -143,6 +147,8 @@ def _process_job(args) -> tuple[float, float]:
     them all. Returns (end instant, CPU time [s]) of the stepping alone."""
     start, models, states, ticks, cyc = args
     pairs = [(m, mujoco.MjData(m)) for m in models]
+    _restore(pairs, states)
+    _step_all(pairs, range(len(pairs)), WARMUP_TICKS, cyc)
     _restore(pairs, states)
     _wait_until(start)
     cpu = _step_all(pairs, range(len(pairs)), ticks, cyc)
@@ -246,9 +252,9 @@ def main() -> None:
            "load_average_after": [round(x, 2) for x in os.getloadavg()],
            "date": time.strftime("%Y-%m-%d %H:%M:%S")}
     text = json.dumps(doc, indent=1)
-    print(text)
     if args.json is not None:
         args.json.write_text(text + "\n")
+    print(text)
 
 
 if __name__ == "__main__":

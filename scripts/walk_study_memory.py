@@ -158,9 +158,9 @@ def main() -> None:
             args.json.write_text(json.dumps(_document(runs), indent=1) + "\n")
     doc = _document(runs)
     text = json.dumps(doc, indent=1)
-    print(text)
     if args.json is not None:
         args.json.write_text(text + "\n")
+    print(text)
 
 
 def _document(runs: list[dict]) -> dict:
