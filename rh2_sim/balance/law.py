@@ -50,6 +50,27 @@ def desired_zmp_shift_m(dcm_error_m: np.ndarray, omega_per_s: float,
     return (1.0 + dcm_gain_per_s / omega_per_s) * np.asarray(dcm_error_m)
 
 
+_STATE = (  # attribute, trailing shape, columns of the state buffer (n, 26)
+    ("com_error_m", (2,)), ("com_rate_m_s", (2,)), ("dcm_error_m", (2,)),
+    ("zmp_shift_m", (2,)), ("dcm_integral_m_s", (2,)), ("com_offset_m", (2,)),
+    ("com_offset_rate_m_s", (2,)), ("ankle_offset_rad", (2, 2)), ("ankle_rate_rad_s", (2, 2)),
+    ("zmp_error_m", (2,)), ("foot_height_difference_m", ()),
+    ("foot_height_difference_rate_m_s", ()))
+_BIG = float(np.finfo(float).max)
+
+
+def _clip(x: float, lo: float, hi: float) -> float:
+    """``np.clip`` of one float (NaN stays NaN)."""
+    return min(max(x, lo), hi)
+
+
+def _force_n(v: float) -> float:
+    """``np.clip(np.nan_to_num(v), 0, None)`` of one float [N]."""
+    if v != v:
+        return 0.0
+    return max(v if abs(v) <= _BIG else math.copysign(_BIG, v), 0.0)
+
+
 class StabilizerLaw:
     """State and update of the law for ``n`` walks at once (module docstring).
 
@@ -59,7 +80,25 @@ class StabilizerLaw:
     ``com_offset_m`` (n, 2) Δc and ``com_offset_rate_m_s``, ``ankle_offset_rad`` (n, 2
     feet, 2: roll, pitch) and ``ankle_rate_rad_s``; after :meth:`foot_force_step`
     ``foot_height_difference_m`` (n,) Δz and ``foot_height_difference_rate_m_s``.
+    They are views of one state buffer, updated in place.
+
+    One walk (``n = 1``, the closed loop's) runs the same arithmetic on Python floats, in
+    the same order (each result bit for bit the array path's: ``tests/balance/test_law.py``
+    checks them equal); ``n > 1`` runs it on arrays.
     """
+
+    com_error_m: np.ndarray
+    com_rate_m_s: np.ndarray
+    dcm_error_m: np.ndarray
+    zmp_shift_m: np.ndarray
+    dcm_integral_m_s: np.ndarray
+    com_offset_m: np.ndarray
+    com_offset_rate_m_s: np.ndarray
+    ankle_offset_rad: np.ndarray
+    ankle_rate_rad_s: np.ndarray
+    zmp_error_m: np.ndarray
+    foot_height_difference_m: np.ndarray
+    foot_height_difference_rate_m_s: np.ndarray
 
     def __init__(self, params: StabilizerParams, omega_per_s: float, dt_s: float, n: int = 1):
         if not (omega_per_s > 0 and dt_s > 0):
@@ -67,22 +106,21 @@ class StabilizerLaw:
         self.params, self.omega, self.dt = params, float(omega_per_s), float(dt_s)
         self.alpha = 1.0 - math.exp(-2.0 * math.pi * params.velocity_cutoff_hz * dt_s)
         self.n = n
+        self._trig: tuple[list[float], list[float], list[float]] | None = None
         self.reset()
 
     def reset(self) -> None:
         n = self.n
-        self.com_error_m = np.zeros((n, 2))
-        self.com_rate_m_s = np.zeros((n, 2))
-        self.dcm_error_m = np.zeros((n, 2))
-        self.zmp_shift_m = np.zeros((n, 2))
-        self.dcm_integral_m_s = np.zeros((n, 2))
-        self.com_offset_m = np.zeros((n, 2))
-        self.com_offset_rate_m_s = np.zeros((n, 2))
-        self.ankle_offset_rad = np.zeros((n, 2, 2))
-        self.ankle_rate_rad_s = np.zeros((n, 2, 2))
-        self.zmp_error_m = np.zeros((n, 2))
-        self.foot_height_difference_m = np.zeros(n)
-        self.foot_height_difference_rate_m_s = np.zeros(n)
+        width = sum(math.prod(shape) for _, shape in _STATE)
+        self._state = np.zeros((n, width))
+        self._flat = self._state.reshape(-1)  # n = 1: the 26 values in _STATE's order
+        column = 0
+        for name, shape in _STATE:
+            size = math.prod(shape)
+            view = self._state[:, column:column + size].reshape((n, *shape))
+            assert np.shares_memory(view, self._state)
+            setattr(self, name, view)
+            column += size
         self._started = False
 
     def step(self, com_error_m: np.ndarray, zmp_error_m: np.ndarray, normal_force_n: np.ndarray,
@@ -92,6 +130,9 @@ class StabilizerLaw:
         ``normal_force_n`` (n, 2 feet) measured; ``foot_yaw_rad`` (n, 2 feet) the soles'
         planned headings. ``correct=False``: run the filters only (the corrections stay
         zero)."""
+        if self.n == 1:
+            self._step_one(com_error_m, zmp_error_m, normal_force_n, foot_yaw_rad, correct)
+            return
         p, a, dt, w = self.params, self.alpha, self.dt, self.omega
         raw = np.asarray(com_error_m, dtype=float)
         if not self._started:  # start the filters at the first reading, at rest
@@ -100,7 +141,7 @@ class StabilizerLaw:
         previous = self.com_error_m.copy()
         self.com_error_m += a * (raw - self.com_error_m)
         self.com_rate_m_s += a * ((self.com_error_m - previous) / dt - self.com_rate_m_s)
-        self.dcm_error_m = self.com_error_m + self.com_rate_m_s / w
+        self.dcm_error_m[:] = self.com_error_m + self.com_rate_m_s / w
         limit = p.max_zmp_shift_m
         shift = desired_zmp_shift_m(self.dcm_error_m, w, p.dcm_gain_per_s)
         if p.dcm_integral_gain_per_s > 0 and correct:
@@ -108,15 +149,15 @@ class StabilizerLaw:
             ki = p.dcm_integral_gain_per_s
             integral = self.dcm_integral_m_s + dt * (self.dcm_error_m
                                                      - self.dcm_integral_m_s / p.leak_time_s)
-            self.dcm_integral_m_s = np.clip(integral, -limit / ki, limit / ki)
+            self.dcm_integral_m_s[:] = np.clip(integral, -limit / ki, limit / ki)
             shift = shift + ki * self.dcm_integral_m_s
-        self.zmp_shift_m = np.clip(shift, -limit, limit)
+        self.zmp_shift_m[:] = np.clip(shift, -limit, limit)
         zmp = np.asarray(zmp_error_m, dtype=float)
         measured = np.isfinite(zmp).all(axis=-1, keepdims=True)
         # the measured ZMP error through the same filter (held while unmeasured)
-        self.zmp_error_m = np.where(measured, self.zmp_error_m
-                                    + a * (np.nan_to_num(zmp) - self.zmp_error_m),
-                                    self.zmp_error_m)
+        self.zmp_error_m[:] = np.where(measured, self.zmp_error_m
+                                       + a * (np.nan_to_num(zmp) - self.zmp_error_m),
+                                       self.zmp_error_m)
         tracking = np.where(measured, self.zmp_error_m - self.zmp_shift_m, 0.0)
         if not correct:
             return
@@ -124,8 +165,8 @@ class StabilizerLaw:
         rate = (p.zmp_gain_per_s * tracking - p.com_gain_per_s * self.com_error_m
                 - leak * self.com_offset_m)
         new = np.clip(self.com_offset_m + rate * dt, -p.max_com_offset_m, p.max_com_offset_m)
-        self.com_offset_rate_m_s = (new - self.com_offset_m) / dt
-        self.com_offset_m = new
+        self.com_offset_rate_m_s[:] = (new - self.com_offset_m) / dt
+        self.com_offset_m[:] = new
         # ankle CoP admittance: the same ZMP error at each loaded foot, in its sole frame
         fz = np.clip(np.nan_to_num(np.asarray(normal_force_n, dtype=float)), 0.0, None)
         c, s = np.cos(foot_yaw_rad), np.sin(foot_yaw_rad)
@@ -136,8 +177,69 @@ class StabilizerLaw:
         ankle_rate -= leak * self.ankle_offset_rad
         limit = p.max_ankle_offset_rad
         new_ankle = np.clip(self.ankle_offset_rad + ankle_rate * dt, -limit, limit)
-        self.ankle_rate_rad_s = (new_ankle - self.ankle_offset_rad) / dt
-        self.ankle_offset_rad = new_ankle
+        self.ankle_rate_rad_s[:] = (new_ankle - self.ankle_offset_rad) / dt
+        self.ankle_offset_rad[:] = new_ankle
+
+    def _cos_sin(self, yaw: list[float]) -> tuple[list[float], list[float]]:
+        """``np.cos``, ``np.sin`` of the two soles' yaw [rad] (kept while the yaw is)."""
+        if self._trig is None or self._trig[0] != yaw:
+            angle = np.array(yaw)
+            self._trig = (yaw, np.cos(angle).tolist(), np.sin(angle).tolist())
+        return self._trig[1], self._trig[2]
+
+    def _step_one(self, com_error_m: np.ndarray, zmp_error_m: np.ndarray,
+                  normal_force_n: np.ndarray, foot_yaw_rad: np.ndarray, correct: bool) -> None:
+        """:meth:`step` of one walk on Python floats: the array path's operations in its
+        order, on the state buffer read and written once."""
+        p, a, dt, w = self.params, self.alpha, self.dt, self.omega
+        (cx, cy, vx, vy, _, _, sx, sy, ix, iy, ox, oy, orx, ory, a0, a1, a2, a3, r0, r1, r2,
+         r3, ex, ey, dz, dz_rate) = self._flat.tolist()
+        rx, ry = np.asarray(com_error_m, dtype=float).reshape(2).tolist()
+        if not self._started:  # start the filters at the first reading, at rest
+            cx, cy = rx, ry
+            self._started = True
+        px, py = cx, cy
+        cx, cy = cx + a * (rx - cx), cy + a * (ry - cy)
+        vx, vy = vx + a * ((cx - px) / dt - vx), vy + a * ((cy - py) / dt - vy)
+        qx, qy = cx + vx / w, cy + vy / w  # the DCM error
+        limit = p.max_zmp_shift_m
+        k = 1.0 + p.dcm_gain_per_s / w
+        sx, sy = k * qx, k * qy
+        ki = p.dcm_integral_gain_per_s
+        if ki > 0 and correct:
+            held, tl = limit / ki, p.leak_time_s
+            ix = _clip(ix + dt * (qx - ix / tl), -held, held)
+            iy = _clip(iy + dt * (qy - iy / tl), -held, held)
+            sx, sy = sx + ki * ix, sy + ki * iy
+        sx, sy = _clip(sx, -limit, limit), _clip(sy, -limit, limit)
+        zx, zy = np.asarray(zmp_error_m, dtype=float).reshape(2).tolist()
+        if math.isfinite(zx) and math.isfinite(zy):  # measured: filter, else hold
+            ex, ey = ex + a * (zx - ex), ey + a * (zy - ey)
+            tx, ty = ex - sx, ey - sy
+        else:
+            tx = ty = 0.0
+        if correct:  # else the corrections and their rates stay as they are
+            leak, m = 1.0 / p.leak_time_s, p.max_com_offset_m
+            kp, kc = p.zmp_gain_per_s, p.com_gain_per_s
+            nx = _clip(ox + (kp * tx - kc * cx - leak * ox) * dt, -m, m)
+            ny = _clip(oy + (kp * ty - kc * cy - leak * oy) * dt, -m, m)
+            orx, ory, ox, oy = (nx - ox) / dt, (ny - oy) / dt, nx, ny
+            # ankle CoP admittance: the same ZMP error at each loaded foot, in its sole frame
+            f0, f1 = (_force_n(f) for f in
+                      np.asarray(normal_force_n, dtype=float).reshape(2).tolist())
+            (c0, c1), (s0, s1) = self._cos_sin(
+                np.asarray(foot_yaw_rad, dtype=float).reshape(2).tolist())
+            dx, dy = -tx, -ty  # desired − measured
+            lim, adm = p.max_ankle_offset_rad, p.ankle_admittance_rad_per_n_m_s
+            g0, g1 = adm * f0, adm * f1
+            n0 = _clip(a0 + (-g0 * (-s0 * dx + c0 * dy) - leak * a0) * dt, -lim, lim)
+            n1 = _clip(a1 + (g0 * (c0 * dx + s0 * dy) - leak * a1) * dt, -lim, lim)
+            n2 = _clip(a2 + (-g1 * (-s1 * dx + c1 * dy) - leak * a2) * dt, -lim, lim)
+            n3 = _clip(a3 + (g1 * (c1 * dx + s1 * dy) - leak * a3) * dt, -lim, lim)
+            r0, r1, r2, r3 = (n0 - a0) / dt, (n1 - a1) / dt, (n2 - a2) / dt, (n3 - a3) / dt
+            a0, a1, a2, a3 = n0, n1, n2, n3
+        self._flat[:] = (cx, cy, vx, vy, qx, qy, sx, sy, ix, iy, ox, oy, orx, ory,
+                         a0, a1, a2, a3, r0, r1, r2, r3, ex, ey, dz, dz_rate)
 
     def foot_force_step(self, normal_force_n: np.ndarray, sole_xy_m: np.ndarray,
                         planned_zmp_m: np.ndarray, both_planned: np.ndarray) -> None:
@@ -145,6 +247,9 @@ class StabilizerLaw:
         :meth:`step` (it uses this tick's Δp_d). ``normal_force_n`` (n, 2 feet) measured
         [N]; ``sole_xy_m`` (n, 2 feet, 2) the planned soles, ``planned_zmp_m`` (n, 2) the
         plan's ZMP [m]; ``both_planned`` (n,): the plan keeps both feet on the ground."""
+        if self.n == 1:
+            self._foot_force_one(normal_force_n, sole_xy_m, planned_zmp_m, both_planned)
+            return
         p, dt = self.params, self.dt
         fz = np.clip(np.nan_to_num(np.asarray(normal_force_n, dtype=float)), 0.0, None)
         loaded = fz >= FOOT_FORCE_MIN_N
@@ -156,9 +261,31 @@ class StabilizerLaw:
         alpha = np.clip(np.einsum("ni,ni->n", desired - right, d)
                         / np.maximum(np.einsum("ni,ni->n", d, d), 1e-12), 0.0, 1.0)
         error = (fz[:, 0] - fz[:, 1]) - (2.0 * alpha - 1.0) * fz.sum(-1)
-        dz = self.foot_height_difference_m
+        dz = self.foot_height_difference_m.copy()
         rate = np.where(active, p.foot_force_gain_m_per_n_s * error, 0.0) - dz / p.leak_time_s
         limit = p.max_foot_height_difference_m
         new = np.clip(dz + rate * dt, -limit, limit)
-        self.foot_height_difference_rate_m_s = (new - dz) / dt
-        self.foot_height_difference_m = new
+        self.foot_height_difference_rate_m_s[:] = (new - dz) / dt
+        self.foot_height_difference_m[:] = new
+
+    def _foot_force_one(self, normal_force_n: np.ndarray, sole_xy_m: np.ndarray,
+                        planned_zmp_m: np.ndarray, both_planned: np.ndarray) -> None:
+        """:meth:`foot_force_step` of one walk on Python floats, in the array path's order."""
+        p, dt = self.params, self.dt
+        f0, f1 = (_force_n(f) for f in np.asarray(normal_force_n, dtype=float)
+                  .reshape(2).tolist())
+        l0, l1 = f0 >= FOOT_FORCE_MIN_N, f1 >= FOOT_FORCE_MIN_N
+        active = (bool(np.asarray(both_planned, dtype=bool).reshape(())) and (l0 or l1)) or (
+            l0 and l1)
+        xl, yl, xr, yr = np.asarray(sole_xy_m, dtype=float).reshape(4).tolist()
+        zx, zy = np.asarray(planned_zmp_m, dtype=float).reshape(2).tolist()
+        sx, sy = self._flat[6:8].tolist()
+        dx, dy = xl - xr, yl - yr
+        alpha = _clip((((zx + sx) - xr) * dx + ((zy + sy) - yr) * dy)
+                      / max(dx * dx + dy * dy, 1e-12), 0.0, 1.0)
+        error = (f0 - f1) - (2.0 * alpha - 1.0) * (f0 + f1)
+        dz = self._flat.item(24)
+        rate = (p.foot_force_gain_m_per_n_s * error if active else 0.0) - dz / p.leak_time_s
+        limit = p.max_foot_height_difference_m
+        new = _clip(dz + rate * dt, -limit, limit)
+        self._flat[24:26] = (new, (new - dz) / dt)

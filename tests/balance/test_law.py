@@ -176,3 +176,58 @@ def test_foot_force_difference_is_clipped_and_off_at_zero_gain():
     off = _law(foot_force_gain_m_per_n_s=0.0)
     _ffd(off, [600.0, 0.0], [0.0, 0.0])
     assert off.foot_height_difference_m[0] == 0.0
+
+
+def _random_ticks(rng, n_tick):
+    """Inputs of ``n_tick`` law ticks covering every branch: unmeasured ZMP, NaN/inf/negative
+    forces, unloaded/loaded feet, clipped corrections, changing sole yaw, correct off/on."""
+    for k in range(n_tick):
+        zmp = rng.normal(0.0, 0.03, 2)
+        if rng.random() < 0.2:
+            zmp[rng.integers(2)] = np.nan
+        fz = rng.choice([0.0, 10.0, 29.999, 30.0, 250.0, 600.0], 2) + rng.normal(0, 5, 2)
+        if rng.random() < 0.1:
+            fz[rng.integers(2)] = rng.choice([np.nan, np.inf, -np.inf, -3.0])
+        yaw = rng.choice([0.0, 0.3, -1.2], 2) + (rng.normal(0, 0.1, 2) if k % 7 else 0.0)
+        soles = np.array([[0.0, 0.1], [0.0, -0.1]]) + rng.normal(0, 0.05, (2, 2))
+        if k % 23 == 0:
+            soles[1] = soles[0]  # coincident soles: |p_L − p_R|² floored
+        yield (rng.normal(0.0, 0.02, 2), zmp, fz, yaw, k > 20, soles,
+               rng.normal(0.0, 0.05, 2), bool(rng.random() < 0.5))
+
+
+@pytest.mark.parametrize("gains", [
+    {}, {"dcm_integral_gain_per_s": 3.0, "foot_force_gain_m_per_n_s": 2e-4},
+    {"dcm_integral_gain_per_s": 40.0, "max_zmp_shift_m": 0.005, "max_com_offset_m": 0.002,
+     "max_ankle_offset_rad": 0.001, "foot_force_gain_m_per_n_s": 5e-3,
+     "max_foot_height_difference_m": 0.001, "zmp_gain_per_s": 5.0, "com_gain_per_s": 3.0,
+     "ankle_admittance_rad_per_n_m_s": 0.05}])
+def test_one_walks_float_path_is_the_array_path_bit_for_bit(gains):
+    """n = 1 runs the law on Python floats; the same inputs in every row of an n = 2 law
+    (the array path) give exactly the same state after every tick."""
+    params, rng = StabilizerParams(**gains), np.random.default_rng(13)
+    one, two = StabilizerLaw(params, OMEGA, DT, n=1), StabilizerLaw(params, OMEGA, DT, n=2)
+    names = ("com_error_m", "com_rate_m_s", "dcm_error_m", "zmp_shift_m", "dcm_integral_m_s",
+             "com_offset_m", "com_offset_rate_m_s", "ankle_offset_rad", "ankle_rate_rad_s",
+             "zmp_error_m", "foot_height_difference_m", "foot_height_difference_rate_m_s")
+    clipped = False
+    for com, zmp, fz, yaw, correct, soles, plan_zmp, both in _random_ticks(rng, 400):
+        one.step(com[None], zmp[None], fz[None], yaw[None], correct=correct)
+        two.step(np.stack([com] * 2), np.stack([zmp] * 2), np.stack([fz] * 2),
+                 np.stack([yaw] * 2), correct=correct)
+        if correct:  # (an infinite force would overflow F_L + F_R: NaN in both paths)
+            fz = np.where(np.isinf(fz), 700.0, fz)
+            one.foot_force_step(fz[None], soles[None], plan_zmp[None], np.array([both]))
+            two.foot_force_step(np.stack([fz] * 2), np.stack([soles] * 2),
+                                np.stack([plan_zmp] * 2), np.array([both] * 2))
+        for name in names:
+            a, b = getattr(one, name), getattr(two, name)
+            assert a.shape == b.shape[1:] or a.shape[1:] == b.shape[1:]
+            np.testing.assert_array_equal(a[0], b[0], err_msg=name)
+            np.testing.assert_array_equal(b[0], b[1], err_msg=name)
+        clipped |= abs(one.com_offset_m[0, 0]) == params.max_com_offset_m
+    assert np.all(np.isfinite(one.ankle_offset_rad)) and np.any(one.ankle_offset_rad != 0)
+    assert np.isfinite(one.foot_height_difference_m[0])
+    assert (one.foot_height_difference_m[0] != 0) == (params.foot_force_gain_m_per_n_s > 0)
+    if gains.get("max_com_offset_m"):
+        assert clipped  # the limits were reached
