@@ -61,14 +61,19 @@ _BIG = float(np.finfo(float).max)
 
 def _clip(x: float, lo: float, hi: float) -> float:
     """``np.clip`` of one float (NaN stays NaN)."""
-    return min(max(x, lo), hi)
+    return lo if x < lo else hi if x > hi else x
 
 
 def _force_n(v: float) -> float:
     """``np.clip(np.nan_to_num(v), 0, None)`` of one float [N]."""
-    if v != v:
-        return 0.0
-    return max(v if abs(v) <= _BIG else math.copysign(_BIG, v), 0.0)
+    return 0.0 if v != v or v < 0.0 else v if v <= _BIG else _BIG
+
+
+def _floats(x: np.ndarray) -> list[float]:
+    """The values of one walk's input (any shape) as Python floats."""
+    if type(x) is not np.ndarray or x.dtype != np.float64:
+        x = np.asarray(x, dtype=float)
+    return x.ravel().tolist()
 
 
 class StabilizerLaw:
@@ -194,7 +199,7 @@ class StabilizerLaw:
         p, a, dt, w = self.params, self.alpha, self.dt, self.omega
         (cx, cy, vx, vy, _, _, sx, sy, ix, iy, ox, oy, orx, ory, a0, a1, a2, a3, r0, r1, r2,
          r3, ex, ey, dz, dz_rate) = self._flat.tolist()
-        rx, ry = np.asarray(com_error_m, dtype=float).reshape(2).tolist()
+        rx, ry = _floats(com_error_m)
         if not self._started:  # start the filters at the first reading, at rest
             cx, cy = rx, ry
             self._started = True
@@ -212,7 +217,7 @@ class StabilizerLaw:
             iy = _clip(iy + dt * (qy - iy / tl), -held, held)
             sx, sy = sx + ki * ix, sy + ki * iy
         sx, sy = _clip(sx, -limit, limit), _clip(sy, -limit, limit)
-        zx, zy = np.asarray(zmp_error_m, dtype=float).reshape(2).tolist()
+        zx, zy = _floats(zmp_error_m)
         if math.isfinite(zx) and math.isfinite(zy):  # measured: filter, else hold
             ex, ey = ex + a * (zx - ex), ey + a * (zy - ey)
             tx, ty = ex - sx, ey - sy
@@ -225,10 +230,9 @@ class StabilizerLaw:
             ny = _clip(oy + (kp * ty - kc * cy - leak * oy) * dt, -m, m)
             orx, ory, ox, oy = (nx - ox) / dt, (ny - oy) / dt, nx, ny
             # ankle CoP admittance: the same ZMP error at each loaded foot, in its sole frame
-            f0, f1 = (_force_n(f) for f in
-                      np.asarray(normal_force_n, dtype=float).reshape(2).tolist())
-            (c0, c1), (s0, s1) = self._cos_sin(
-                np.asarray(foot_yaw_rad, dtype=float).reshape(2).tolist())
+            f0, f1 = _floats(normal_force_n)
+            f0, f1 = _force_n(f0), _force_n(f1)
+            (c0, c1), (s0, s1) = self._cos_sin(_floats(foot_yaw_rad))
             dx, dy = -tx, -ty  # desired − measured
             lim, adm = p.max_ankle_offset_rad, p.ankle_admittance_rad_per_n_m_s
             g0, g1 = adm * f0, adm * f1
@@ -272,14 +276,14 @@ class StabilizerLaw:
                         planned_zmp_m: np.ndarray, both_planned: np.ndarray) -> None:
         """:meth:`foot_force_step` of one walk on Python floats, in the array path's order."""
         p, dt = self.params, self.dt
-        f0, f1 = (_force_n(f) for f in np.asarray(normal_force_n, dtype=float)
-                  .reshape(2).tolist())
+        f0, f1 = _floats(normal_force_n)
+        f0, f1 = _force_n(f0), _force_n(f1)
         l0, l1 = f0 >= FOOT_FORCE_MIN_N, f1 >= FOOT_FORCE_MIN_N
         active = (bool(np.asarray(both_planned, dtype=bool).reshape(())) and (l0 or l1)) or (
             l0 and l1)
-        xl, yl, xr, yr = np.asarray(sole_xy_m, dtype=float).reshape(4).tolist()
-        zx, zy = np.asarray(planned_zmp_m, dtype=float).reshape(2).tolist()
-        sx, sy = self._flat[6:8].tolist()
+        xl, yl, xr, yr = _floats(sole_xy_m)
+        zx, zy = _floats(planned_zmp_m)
+        sx, sy = self._flat.item(6), self._flat.item(7)
         dx, dy = xl - xr, yl - yr
         alpha = _clip((((zx + sx) - xr) * dx + ((zy + sy) - yr) * dy)
                       / max(dx * dx + dy * dy, 1e-12), 0.0, 1.0)
