@@ -149,6 +149,8 @@ class HeadingFeedback:
         self.lin, self.dt_s = lin, dt_s
         self.params = params or StabilizerParams()
         self.alpha = 1.0 - math.exp(-2.0 * math.pi * self.params.heading_cutoff_hz * dt_s)
+        self._swings_of = tuple(tuple((k, t0, t1) for k, (f, t0, t1) in enumerate(lin.swings_s)
+                                      if f == foot) for foot in range(2))  # per foot
         self.reset()
 
     def reset(self) -> None:
@@ -163,8 +165,8 @@ class HeadingFeedback:
 
     def _current_swing(self, foot: int, t_plan_s: float) -> int:
         """The footstep foot ``foot`` swings at ``t_plan_s`` (planned), or -1."""
-        for k, (f, t0, t1) in enumerate(self.lin.swings_s):
-            if f == foot and t0 <= t_plan_s < t1:
+        for k, t0, t1 in self._swings_of[foot]:
+            if t0 <= t_plan_s < t1:
                 return k
         return -1
 
@@ -213,9 +215,14 @@ class HeadingFeedback:
             self.correction[foot] += rate * self.dt_s
             self.correction_rate[foot] = rate
 
+    def joint_offset_rad(self, sample: int) -> np.ndarray:
+        """The joint offset [rad] of the corrections at plan sample ``sample``, (n_joint,)."""
+        return np.einsum("fa,faj->j", self.correction, self.lin.sole_correction[sample])
+
     def joint_offsets(self, sample: int) -> tuple[np.ndarray, np.ndarray]:
         """The joint offset [rad] and its rate [rad/s] of the corrections at plan sample
-        ``sample``, each (n_joint,)."""
-        g = self.lin.sole_correction[sample]
-        return (np.einsum("fa,faj->j", self.correction, g),
-                np.einsum("fa,faj->j", self.correction_rate, g))
+        ``sample``, each (n_joint,): the two rows of one product (each row's sums as
+        :meth:`joint_offset_rad`'s)."""
+        both = np.einsum("kfa,faj->kj", np.stack((self.correction, self.correction_rate)),
+                         self.lin.sole_correction[sample])
+        return both[0], both[1]

@@ -152,7 +152,7 @@ class Stabilizer:
         assert heading is not None
         # the joints' error against the reference they got (this tick's law offset and the
         # heading corrections so far)
-        held, _ = heading.joint_offsets(s_now)
+        held = heading.joint_offset_rad(s_now)
         error = (self._encoder.reshape(-1)
                  - (self.lin.q_rad[s] + self.reference.offset_rad[0] + held))
         heading.step(s, heading_of_wxyz_rad(orientation_wxyz), t - self.plan_start_s, error,

@@ -183,3 +183,22 @@ def test_the_linearisation_moves_each_sole_as_asked(two_step_plan):
     assert lin.trunk_yaw_rad == pytest.approx(2.0 * np.arctan2(quat[:, 2], quat[:, 3]),
                                               abs=1e-12)
     assert [f for f, _, _ in lin.swings_s] == [0, 1]
+
+
+def test_the_offset_and_its_rate_are_each_the_product_of_their_own_correction():
+    """joint_offsets computes both rows in one product: each equals its own contraction
+    Σ_f,a c_fa g_faj bit for bit (and joint_offset_rad the first)."""
+    rng = np.random.default_rng(5)
+    g = rng.normal(size=(3, 2, 3, N_JOINT))
+    lin = HeadingLinearisation(tuple(f"j{i}" for i in range(N_JOINT)), np.zeros(3), g, g,
+                               SWINGS)
+    fb = HeadingFeedback(lin, DT_S)
+    for sample in range(3):
+        fb.correction[:] = rng.normal(size=(2, 3)) * 10.0 ** rng.integers(-6, 1, (2, 3))
+        fb.correction_rate[:] = rng.normal(size=(2, 3))
+        offset, rate = fb.joint_offsets(sample)
+        np.testing.assert_array_equal(offset, np.einsum("fa,faj->j", fb.correction, g[sample]))
+        np.testing.assert_array_equal(rate, np.einsum("fa,faj->j", fb.correction_rate,
+                                                      g[sample]))
+        np.testing.assert_array_equal(fb.joint_offset_rad(sample), offset)
+        np.testing.assert_allclose(offset, (fb.correction[..., None] * g[sample]).sum((0, 1)))
