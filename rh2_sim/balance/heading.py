@@ -185,8 +185,7 @@ class HeadingFeedback:
         self.correction_rate[:] = 0.0
         if not correct:
             return
-        jac = self.lin.sole_jacobian[measured_sample]
-        mismatch = jac[0] @ joint_error_rad - jac[1] @ joint_error_rad  # left − right
+        mismatch = None  # the soles' measured relative pose error, once a foot absorbs
         for foot in range(2):
             k = self._current_swing(foot, t_plan_s)
             if k >= 0 and self._swing[foot] != k:  # lift-off
@@ -211,6 +210,9 @@ class HeadingFeedback:
             if last < 0 or t_plan_s > self.lin.swings_s[last][2] + p.landing_absorb_window_s:
                 continue  # on the ground: held
             # absorbing: this foot's reference follows the two soles' measured relative pose
+            if mismatch is None:
+                jac = self.lin.sole_jacobian[measured_sample]
+                mismatch = jac[0] @ joint_error_rad - jac[1] @ joint_error_rad  # left − right
             rate = (mismatch if foot == 0 else -mismatch) / p.landing_absorb_time_s
             self.correction[foot] += rate * self.dt_s
             self.correction_rate[foot] = rate
@@ -220,9 +222,7 @@ class HeadingFeedback:
         return np.einsum("fa,faj->j", self.correction, self.lin.sole_correction[sample])
 
     def joint_offsets(self, sample: int) -> tuple[np.ndarray, np.ndarray]:
-        """The joint offset [rad] and its rate [rad/s] of the corrections at plan sample
-        ``sample``, each (n_joint,): the two rows of one product (each row's sums as
-        :meth:`joint_offset_rad`'s)."""
-        both = np.einsum("kfa,faj->kj", np.stack((self.correction, self.correction_rate)),
-                         self.lin.sole_correction[sample])
-        return both[0], both[1]
+        """The joint offset [rad] (:meth:`joint_offset_rad`) and its rate [rad/s] of the
+        corrections at plan sample ``sample``, each (n_joint,)."""
+        return (self.joint_offset_rad(sample),
+                np.einsum("fa,faj->j", self.correction_rate, self.lin.sole_correction[sample]))

@@ -186,8 +186,8 @@ def test_the_linearisation_moves_each_sole_as_asked(two_step_plan):
 
 
 def test_the_offset_and_its_rate_are_each_the_product_of_their_own_correction():
-    """joint_offsets computes both rows in one product: each equals its own contraction
-    Σ_f,a c_fa g_faj bit for bit (and joint_offset_rad the first)."""
+    """joint_offsets (and joint_offset_rad, its first) is each correction's own
+    contraction Σ_f,a c_fa g_faj, bit for bit."""
     rng = np.random.default_rng(5)
     g = rng.normal(size=(3, 2, 3, N_JOINT))
     lin = HeadingLinearisation(tuple(f"j{i}" for i in range(N_JOINT)), np.zeros(3), g, g,
