@@ -94,6 +94,10 @@ class Stabilizer:
         self.omega_per_s = float(np.sqrt(STANDARD_GRAVITY_M_S2 / lin.com_height_m))
         self.law = StabilizerLaw(params, self.omega_per_s, cycle_s, n=1)
         self.heading = heading  # a turning walk's heading feedback (balance/heading.py)
+        # per plan sample: the joints' motion [rad/m] for Δz (left sole raised by Δz/2,
+        # right lowered by Δz/2)
+        self._lift_rad_per_m = 0.5 * (lin.sole_lift_correction_rad_per_m[:, 0]
+                                      - lin.sole_lift_correction_rad_per_m[:, 1])
 
     def _sample(self, t_s: float) -> int:
         k = int(round((t_s - self.plan_start_s) / self.plan_dt_s))
@@ -137,8 +141,7 @@ class Stabilizer:
             law.foot_force_step(fz[None], lin.sole_xy_m[s][None], lin.zmp_m[s][None],
                                 lin.both_feet_planned[s][None])
             # left sole raised by Δz/2, right lowered by Δz/2 (relative to the trunk)
-            v = 0.5 * (lin.sole_lift_correction_rad_per_m[s_now, 0]
-                       - lin.sole_lift_correction_rad_per_m[s_now, 1])
+            v = self._lift_rad_per_m[s_now]
             ref.offset_rad[:] += v * law.foot_height_difference_m[:, None]
             ref.offset_rate_rad_s[:] += v * law.foot_height_difference_rate_m_s[:, None]
         if self.heading is not None:  # the swing feet's yaw from the IMU's heading
