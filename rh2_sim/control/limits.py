@@ -170,6 +170,9 @@ class PidCore:
         trial = self.integral + e * self._dt_s
         if self.ki == 0.0:
             integral = trial  # nothing pushes: no wind-up to stop (no trial output needed)
+        elif not (math.isfinite(self.correction_limit_rad)
+                  or math.isfinite(self.position_limit_rad)):
+            integral = trial  # no limit: the output is never saturated, nothing winds up
         else:
             v_try = fixed + self.ki * trial
             v_sat = saturate(v_try, reference, self.correction_limit_rad,

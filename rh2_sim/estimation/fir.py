@@ -33,6 +33,7 @@ class CausalFir:
             self._ring_w[h, (h - np.arange(n)) % n] = self._w
         self._ring_w_col = self._ring_w[:, :, np.newaxis]  # row h as a column (n, 1)
         self._flat: np.ndarray | None = None  # the buffer as (n, size), a view
+        self._rows_added = False  # the sum over the taps as a reduction (size > 1)
 
     @property
     def weights(self) -> np.ndarray:
@@ -57,6 +58,7 @@ class CausalFir:
             n = self._w.size
             buf = self._buf = np.repeat(x[np.newaxis], n, axis=0)
             self._flat = buf.reshape(n, -1)
+            self._rows_added = self._flat.shape[1] > 1
             self._head = head = 0
         else:
             head = self._head + 1
@@ -66,6 +68,15 @@ class CausalFir:
             buf[head] = x
         # Σ_j w_j x_j as a running sum over the taps (slot order), not a BLAS product or a
         # pairwise reduction: every column is summed in the same order whatever the number
-        # of columns, so a sample's result does not depend on how samples are batched.
+        # of columns, so a sample's result does not depend on how samples are batched. With
+        # two or more columns a reduction over the first axis of the C-ordered (n, size)
+        # terms adds the rows one by one (the same sums as ``cumsum(axis=0)[-1]``, without
+        # forming the partial sums); one column is a 1-D reduction, which numpy sums
+        # pairwise from 8 terms on, so it keeps the running sum.
         terms = self._ring_w_col[head] * self._flat
+        if self._rows_added:
+            return _add_reduce(terms, axis=0).reshape(x.shape)
         return terms.cumsum(axis=0)[-1].reshape(x.shape)
+
+
+_add_reduce = np.add.reduce

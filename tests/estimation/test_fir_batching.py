@@ -27,3 +27,16 @@ def test_matches_the_convolution():
     padded = np.concatenate([np.full(w.size - 1, x[0]), x])  # rest before the first sample
     expected = np.convolve(padded, w, mode="valid")
     np.testing.assert_allclose(out, expected, rtol=1e-12, atol=1e-12)
+
+
+def test_two_columns_sum_as_each_column_alone():
+    """From 8 taps on, numpy reduces one column pairwise; the filter's sum over the taps is
+    the running sum in slot order for any number of columns (2 columns against 1)."""
+    rng = np.random.default_rng(2)
+    w = rng.normal(size=9)
+    xs = rng.normal(size=(40, 1, 2)) * 10.0 ** rng.integers(-6, 6, size=(40, 1, 2))
+    both, left, right = CausalFir(w), CausalFir(w), CausalFir(w)
+    for x in xs:
+        a = both.update(x)
+        np.testing.assert_array_equal(a[:, :1], left.update(x[:, :1]))
+        np.testing.assert_array_equal(a[:, 1:], right.update(x[:, 1:]))
