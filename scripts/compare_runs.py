@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +28,14 @@ def _strip(value):
     return value
 
 
+def differing_arrays(x: Mapping[str, np.ndarray], y: Mapping[str, np.ndarray]) -> list[str]:
+    """The names whose arrays differ between ``x`` and ``y`` bit for bit (NaN equal to NaN)
+    or that only one of them has, sorted."""
+    return sorted(k for k in set(x) | set(y)
+                  if k not in x or k not in y
+                  or not np.array_equal(x[k], y[k], equal_nan=np.asarray(x[k]).dtype.kind in "fc"))
+
+
 def compare(a: Path, b: Path) -> list[str]:
     """The differences between run directories ``a`` and ``b`` (empty: identical)."""
     out = []
@@ -36,11 +45,8 @@ def compare(a: Path, b: Path) -> list[str]:
             out.append(f"{path.name}: missing in {b}")
             continue
         with np.load(path) as x, np.load(other) as y:
-            for name in sorted(set(x.files) | set(y.files)):
-                if name not in x.files or name not in y.files:
-                    out.append(f"{path.name}:{name}: only in one run")
-                elif not np.array_equal(x[name], y[name], equal_nan=x[name].dtype.kind == "f"):
-                    out.append(f"{path.name}:{name}: differs")
+            out += [f"{path.name}:{name}: differs or only in one run"
+                    for name in differing_arrays(dict(x), dict(y))]
     sa, sb = (json.loads((d / "summary.json").read_text()) for d in (a, b))
     if _strip(sa) != _strip(sb):
         out.append("summary.json: differs (timing keys ignored)")

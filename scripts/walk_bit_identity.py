@@ -19,7 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "scripts"))
+from compare_runs import differing_arrays  # noqa: E402  (scripts/ is not a package)
 
 
 def walk_arrays(controller: str, stabilizer: bool) -> dict[str, np.ndarray]:
@@ -58,10 +60,7 @@ def main() -> int:
         print(f"{len(arrays)} arrays -> {args.save}")
         return 0
     before = dict(np.load(args.compare))
-    differ = sorted(k for k in before.keys() | arrays.keys()
-                    if k not in before or k not in arrays
-                    or not np.array_equal(before[k], arrays[k], equal_nan=before[k].dtype.kind
-                                          in "fc"))
+    differ = differing_arrays(before, arrays)
     for k in differ:
         print(f"DIFFERS: {k}")
     print(f"{len(arrays)} arrays compared: "

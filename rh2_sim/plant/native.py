@@ -193,7 +193,8 @@ def _load() -> tuple[ctypes.CDLL, int] | None:
     return None if address is None else (lib, address)
 
 
-def _intp(a) -> np.ndarray:
+def _int64(a) -> np.ndarray:
+    """A flat C-contiguous int64 copy (the C struct's index arrays are int64_t)."""
     return np.ascontiguousarray(np.reshape(a, -1), dtype=np.int64)
 
 
@@ -230,7 +231,7 @@ class StepKernel:
         s.step, s.model, s.data = mj_step, model._address, data._address
         s.qpos, s.ctrl = ptr(data.qpos), ptr(data.ctrl)
         s.qfrc, s.frictionloss = ptr(data.qfrc_applied), ptr(model.dof_frictionloss)
-        n_quantised = 0 if quantised is None else _intp(quantised[0]).size
+        n_quantised = 0 if quantised is None else _int64(quantised[0]).size
         self.command = np.zeros((3, n_quantised))
         """The quantised drives' command in effect (rows r, ṙ, u_ff, motor side): write it
         in place before :meth:`step`."""
@@ -238,14 +239,14 @@ class StepKernel:
         if quantised is not None:
             rotor, ctrl, step = quantised
             s.nq = n_quantised
-            s.q_rotor, s.q_ctrl, s.q_step = ptr(_intp(rotor)), ptr(_intp(ctrl)), ptr(_f64(step))
-        self.n_load = _intp(load_dof).size
-        s.nl, s.l_dof = self.n_load, ptr(_intp(load_dof))
+            s.q_rotor, s.q_ctrl, s.q_step = ptr(_int64(rotor)), ptr(_int64(ctrl)), ptr(_f64(step))
+        self.n_load = _int64(load_dof).size
+        s.nl, s.l_dof = self.n_load, ptr(_int64(load_dof))
         if friction is not None:
             *arrays, backlash = friction
             rotor, link, dof, inv, stiff, low, high, base, coef = arrays
-            s.nf = _intp(rotor).size
-            s.f_rotor, s.f_link, s.f_dof = ptr(_intp(rotor)), ptr(_intp(link)), ptr(_intp(dof))
+            s.nf = _int64(rotor).size
+            s.f_rotor, s.f_link, s.f_dof = ptr(_int64(rotor)), ptr(_int64(link)), ptr(_int64(dof))
             s.inv, s.stiff = ptr(_f64(inv)), ptr(_f64(stiff))
             s.low, s.high = ptr(_f64(low)), ptr(_f64(high))
             s.base, s.coef = ptr(_f64(base)), ptr(_f64(coef))

@@ -15,13 +15,14 @@ from dataclasses import replace
 from rh2_sim.planning import load_scenario, plan_gait
 from rh2_sim.walk import WalkConfig, run_walk
 from rh2_sim.walk.metrics import summarize
+from tests.walk.issue13_targets import (
+    ANKLE_MAX_DEG,
+    JOINT_MAX_DEG,
+    LANDING_MAX_M,
+    assert_walk_targets,
+)
 
 STEPS = 3
-ANKLE_MAX_DEG = 0.3  # issue 13's targets
-JOINT_MAX_DEG = 0.5
-LANDING_MAX_M = 0.01
-LANDING_MAX_DEG = 1.0
-ZMP_INSIDE_MIN = 0.95
 
 
 def test_three_steps_of_walk_forward_walk_without_a_stabilizer():
@@ -46,12 +47,4 @@ def test_the_ten_steps_of_walk_forward_walk_with_the_stabilizer():
     assert scenario.walk.steps >= 10
     s = summarize(run_walk(WalkConfig(scenario=scenario)))
     assert s["stabilizer"]["enabled"]  # on by default for a walk
-    assert not s["fell"] and not s["diverged"], s["fall"]["message"]
-    errors = {name: m["max_abs_error_deg"] for name, m in s["joints"].items()}
-    assert max(errors.values()) < JOINT_MAX_DEG, errors
-    assert max(e for name, e in errors.items() if "ankle" in name) < ANKLE_MAX_DEG, errors
-    assert len(s["steps"]) == scenario.walk.steps
-    for row in s["steps"]:
-        assert row["landing_error_m"] < LANDING_MAX_M, row
-        assert abs(row["landing_yaw_error_deg"]) < LANDING_MAX_DEG, row
-    assert s["zmp"]["single_support_inside_fraction"] >= ZMP_INSIDE_MIN
+    assert_walk_targets(s, scenario.walk.steps)
