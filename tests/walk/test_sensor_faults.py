@@ -7,16 +7,13 @@ import numpy as np
 import pytest
 
 from rh2_sim.params import BusFaults, BusParams
-from rh2_sim.params.sensors import SensorNoise
 from rh2_sim.planning import Scenario
 from rh2_sim.planning.scenario import FaultsSpec
-from rh2_sim.robot.mjcf import ROOT_JOINT_NAME
-from rh2_sim.simulation.sensors import RobotSensors, SensorFrameFaults, hold_lost_frames
+from rh2_sim.simulation.sensors import SensorFrameFaults, hold_lost_frames
 from rh2_sim.walk import WalkConfig, run_walk
-from rh2_sim.walk.legs import build_leg_plant
+from tests.walk.test_sensors import dropped_robot
 
 DT = 0.0002
-NOISE_FREE = SensorNoise(0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def test_hold_lost_frames_keeps_the_last_delivered_reading():
@@ -59,13 +56,7 @@ def test_jitter_reads_the_frame_that_many_steps_older():
     runs = {}
     for j in (0, jitter):
         bus = BusParams(sensor_delay_s=k_sc * DT, faults=BusFaults(sensor_jitter_s=j * DT))
-        legs = build_leg_plant(bus)
-        qpos = legs.model.qpos0.copy()
-        qpos[legs.model.joint(ROOT_JOINT_NAME).qposadr[0] + 2] += 0.01  # falls 1 cm
-        legs.plant.reset(qpos=qpos)
-        sensors = RobotSensors(legs.model, legs.plant.data, NOISE_FREE,
-                               np.random.default_rng(0))
-        sensors.reset()
+        legs, sensors = dropped_robot(bus)
         base, late = [], []
         for _ in range(350):
             legs.plant.step(1)

@@ -27,6 +27,18 @@ STOP_S = 1.6
 (1.3 s) and part of the single support — contacts made and broken, in a third less time."""
 
 
+def dropped_robot(bus: BusParams):
+    """The legs' model with its root 1 cm above its rest height (it falls onto the floor,
+    no controller) and its noise-free sensors, both reset: (legs, sensors)."""
+    legs = build_leg_plant(bus)
+    qpos = legs.model.qpos0.copy()
+    qpos[legs.model.joint(ROOT_JOINT_NAME).qposadr[0] + 2] += 0.01  # falls 1 cm
+    legs.plant.reset(qpos=qpos)
+    sensors = RobotSensors(legs.model, legs.plant.data, NOISE_FREE, np.random.default_rng(0))
+    sensors.reset()
+    return legs, sensors
+
+
 def _readings(sensors: RobotSensors) -> np.ndarray:
     return _flat(sensors.read())
 
@@ -45,13 +57,7 @@ def test_a_delay_of_k_physics_steps_shifts_the_readings_by_exactly_k(delay_steps
     dt = 0.0002
     runs = []
     for k in (delay_steps, 1):
-        legs = build_leg_plant(BusParams(sensor_delay_s=k * dt))
-        qpos = legs.model.qpos0.copy()
-        qpos[legs.model.joint(ROOT_JOINT_NAME).qposadr[0] + 2] += 0.01  # falls 1 cm
-        legs.plant.reset(qpos=qpos)
-        sensors = RobotSensors(legs.model, legs.plant.data, NOISE_FREE,
-                               np.random.default_rng(0))
-        sensors.reset()
+        legs, sensors = dropped_robot(BusParams(sensor_delay_s=k * dt))
         values = [_readings(sensors)]
         for _ in range(400):  # 80 ms: the 1 cm fall (45 ms) and the landing
             legs.plant.step(1)
