@@ -45,13 +45,29 @@ from rh2_sim.run_directory import (
     write_atomic,
 )
 
-__all__ = ["BatchStore"]
+__all__ = ["BatchStore", "BatchedSamples"]
 
 _BATCH = re.compile(r"batch_(\d{5})\.parquet")
 
 
 def _canonical(manifest: dict) -> dict:
     return json.loads(json.dumps(manifest))
+
+
+class BatchedSamples:
+    """A study's samples in batches of ``batch_size`` (a mixin of the study dataclasses,
+    which define ``samples`` and ``batch_size``); the last batch may be shorter."""
+
+    samples: int
+    batch_size: int
+
+    @property
+    def n_batches(self) -> int:
+        return -(-self.samples // self.batch_size)
+
+    def batch_indices(self, k: int) -> range:
+        """Sample indices of batch ``k``."""
+        return range(k * self.batch_size, min((k + 1) * self.batch_size, self.samples))
 
 
 class BatchStore:

@@ -21,6 +21,7 @@ from rh2_sim.errors import ConfigError
 from rh2_sim.params import BusParams, friction_bias_on_purpose
 from rh2_sim.physics_steps import MC_PHYSICS_STEP_S
 from rh2_sim.plant.fixture import INTEGRATORS
+from rh2_sim.studies.batch_store import BatchedSamples
 from rh2_sim.studies.benchmark import check_names
 from rh2_sim.studies.gains import build_controllers
 from rh2_sim.studies.joint_case import SYMBOLS, Case, make_case
@@ -38,7 +39,7 @@ mc_steps``, docs/performance.md) gives the per-sample change against a 0.05 ms r
 
 
 @dataclass(frozen=True)
-class McStudy:
+class McStudy(BatchedSamples):
     """Everything that determines the results of a Monte Carlo study."""
 
     samples: int = 1000
@@ -85,14 +86,6 @@ class McStudy:
         if self.integrator not in INTEGRATORS:
             raise ConfigError(f"integrator = {self.integrator!r} is invalid; allowed: "
                               + " or ".join(INTEGRATORS))
-
-    @property
-    def n_batches(self) -> int:
-        return -(-self.samples // self.batch_size)
-
-    def batch_indices(self, k: int) -> range:
-        """Sample indices of batch ``k``."""
-        return range(k * self.batch_size, min((k + 1) * self.batch_size, self.samples))
 
     def manifest(self) -> dict:
         """JSON-ready definition (a resume must match it)."""

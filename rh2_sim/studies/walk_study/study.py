@@ -24,6 +24,7 @@ from rh2_sim.memory import release_freed_memory
 from rh2_sim.params.disturbances import PlantErrors, Push
 from rh2_sim.planning import GaitPlan, Scenario, plan_gait
 from rh2_sim.robot.registry import robot_entry
+from rh2_sim.studies.batch_store import BatchedSamples
 from rh2_sim.studies.benchmark import check_names
 from rh2_sim.studies.walk_study.sampling import WalkDistribution, WalkDraw, draw_walk
 from rh2_sim.walk.config import WalkConfig
@@ -33,7 +34,7 @@ __all__ = ["WalkStudy", "run_batch", "walk_configs", "single_support_s"]
 
 
 @dataclass(frozen=True)
-class WalkStudy:
+class WalkStudy(BatchedSamples):
     """Everything that determines a walk study's results."""
 
     scenario: Scenario
@@ -73,13 +74,6 @@ class WalkStudy:
                 raise ConfigError(f"plant.{key} = {getattr(sc.plant, key):g} is not supported "
                                   "by walk-study yet; allowed: 0 (walk it alone with "
                                   "rh2-sim walk)")
-
-    @property
-    def n_batches(self) -> int:
-        return -(-self.samples // self.batch_size)
-
-    def batch_indices(self, k: int) -> range:
-        return range(k * self.batch_size, min((k + 1) * self.batch_size, self.samples))
 
     def manifest(self) -> dict:
         """JSON-ready definition (a resume must match it; ``threads`` excluded)."""
