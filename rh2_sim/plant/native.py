@@ -27,18 +27,11 @@ from __future__ import annotations
 
 import ctypes
 import functools
-import glob
-import hashlib
-import os
-import platform
-import shutil
-import subprocess
-import sys
-import tempfile
-from pathlib import Path
 
 import mujoco
 import numpy as np
+
+from rh2_sim.native_build import compiled, mujoco_function, native_enabled
 
 __all__ = ["C_SOURCE", "StepKernel", "kernel"]
 
@@ -115,9 +108,6 @@ void rh2_steps(const rh2_plant* p, int64_t n_steps, const double* loads)
 }
 """
 
-_FLAGS = ("-O2", "-std=c99", "-fPIC", "-shared", "-ffp-contract=off", "-fno-fast-math")
-"""No fused multiply-add, no reassociation: the numpy expressions' roundings exactly."""
-
 _P, _L = ctypes.c_void_p, ctypes.c_int64
 
 
@@ -131,66 +121,15 @@ class _PlantStruct(ctypes.Structure):
                 ("coef", _P)]
 
 
-def _cache_dir() -> Path:
-    if os.environ.get("RH2_SIM_CACHE_DIR"):
-        return Path(os.environ["RH2_SIM_CACHE_DIR"])
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "rh2-sim"
-
-
-def _libmujoco() -> ctypes.CDLL | None:
-    """The ``libmujoco`` of the ``mujoco`` package (already loaded by its bindings)."""
-    here = os.path.dirname(mujoco.__file__)
-    names = sorted(glob.glob(os.path.join(here, "libmujoco.so*"))
-                   + glob.glob(os.path.join(here, "libmujoco*.dylib")))
-    for name in names:
-        try:
-            return ctypes.CDLL(name)
-        except OSError:
-            continue
-    return None
-
-
-def _compile(cache: Path) -> Path | None:
-    """The shared library of :data:`C_SOURCE`, compiled once into ``cache``."""
-    compiler = shutil.which(os.environ.get("CC", "cc")) or shutil.which("gcc")
-    if compiler is None:
-        return None
-    key = hashlib.sha256("\0".join((C_SOURCE, *_FLAGS, compiler, platform.machine(),
-                                    sys.platform)).encode()).hexdigest()[:16]
-    target = cache / f"plant_steps_{key}.so"
-    if target.is_file():
-        return target
-    cache.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(dir=cache) as tmp:
-        src, out = Path(tmp) / "steps.c", Path(tmp) / "steps.so"
-        src.write_text(C_SOURCE)
-        done = subprocess.run([compiler, *_FLAGS, "-o", str(out), str(src), "-lm"],
-                              capture_output=True, timeout=120, check=False)
-        if done.returncode != 0 or not out.is_file():
-            return None
-        os.replace(out, target)  # atomic: concurrent processes see a whole file or none
-    return target
-
-
 @functools.cache
 def _load() -> tuple[ctypes.CDLL, int] | None:
-    if os.environ.get("RH2_SIM_NATIVE", "1") == "0":
-        return None
-    lib_mj = _libmujoco()
-    if lib_mj is None or not hasattr(lib_mj, "mj_step"):
-        return None
-    try:
-        path = _compile(_cache_dir())
-        if path is None:
-            return None
-        lib = ctypes.CDLL(str(path))
-    except (OSError, subprocess.SubprocessError):
+    address = mujoco_function("mj_step") if native_enabled() else None
+    lib = compiled("plant_steps", C_SOURCE) if address is not None else None
+    if lib is None or address is None:
         return None
     lib.rh2_steps.argtypes = [ctypes.POINTER(_PlantStruct), _L, _P]
     lib.rh2_steps.restype = None
-    address = ctypes.cast(lib_mj.mj_step, _P).value
-    return None if address is None else (lib, address)
+    return lib, address
 
 
 def _int64(a) -> np.ndarray:
