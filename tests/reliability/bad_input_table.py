@@ -623,19 +623,12 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("walk-study: a batch beyond the memory",
      ["walk-study", "--samples", "100000000", "--batch-size", "100000000"],
      "walk-study --batch-size 100000000 would record at least", 2),
-    # -- walk-study limits (lead, issue 14) --
-    ("walk-study: a walk with the stabilizer on", ["walk-study", "walk_forward"],
-     "stabilizer.enabled = true (scenario 'walk_forward') is not supported by walk-study "
-     "yet; allowed: false", 2),
     # -- walk scenario encoder counts (issue 17) --
     ("walk: negative [plant] encoder counts", ["walk", "{walk_plant_encoder_negative}"],
      "plant.link_encoder_counts_per_rev = -4 is invalid; allowed: a whole number of counts "
      "per revolution >= 0 (0 = no quantisation)", 2),
     ("walk: NaN [plant] encoder counts", ["walk", "{walk_plant_encoder_nan}"],
      "plant.motor_encoder_counts_per_rev = nan is invalid; allowed: an integer", 2),
-    ("walk-study: realistic actuators (per-step drive options)",
-     ["walk-study", "acyclic_step_real_actuators"],
-     "plant.load_friction_coefficient = 0.05 is not supported by walk-study yet; allowed: 0", 2),
     # -- turning walk: heading feedback and landing consistency (issue 13) --
     ("walk: a heading gain above 1", ["walk", "{stab_heading_gain_high}"],
      "stabilizer.heading_gain = 2.0 is invalid; allowed: a number in [0, 1]", 2),

@@ -124,6 +124,7 @@ def test_resume_after_an_interrupt_gives_the_same_results_and_replay(scenario, t
                                                    "sub_degree_fraction",
                                                    "median_worst_ankle_deg",
                                                    "p95_worst_ankle_deg"}
+    assert written["batched"] is True
     for fig in ("success.png", "worst_ankle.png", "pairs.png"):
         assert (tmp_path / "s" / fig).is_file()
     # --replay: walk 1 alone, as a walk run directory
@@ -145,3 +146,70 @@ def test_a_batch_gives_its_memory_back_before_returning(scenario, monkeypatch):
     monkeypatch.setattr(study_module, "release_freed_memory", lambda: calls.append(1))
     table = run_batch(_study(scenario, samples=1, batch_size=1, max_duration_s=0.024), 0)
     assert table.num_rows == 1 and calls == [1]
+
+
+def test_a_walk_cut_at_its_fall_gives_the_row_the_batch_gives(scenario):
+    """until_fall cuts a walk alone where the batched loop stops it: the same row."""
+    from dataclasses import replace
+
+    from rh2_sim.params.disturbances import Push
+    from rh2_sim.studies.walk_study.study import until_fall
+    from rh2_sim.walk.batch import run_walk_batch
+    from rh2_sim.walk.config import WalkConfig
+
+    plan = study_plan(_study(scenario))
+    shove = Push(body="trunk", start_s=0.02, duration_s=0.1, force_n=(0.0, 900.0, 0.0))
+    config = WalkConfig(scenario=replace(scenario, disturbances=(shove,)))
+    batched = run_walk_batch([config], plan, stop_s=0.5)[0]
+    alone = run_walk(config, plan, stop_s=0.5)
+    cut = until_fall(alone)
+    assert batched.time_s.size < alone.time_s.size  # it fell: the batch stopped it
+    assert cut.time_s.size == batched.time_s.size
+    for name, value in cut.joints.__dict__.items():
+        if isinstance(value, np.ndarray):
+            np.testing.assert_array_equal(value, getattr(batched.joints, name), err_msg=name)
+    assert cut.bodies.trunk_tilt_rad.size == cut.sensors.ankle_force_n.shape[0] \
+        == cut.plan_index.size == cut.time_s.size
+    row, expected = walk_row(cut), walk_row(batched)
+    for key, value in expected.items():
+        assert row[key] == value or (math.isnan(value) and math.isnan(row[key])), key
+    assert row["fell"]
+    assert until_fall(run_walk(WalkConfig(scenario=scenario), plan, stop_s=0.2)).time_s.size \
+        == round(0.2 / scenario.timing.control_dt_s)  # no fall: whole
+
+
+def test_stabilized_walks_run_one_at_a_time_with_the_rows_of_each_walk_alone(scenario):
+    """The stabilizer is not batched: a study of stabilized walks runs each alone (issue
+    14 item 1: any walk of the walking issue)."""
+    from dataclasses import replace
+
+    from rh2_sim.studies.walk_study.study import until_fall
+
+    stabilized = replace(scenario, stabilizer=replace(scenario.stabilizer, enabled=True))
+    study = _study(stabilized, samples=2, batch_size=2)
+    assert not study.batched and _study(scenario).batched
+    table = run_batch(study, 0)
+    assert set(table.column("error").to_pylist()) == {""}
+    plan = study_plan(study)
+    for i in range(2):
+        config, draw = walk_configs(study, i, "ipid", plan)
+        assert config.stabilizer_enabled
+        alone = walk_row(until_fall(run_walk(config, plan, drive_scales=draw.drive_scales,
+                                             stop_s=SHORT_S)))
+        row = {k: v[i] for k, v in table.to_pydict().items()}
+        for key, value in alone.items():
+            assert row[key] == value or (math.isnan(value) and math.isnan(row[key])), key
+
+
+def test_the_scenarios_other_plant_keys_stay_in_every_walk(scenario):
+    from dataclasses import replace
+
+    real = load_scenario("gaits/acyclic_step_real_actuators.toml")
+    study = _study(real, samples=1, batch_size=1)
+    assert not study.batched
+    config, draw = walk_configs(study, 0, "ipid", study_plan(_study(scenario)))
+    plant = config.scenario.plant
+    assert plant == replace(real.plant, payload_kg=draw.payload_kg,
+                            payload_offset_m=draw.payload_offset_m,
+                            floor_friction=draw.floor_friction)
+    assert plant.load_friction_coefficient == 0.05 and plant.backlash_rad == 3e-4

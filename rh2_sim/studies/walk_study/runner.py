@@ -41,6 +41,7 @@ def run_walk_study(study: WalkStudy, out: str | Path, executor: Executor, *,
                    "scenario": study.scenario.name, "scenario_path": study.scenario_path,
                    "batches": study.n_batches,
                    "batch_size": study.batch_size,
+                   "batched": study.batched,
                    "definitions": {
                        "fell": "a fall criterion violated (trunk tilt, foreign floor "
                                "contact, stance slip; rh2_sim.walk.falls)",

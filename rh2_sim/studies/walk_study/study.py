@@ -2,7 +2,8 @@
 
 Walks are split into fixed batches of ``batch_size`` consecutive indices; batch k simulates
 walks ``[k b, (k + 1) b)`` once per controller, all walks of a controller together
-(:func:`rh2_sim.walk.batch.run_walk_batch`). Walk i's draw comes from
+(:func:`rh2_sim.walk.batch.run_walk_batch`; one at a time with the stabilizer or a per-step
+drive option, :attr:`WalkStudy.batched`). Walk i's draw comes from
 :func:`~rh2_sim.studies.walk_study.sampling.draw_walk` by its index alone, and a walk in a
 batch records what it records alone, so the results do not depend on the batch size's
 grouping, the workers or interruptions.
@@ -13,7 +14,7 @@ from __future__ import annotations
 import json
 import math
 import traceback
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any
 
 import numpy as np
@@ -21,16 +22,18 @@ import pyarrow as pa
 
 from rh2_sim.errors import ConfigError
 from rh2_sim.memory import release_freed_memory
-from rh2_sim.params.disturbances import PlantErrors, Push
+from rh2_sim.params.disturbances import Push
 from rh2_sim.planning import GaitPlan, Scenario, plan_gait
 from rh2_sim.robot.registry import robot_entry
 from rh2_sim.studies.batch_store import BatchedSamples
 from rh2_sim.studies.benchmark import check_names
 from rh2_sim.studies.walk_study.sampling import WalkDistribution, WalkDraw, draw_walk
 from rh2_sim.walk.config import WalkConfig
+from rh2_sim.walk.falls import FallCriteria
 from rh2_sim.walk.phases import FEET
+from rh2_sim.walk.run import WalkResult
 
-__all__ = ["WalkStudy", "run_batch", "walk_configs", "single_support_s"]
+__all__ = ["WalkStudy", "run_batch", "walk_configs", "single_support_s", "until_fall"]
 
 
 @dataclass(frozen=True)
@@ -63,17 +66,19 @@ class WalkStudy(BatchedSamples):
         d = self.max_duration_s
         if d is not None and not 0 < d < math.inf:
             raise ConfigError(f"max_duration_s = {d!r} is invalid; allowed: a number > 0 (s)")
+
+    @property
+    def batched(self) -> bool:
+        """True when a batch's walks are simulated together
+        (:func:`~rh2_sim.walk.batch.run_walk_batch`: the plan replayed with the paper's
+        drives); False when the scenario has the balance stabilizer on or a per-step drive
+        option (load-dependent friction, quantised encoders), which the batched loop does
+        not simulate: each walk of the batch then runs alone (:func:`~rh2_sim.walk.run_walk`)
+        in its worker, stopped where the batch would stop it (:func:`until_fall`). The rows
+        are the same either way; only the batched walks share their ticks' Python."""
         sc = self.scenario
-        if sc.stabilizer.enabled_for(sc.kind):  # the batched loop runs the replay only
-            raise ConfigError(f"stabilizer.enabled = true (scenario {sc.name!r}) is not "
-                              "supported by walk-study yet; allowed: false (set [stabilizer] "
-                              "enabled = false; the batched walks replay the plan)")
-        for key in ("load_friction_coefficient", "link_encoder_counts_per_rev",
-                    "motor_encoder_counts_per_rev"):  # per-step drive options: one walk only
-            if getattr(sc.plant, key):
-                raise ConfigError(f"plant.{key} = {getattr(sc.plant, key):g} is not supported "
-                                  "by walk-study yet; allowed: 0 (walk it alone with "
-                                  "rh2-sim walk)")
+        return not (sc.stabilizer.enabled_for(sc.kind)
+                    or any(getattr(sc.plant, key) for key in _PER_STEP_OPTIONS))
 
     def manifest(self) -> dict:
         """JSON-ready definition (a resume must match it; ``threads`` excluded)."""
@@ -104,7 +109,9 @@ def _draw(study: WalkStudy, index: int, plan: GaitPlan, base: WalkConfig) -> Wal
 def walk_configs(study: WalkStudy, index: int, controller: str,
                  plan: GaitPlan) -> tuple[WalkConfig, WalkDraw]:
     """Walk ``index``'s config under ``controller`` and its draw: the scenario with the
-    drawn bus, payload, floor and push (the drive scales go to the plant builder)."""
+    drawn bus, payload, floor and push (the drive scales go to the plant builder); the
+    scenario's other ``[plant]`` keys (stiffness and friction scales, backlash, the
+    per-step drive options) stay the scenario's."""
     sc = study.scenario
     base = WalkConfig(scenario=sc, controller=controller)
     draw = _draw(study, index, plan, base)
@@ -117,11 +124,45 @@ def walk_configs(study: WalkStudy, index: int, controller: str,
         sc, bus=replace(sc.bus, sensor_delay_s=draw.sensor_delay_s,
                         actuator_delay_s=draw.actuator_delay_s,
                         encoder_noise_rad=draw.encoder_noise_rad),
-        plant=PlantErrors(payload_kg=draw.payload_kg, payload_offset_m=draw.payload_offset_m,
-                          floor_friction=draw.floor_friction),
+        plant=replace(sc.plant, payload_kg=draw.payload_kg,
+                      payload_offset_m=draw.payload_offset_m,
+                      floor_friction=draw.floor_friction),
         disturbances=pushes)
     return WalkConfig(scenario=scenario, controller=controller,
                       noise_seed=draw.noise_seed % (2**31)), draw
+
+
+_PER_STEP_OPTIONS = ("load_friction_coefficient", "link_encoder_counts_per_rev",
+                     "motor_encoder_counts_per_rev")
+"""The plant's drive options that need the state between physics steps (one walk at a
+time: :attr:`WalkStudy.batched`)."""
+
+
+def until_fall(result: WalkResult, criteria: FallCriteria | None = None) -> WalkResult:
+    """``result`` up to and including the first tick at which the batched walks stop a
+    walk (:func:`~rh2_sim.walk.batch.run_walk_batch` with ``stop_on_fall``: the trunk tilted
+    beyond ``criteria.max_trunk_tilt_rad`` or a body other than a sole touching the floor),
+    or whole if there is none: every per-tick array of its recordings cut there."""
+    limit = (criteria or FallCriteria()).max_trunk_tilt_rad
+    b = result.bodies
+    fallen = (b.trunk_tilt_rad > limit) | (b.foreign_contact_body >= 0)
+    if not fallen.any():
+        return result
+    n, total = int(np.argmax(fallen)) + 1, result.time_s.size
+
+    def cut(rec):
+        if rec is None:
+            return None
+        return replace(rec, **{f.name: getattr(rec, f.name)[:n] for f in fields(rec)
+                               if isinstance(getattr(rec, f.name), np.ndarray)
+                               and getattr(rec, f.name).ndim
+                               and getattr(rec, f.name).shape[0] == total})
+
+    temperature = result.winding_temperature_c
+    return replace(result, joints=cut(result.joints), bodies=cut(result.bodies),
+                   sensors=cut(result.sensors), stabilizer=cut(result.stabilizer),
+                   plan_index=result.plan_index[:n],
+                   winding_temperature_c=None if temperature is None else temperature[:n])
 
 
 _PLANS: dict[str, GaitPlan] = {}
@@ -159,12 +200,18 @@ def _simulate_batch(study: WalkStudy, k: int) -> pa.Table:
         pairs = [walk_configs(study, i, controller, plan) for i in idx]
         configs, draws = [p[0] for p in pairs], [p[1] for p in pairs]
         try:
-            results = run_walk_batch(configs, plan, threads=study.threads,
-                                     stop_s=study.max_duration_s,
-                                     drive_scales=[d.drive_scales for d in draws])
+            if study.batched:
+                results: list[Any] = run_walk_batch(
+                    configs, plan, threads=study.threads, stop_s=study.max_duration_s,
+                    drive_scales=[d.drive_scales for d in draws])
+            else:
+                results = [_alone(c, plan, study.max_duration_s, d.drive_scales)
+                           for c, d in zip(configs, draws, strict=True)]
             metrics = []
             for r in results:
                 try:
+                    if isinstance(r, BaseException):
+                        raise r
                     metrics.append({**walk_row(r), "error": ""})
                 except Exception as exc:  # noqa: BLE001 - the row records why
                     metrics.append({**nan, "error": _why(exc)})
@@ -181,6 +228,18 @@ def _simulate_batch(study: WalkStudy, k: int) -> pa.Table:
             cols[name] = np.asarray(values, dtype=np.int64 if name in
                                     ("walk", "batch", "noise_seed") else float)
     return pa.table(cols)
+
+
+def _alone(config: WalkConfig, plan: GaitPlan, stop_s: float | None,
+           drive_scales) -> WalkResult | Exception:
+    """One walk the batched loop cannot simulate, alone, cut at its fall; or why it
+    failed (its row records it; the other walks of the batch go on)."""
+    from rh2_sim.walk import run_walk
+
+    try:
+        return until_fall(run_walk(config, plan, stop_s=stop_s, drive_scales=drive_scales))
+    except Exception as exc:  # noqa: BLE001 - the row records why
+        return exc
 
 
 def _why(exc: BaseException) -> str:
