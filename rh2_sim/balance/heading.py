@@ -68,9 +68,11 @@ def plan_turns(gait: Gait) -> bool:
 def heading_feedback_runs(params: StabilizerParams, gait: Gait) -> bool:
     """Whether a walk of ``gait`` with the stabilizer ``params`` gets the heading feedback
     and landing consistency (``[stabilizer] heading_feedback``: ``"turning"`` when
-    :func:`plan_turns`, ``"always"``, ``"off"``)."""
+    :func:`plan_turns` or the step adjustment is on (``step_adjustment_gain`` > 0,
+    :mod:`rh2_sim.balance.step_adjustment`), ``"always"``, ``"off"``)."""
     mode = params.heading_feedback
-    return mode == "always" or (mode == "turning" and plan_turns(gait))
+    return mode == "always" or (mode == "turning" and (plan_turns(gait)
+                                                       or params.step_adjustment_gain > 0))
 
 
 def heading_of_wxyz_rad(quat_wxyz: np.ndarray) -> float:

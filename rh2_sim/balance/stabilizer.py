@@ -19,6 +19,7 @@ from rh2_sim.balance.estimator import estimate_tick
 from rh2_sim.balance.heading import HeadingFeedback, heading_of_wxyz_rad
 from rh2_sim.balance.law import StabilizerLaw
 from rh2_sim.balance.linearisation import PlanLinearisation
+from rh2_sim.balance.step_adjustment import StepAdjustment
 from rh2_sim.control.base import Reference
 from rh2_sim.params.stabilizer import StabilizerParams
 from rh2_sim.robot.contact import STANDARD_GRAVITY_M_S2
@@ -85,7 +86,8 @@ class Stabilizer:
     def __init__(self, params: StabilizerParams, lin: PlanLinearisation,
                  reference: CorrectedReference, sensors: SensorRecorder,
                  *, plan_start_s: float, plan_dt_s: float, cycle_s: float,
-                 sensor_delay_s: float, heading: HeadingFeedback | None = None):
+                 sensor_delay_s: float, heading: HeadingFeedback | None = None,
+                 step_adjustment: StepAdjustment | None = None):
         if not sensors.live:
             raise ValueError("the stabilizer reads a live SensorRecorder (live=True)")
         self.params, self.lin, self.reference = params, lin, reference
@@ -94,6 +96,7 @@ class Stabilizer:
         self.omega_per_s = float(np.sqrt(STANDARD_GRAVITY_M_S2 / lin.com_height_m))
         self.law = StabilizerLaw(params, self.omega_per_s, cycle_s, n=1)
         self.heading = heading  # a turning walk's heading feedback (balance/heading.py)
+        self.step_adjustment = step_adjustment  # balance/step_adjustment.py, or None
         # per plan sample: the joints' motion [rad/m] for Δz (left sole raised by Δz/2,
         # right lowered by Δz/2)
         self._lift_rad_per_m = 0.5 * (lin.sole_lift_correction_rad_per_m[:, 0]
@@ -107,6 +110,8 @@ class Stabilizer:
         self.law.reset()
         if self.heading is not None:
             self.heading.reset()
+        if self.step_adjustment is not None:
+            self.step_adjustment.reset()
         self._encoder = np.empty(0)  # set at tick 0
         self.log = {f.name: np.full((n_tick, *shape), np.nan) for f, shape in zip(
             fields(StabilizerRecording),
@@ -123,6 +128,9 @@ class Stabilizer:
         self._encoder = (np.array(stepper.encoder_rad, dtype=float) if k == 0 else
                          np.where(stepper.sample_valid, stepper.encoder_rad, self._encoder))
         com_error, zmp, loaded = estimate_tick(lin, s, self._encoder[0], values[:4], fz, cop)
+        if self.step_adjustment is not None:  # relative to where the feet stand
+            shift = self.step_adjustment.estimate_shift_m(s, loaded)
+            com_error, zmp = com_error + shift, zmp + shift
         yaw = lin.sole_yaw_rad[s]
         law = self.law
         # before the plan starts the robot settles on its springs: estimate, correct nothing
@@ -144,6 +152,8 @@ class Stabilizer:
             v = self._lift_rad_per_m[s_now]
             ref.offset_rad[:] += v * law.foot_height_difference_m[:, None]
             ref.offset_rate_rad_s[:] += v * law.foot_height_difference_rate_m_s[:, None]
+        if self.step_adjustment is not None and t >= self.plan_start_s - 1e-9:
+            self._step_adjustment(s, s_now, t, law.dcm_error_m[0], fz)
         if self.heading is not None:  # the swing feet's yaw from the IMU's heading
             self._heading(s, s_now, t, values[:4], fz)
         self._log(k, law, zmp)
@@ -161,6 +171,16 @@ class Stabilizer:
         heading.step(s, heading_of_wxyz_rad(orientation_wxyz), t - self.plan_start_s, error,
                      foot_force_n, correct=t >= self.plan_start_s - 1e-9)
         offset, rate = heading.joint_offsets(s_now)
+        self.reference.offset_rad[:] += offset
+        self.reference.offset_rate_rad_s[:] += rate
+
+    def _step_adjustment(self, s: int, s_now: int, t: float, dcm_error_m: np.ndarray,
+                         foot_force_n: np.ndarray) -> None:
+        """Add the step adjustment's sole corrections (balance/step_adjustment.py)."""
+        adjust = self.step_adjustment
+        assert adjust is not None
+        adjust.step(s, dcm_error_m, t - self.plan_start_s, foot_force_n)
+        offset, rate = adjust.joint_offsets(s_now)
         self.reference.offset_rad[:] += offset
         self.reference.offset_rate_rad_s[:] += rate
 

@@ -74,6 +74,16 @@ class StabilizerParams:
     walks set 2e-4; on Talos 1e-4 falls (docs/walking.md)."""
     max_foot_height_difference_m: float = 0.02
     """Largest |Δz| of the foot force difference control [m]."""
+    # -- step adjustment (capture-point stepping, rh2_sim/balance/step_adjustment.py) --
+    step_adjustment_gain: float = 0.0
+    """k_s: the swing foot's foothold moves by k_s times the estimated DCM error beyond
+    ``step_adjustment_threshold_m`` (per axis) [-]; 0 (the default): no step adjustment.
+    Runs with the heading feedback and landing consistency (``heading_feedback`` must not
+    be ``"off"``; a straight walk then gets them too)."""
+    step_adjustment_threshold_m: float = 0.01
+    """θ: the DCM error per axis the ankle strategy is left to absorb [m]."""
+    max_step_adjustment_m: float = 0.05
+    """Largest foothold adjustment per horizontal axis [m]."""
 
     def __post_init__(self) -> None:
         if self.enabled is not None and not isinstance(self.enabled, bool):
@@ -102,6 +112,14 @@ class StabilizerParams:
         check_range("stabilizer.landing_absorb_time_s", self.landing_absorb_time_s, 0.005, 1.0)
         check_range("stabilizer.landing_absorb_window_s", self.landing_absorb_window_s, 0.0, 1.0)
         check_positive("stabilizer.landing_contact_force_n", self.landing_contact_force_n)
+        check_range("stabilizer.step_adjustment_gain", self.step_adjustment_gain, 0.0, 3.0)
+        check_range("stabilizer.step_adjustment_threshold_m", self.step_adjustment_threshold_m,
+                    0.0, 0.1)
+        check_range("stabilizer.max_step_adjustment_m", self.max_step_adjustment_m, 0.0, 0.15)
+        if self.step_adjustment_gain > 0 and self.heading_feedback == "off":
+            raise ParameterError("stabilizer.step_adjustment_gain", self.step_adjustment_gain,
+                                 "0 while heading_feedback = 'off' (the step adjustment "
+                                 "runs with the landing consistency)")
 
     def enabled_for(self, kind: str) -> bool:
         """Whether the stabilizer runs for a scenario of ``kind`` (``"step"``, ``"walk"``,

@@ -214,6 +214,7 @@ def _stabilizer(config: WalkConfig, plan: GaitPlan, legs: LegPlant, reference: P
     )
     from rh2_sim.balance.linearisation import linearise_plan
     from rh2_sim.balance.stabilizer import CorrectedReference, Stabilizer
+    from rh2_sim.balance.step_adjustment import StepAdjustment
 
     sc = config.scenario
     soles = (sc.robot.left_sole_frame, sc.robot.right_sole_frame)
@@ -221,8 +222,10 @@ def _stabilizer(config: WalkConfig, plan: GaitPlan, legs: LegPlant, reference: P
     heading = (HeadingFeedback(linearise_heading(plan, config.robot, soles, legs.joint_names),
                                sc.bus.cycle_s, sc.stabilizer)
                if heading_feedback_runs(sc.stabilizer, plan.gait) else None)
+    adjust = (StepAdjustment(heading.lin, sc.stabilizer)
+              if heading is not None and sc.stabilizer.step_adjustment_gain > 0 else None)
     return Stabilizer(sc.stabilizer, lin, CorrectedReference(reference, shape), sensors,
                       plan_start_s=config.settle_s,
                       plan_dt_s=float(plan.time_s[1] - plan.time_s[0]),
                       cycle_s=sc.bus.cycle_s, sensor_delay_s=sc.bus.sensor_delay_s,
-                      heading=heading)
+                      heading=heading, step_adjustment=adjust)

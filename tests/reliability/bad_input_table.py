@@ -157,6 +157,12 @@ FILES: dict[str, str | bytes] = {
     # -- stabilizer DCM integral (issue 13) --
     "stab_negative_integral": "[stabilizer]\ndcm_integral_gain_per_s = -1.0\n",
     "stab_foot_force_too_large": "[stabilizer]\nfoot_force_gain_m_per_n_s = 0.5\n",
+    # -- step adjustment (issue 13) --
+    "stab_step_gain_negative": "[stabilizer]\nstep_adjustment_gain = -1.0\n",
+    "stab_step_threshold_nan": "[stabilizer]\nstep_adjustment_threshold_m = nan\n",
+    "stab_step_max_too_large": "[stabilizer]\nmax_step_adjustment_m = 0.5\n",
+    "stab_step_without_heading": ("[stabilizer]\nstep_adjustment_gain = 1.0\n"
+                                  "heading_feedback = \"off\"\n"),
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -650,6 +656,18 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
     ("walk: a foot force difference gain beyond its range",
      ["walk", "{stab_foot_force_too_large}"],
      "stabilizer.foot_force_gain_m_per_n_s = 0.5 is invalid; allowed: a number in [0, 0.01]", 2),
+    # -- step adjustment (issue 13) --
+    ("walk: a negative step adjustment gain", ["walk", "{stab_step_gain_negative}"],
+     "stabilizer.step_adjustment_gain = -1.0 is invalid; allowed: a number in [0, 3]", 2),
+    ("walk: a NaN step adjustment threshold", ["walk", "{stab_step_threshold_nan}"],
+     "stabilizer.step_adjustment_threshold_m = nan is invalid; allowed: a finite real number",
+     2),
+    ("walk: a step adjustment limit beyond its range", ["walk", "{stab_step_max_too_large}"],
+     "stabilizer.max_step_adjustment_m = 0.5 is invalid; allowed: a number in [0, 0.15]", 2),
+    ("walk: step adjustment with the landing consistency off",
+     ["walk", "{stab_step_without_heading}"],
+     "stabilizer.step_adjustment_gain = 1.0 is invalid; allowed: 0 while heading_feedback = "
+     "'off'", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
