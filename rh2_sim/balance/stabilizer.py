@@ -128,9 +128,13 @@ class Stabilizer:
         self._encoder = (np.array(stepper.encoder_rad, dtype=float) if k == 0 else
                          np.where(stepper.sample_valid, stepper.encoder_rad, self._encoder))
         com_error, zmp, loaded = estimate_tick(lin, s, self._encoder[0], values[:4], fz, cop)
-        if self.step_adjustment is not None:  # relative to where the feet stand
+        if self.step_adjustment is not None:  # in the plan as the adjustments shifted it
             shift = self.step_adjustment.estimate_shift_m(s, loaded)
             com_error, zmp = com_error + shift, zmp + shift
+            jump = self.step_adjustment.take_frame_step_m(s)
+            if jump is not None:  # the filters' state moves with the frame
+                self.law.com_error_m[:] += jump
+                self.law.zmp_error_m[:] += jump
         yaw = lin.sole_yaw_rad[s]
         law = self.law
         # before the plan starts the robot settles on its springs: estimate, correct nothing

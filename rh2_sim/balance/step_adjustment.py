@@ -79,6 +79,8 @@ class StepAdjustment:
         self._landed = True
         self._shift = np.zeros(2)  # the double support's transfer: a of the landed foot
         self._transfer = -1  # the footstep whose double-support transfer runs, or -1
+        self._progress = 1.0  # s(τ) of the running transfer (1: none or done)
+        self._jump = np.zeros(2)  # the estimate's frame step to hand over (trunk axes)
 
     def _phase_at(self, t_plan_s: float) -> tuple[str, int]:
         """("swing", k) inside footstep k's swing; ("transfer", k) in the double support
@@ -112,8 +114,10 @@ class StepAdjustment:
                 self._transfer = k
                 self._held[:] = self.adjustment_m
                 self._shift = self.landings.get(k, np.zeros(2)).copy()
+                self._jump = self._jump - self._shift
             start, end = self._transfer_window_s(k)
             s, ds = _min_jerk((t_plan_s - start) / (end - start), end - start)
+            self._progress = s
             self.adjustment_m[:] = self._held - s * self._shift
             self.adjustment_rate_m_s[:] = -ds * self._shift
             return
@@ -123,7 +127,7 @@ class StepAdjustment:
         if k != self._step:  # lift-off of `foot`
             if self._transfer >= 0:  # the transfer before it ends where it should
                 self.adjustment_m[:] = self._held - self._shift
-            self._transfer = -1
+            self._transfer, self._progress = -1, 1.0
             self._step, self._landed = k, False
             self._held[:] = self.adjustment_m
             self._target = self.adjustment_m[foot].copy()
@@ -152,16 +156,31 @@ class StepAdjustment:
         self.landings[self._step] = self.adjustment_m[foot].copy()
 
     def estimate_shift_m(self, sample: int, loads_n: np.ndarray) -> np.ndarray:
-        """Σ_f w_f R(ψ) a_f [m], (1, 2) (world axes): what the estimator's CoM error and
-        measured ZMP (:func:`~rh2_sim.balance.estimator.estimate_tick`, both
-        force-weighted over the feet with w_f ∝ ``loads_n`` (2,) [N], equal when none is
-        loaded) gain when they are taken relative to where the feet stand (planned sole
-        + a_f) instead of the planned soles: the stabilizer then tracks the plan shifted
-        with the landed foot (module docstring, 2)."""
+        """What the estimator's CoM error and measured ZMP
+        (:func:`~rh2_sim.balance.estimator.estimate_tick`, both force-weighted over the feet
+        with w_f ∝ ``loads_n`` (2,) [N], equal when none is loaded) gain [m], (1, 2) (world
+        axes), to be taken in the frame of the plan as the adjustments shifted it:
+        Σ_f w_f a_f − (1 − s) a_L while the double support's transfer of a_L runs (s its
+        minimum-jerk progress), Σ_f w_f a_f otherwise. The frame steps by −a_L when the
+        transfer begins (:meth:`take_frame_step_m`), not during it: the transfer moves the
+        trunk over the feet, not the plan."""
         l0, l1 = (float(v) for v in np.asarray(loads_n, dtype=float).reshape(2))
         total = l0 + l1
         w0, w1 = (l0 / total, l1 / total) if total > 0 else (0.5, 0.5)
-        ax, ay = w0 * self.adjustment_m[0] + w1 * self.adjustment_m[1]
+        a = w0 * self.adjustment_m[0] + w1 * self.adjustment_m[1]
+        ax, ay = a - (1.0 - self._progress) * self._shift
+        return self._world(sample, ax, ay)
+
+    def take_frame_step_m(self, sample: int) -> np.ndarray | None:
+        """The step [m], (1, 2) (world axes) of :meth:`estimate_shift_m`'s frame since the
+        last call (a transfer began: −a_L), or ``None``; the stabilizer moves its filtered
+        CoM and ZMP errors by it, so the filters see no step."""
+        if not self._jump.any():
+            return None
+        jump, self._jump = self._jump, np.zeros(2)
+        return self._world(sample, *jump)
+
+    def _world(self, sample: int, ax: float, ay: float) -> np.ndarray:
         yaw = float(self.lin.trunk_yaw_rad[sample])
         c, sn = math.cos(yaw), math.sin(yaw)
         return np.array([[c * ax - sn * ay, sn * ax + c * ay]])  # trunk → world axes
