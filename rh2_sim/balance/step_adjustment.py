@@ -5,10 +5,12 @@ When the estimated DCM error e_ξ = ξ − ξ_ref (world x, y [m], the stabilize
 lands where the DCM went (Englsberger et al. 2015; Khadiv et al. 2016): its foothold moves
 by
 
-    Δ = clip(k_s · dead(e_ξ, θ), ±Δ_max),   dead(e, θ) = sign(e) · max(|e| − θ, 0) per axis,
+    Δ = clip(K · dead(R(−ψ) e_ξ, θ), ±Δ_max),   dead(e, θ) = sign(e) · max(|e| − θ, 0) per axis,
 
-(k_s ``step_adjustment_gain`` [-], θ ``step_adjustment_threshold_m``, Δ_max
-``max_step_adjustment_m``), rotated into the trunk's axes (the plan's trunk heading). The
+in the trunk's axes (ψ the plan's trunk heading; K = diag(k_s, k_y), k_s
+``step_adjustment_gain`` forward/backward, k_y ``step_adjustment_lateral_gain``
+sideways, 0 by default; θ ``step_adjustment_threshold_m``, Δ_max
+``max_step_adjustment_m``). The
 sole moves relative to the trunk through the same joint-space correction as the heading
 feedback's (:class:`~rh2_sim.balance.heading.HeadingLinearisation` ``sole_correction``:
 δθ = J_leg⁻¹ (Δx, Δy, 0, 0, 0, 0)). Per foot f the adjustment a_f (trunk axes) moves
@@ -29,7 +31,8 @@ feedback's (:class:`~rh2_sim.balance.heading.HeadingLinearisation` ``sole_correc
    where it actually stands, which is where the DCM went;
 3. held otherwise.
 
-With k_s = 0 (the default) nothing here runs. Nothing here reads MuJoCo's state.
+With k_s = 0 (the default) nothing here runs (k_y alone does not switch it on). Nothing
+here reads MuJoCo's state.
 """
 
 from __future__ import annotations
@@ -44,13 +47,13 @@ from rh2_sim.params.stabilizer import StabilizerParams
 __all__ = ["StepAdjustment", "step_adjustment_m"]
 
 
-def step_adjustment_m(dcm_error_m: np.ndarray, gain: float, threshold_m: float,
+def step_adjustment_m(dcm_error_m: np.ndarray, gain, threshold_m: float,
                       max_m: float) -> np.ndarray:
-    """Δ [m], (2,): ``gain`` times the DCM error (2,) [m] beyond ``threshold_m`` per axis,
-    clipped to ±``max_m``."""
+    """Δ [m], (2,): ``gain`` (a number, or (2,) per axis) times the DCM error (2,) [m]
+    beyond ``threshold_m`` per axis, clipped to ±``max_m``."""
     e = np.asarray(dcm_error_m, dtype=float)
     dead = np.sign(e) * np.maximum(np.abs(e) - threshold_m, 0.0)
-    return np.clip(gain * dead, -max_m, max_m)
+    return np.clip(np.asarray(gain, dtype=float) * dead, -max_m, max_m)
 
 
 def _min_jerk(tau: float, duration_s: float) -> tuple[float, float]:
@@ -143,8 +146,8 @@ class StepAdjustment:
             ex, ey = (float(v) for v in np.asarray(dcm_error_m, dtype=float).reshape(2))
             local = (c * ex + sn * ey, -sn * ex + c * ey)  # world → trunk axes
             self._target = step_adjustment_m(
-                np.array(local), p.step_adjustment_gain, p.step_adjustment_threshold_m,
-                p.max_step_adjustment_m)
+                np.array(local), (p.step_adjustment_gain, p.step_adjustment_lateral_gain),
+                p.step_adjustment_threshold_m, p.max_step_adjustment_m)
         s, ds = _min_jerk(tau, t1 - t0)
         delta = self._target - self._held[foot]
         self.adjustment_m[foot] = self._held[foot] + s * delta

@@ -76,10 +76,15 @@ class StabilizerParams:
     """Largest |Δz| of the foot force difference control [m]."""
     # -- step adjustment (capture-point stepping, rh2_sim/balance/step_adjustment.py) --
     step_adjustment_gain: float = 0.0
-    """k_s: the swing foot's foothold moves by k_s times the estimated DCM error beyond
-    ``step_adjustment_threshold_m`` (per axis) [-]; 0 (the default): no step adjustment.
+    """k_s: the swing foot's foothold moves along the trunk's x (forward/backward) by k_s
+    times the estimated DCM error beyond ``step_adjustment_threshold_m`` [-]; 0 (the
+    default): no step adjustment.
     Runs with the heading feedback and landing consistency (``heading_feedback`` must not
     be ``"off"``; a straight walk then gets them too)."""
+    step_adjustment_lateral_gain: float = 0.0
+    """The same along the trunk's y (sideways) [-]; 0 (the default): the foothold moves
+    forward/backward only (a lateral adjustment lowered the lateral push limits of
+    walk_forward, docs/walking.md "Push recovery")."""
     step_adjustment_threshold_m: float = 0.01
     """θ: the DCM error per axis the ankle strategy is left to absorb [m]."""
     max_step_adjustment_m: float = 0.05
@@ -113,6 +118,8 @@ class StabilizerParams:
         check_range("stabilizer.landing_absorb_window_s", self.landing_absorb_window_s, 0.0, 1.0)
         check_positive("stabilizer.landing_contact_force_n", self.landing_contact_force_n)
         check_range("stabilizer.step_adjustment_gain", self.step_adjustment_gain, 0.0, 3.0)
+        check_range("stabilizer.step_adjustment_lateral_gain",
+                    self.step_adjustment_lateral_gain, 0.0, 3.0)
         check_range("stabilizer.step_adjustment_threshold_m", self.step_adjustment_threshold_m,
                     0.0, 0.1)
         check_range("stabilizer.max_step_adjustment_m", self.max_step_adjustment_m, 0.0, 0.15)

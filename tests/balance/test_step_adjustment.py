@@ -71,6 +71,17 @@ def test_a_forward_dcm_error_moves_the_swing_foot_by_it_and_the_trunk_follows():
     assert adjust.landings[0] == pytest.approx([0.025, 0.0], abs=1e-6)
 
 
+def test_sideways_only_with_the_lateral_gain():
+    """By default the foothold moves forward/backward only; k_y moves it sideways."""
+    adjust = StepAdjustment(_linearisation(), ON)
+    _run(adjust, 1.0, 1.5, dcm=lambda t: np.array([0.03, -0.04]))
+    assert adjust.adjustment_m[0] == pytest.approx([0.02, 0.0], abs=1e-6)
+    lateral = StepAdjustment(_linearisation(), StabilizerParams(
+        step_adjustment_gain=1.0, step_adjustment_lateral_gain=0.5))
+    _run(lateral, 1.0, 1.5, dcm=lambda t: np.array([0.03, -0.04]))
+    assert lateral.adjustment_m[0] == pytest.approx([0.02, -0.015], abs=1e-6)
+
+
 def test_a_dcm_error_within_the_threshold_moves_nothing():
     adjust = StepAdjustment(_linearisation(), ON)
     _run(adjust, 0.9, 2.5, dcm=lambda t: np.array([0.009, -0.009]))
@@ -122,6 +133,7 @@ def test_the_step_adjustment_brings_the_landing_consistency_with_it():
 
 @pytest.mark.parametrize("key, value", [("step_adjustment_gain", -0.1),
                                         ("step_adjustment_gain", 4.0),
+                                        ("step_adjustment_lateral_gain", -1.0),
                                         ("step_adjustment_threshold_m", float("nan")),
                                         ("max_step_adjustment_m", 0.5)])
 def test_the_step_adjustment_keys_are_checked(key, value):

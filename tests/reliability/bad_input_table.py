@@ -161,6 +161,7 @@ FILES: dict[str, str | bytes] = {
     "stab_step_gain_negative": "[stabilizer]\nstep_adjustment_gain = -1.0\n",
     "stab_step_threshold_nan": "[stabilizer]\nstep_adjustment_threshold_m = nan\n",
     "stab_step_max_too_large": "[stabilizer]\nmax_step_adjustment_m = 0.5\n",
+    "stab_step_lateral_nan": "[stabilizer]\nstep_adjustment_lateral_gain = nan\n",
     "stab_step_without_heading": ("[stabilizer]\nstep_adjustment_gain = 1.0\n"
                                   "heading_feedback = \"off\"\n"),
 }
@@ -664,6 +665,9 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      2),
     ("walk: a step adjustment limit beyond its range", ["walk", "{stab_step_max_too_large}"],
      "stabilizer.max_step_adjustment_m = 0.5 is invalid; allowed: a number in [0, 0.15]", 2),
+    ("walk: a NaN lateral step adjustment gain", ["walk", "{stab_step_lateral_nan}"],
+     "stabilizer.step_adjustment_lateral_gain = nan is invalid; allowed: a finite real number",
+     2),
     ("walk: step adjustment with the landing consistency off",
      ["walk", "{stab_step_without_heading}"],
      "stabilizer.step_adjustment_gain = 1.0 is invalid; allowed: 0 while heading_feedback = "

@@ -37,11 +37,12 @@ def test_a_forward_push_moves_the_landing_by_the_measured_dcm_error(two_step_pla
     t = adjusted.time_s
     frozen = int(np.searchsorted(t, config.settle_s + LIFT_OFF_S
                                  + FREEZE * (TOUCHDOWN_S - LIFT_OFF_S)))
-    predicted = step_adjustment_m(adjusted.stabilizer.dcm_error_m[frozen - 1], 1.0, 0.01, 0.05)
+    predicted = step_adjustment_m(adjusted.stabilizer.dcm_error_m[frozen - 1], (1.0, 0.0),
+                                  0.01, 0.05)  # forward/backward only (k_y = 0)
     assert predicted[0] > 0.01  # the push is large enough to step for
     moved = adjusted.bodies.left_sole_m[-1, :2] - plain.bodies.left_sole_m[-1, :2]
     assert abs(moved[0] - predicted[0]) < 0.3 * predicted[0], (moved, predicted)
-    assert abs(moved[1] - predicted[1]) < 0.005, (moved, predicted)
+    assert predicted[1] == 0.0 and abs(moved[1]) < 0.003, (moved, predicted)
     # the right (stance) foot stayed where it was
     still = adjusted.bodies.right_sole_m[-1, :2] - plain.bodies.right_sole_m[-1, :2]
     assert np.all(np.abs(still) < 0.003), still
