@@ -32,7 +32,8 @@ landing's error does not carry into the following footholds (1), and does not lo
 double support (2). Used by :class:`~rh2_sim.balance.stabilizer.Stabilizer` when the
 plan turns (:func:`plan_turns`; ``[stabilizer] heading_feedback = "always"`` or ``"off"``
 overrides, :func:`heading_feedback_runs`); by default a plan whose footholds all keep one
-yaw gets none of it, so its walk is unchanged bit for bit.
+yaw gets none of it, so its walk is unchanged bit for bit, unless the step adjustment
+(:mod:`rh2_sim.balance.step_adjustment`, which runs with it) is on.
 """
 
 from __future__ import annotations
