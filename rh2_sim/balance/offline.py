@@ -1,7 +1,9 @@
 """The stabilizer's estimate of a recorded walk, computed afterwards from its recordings
 (the encoders of ``joints.npz``, the IMU and F/T of ``sensors.npz``: with the stabilizer on,
 exactly the readings it used). For a replay (stabilizer off) this is the DCM error the
-stabilizer would have measured: the comparison of the two runs on the same estimator."""
+stabilizer would have measured: the comparison of the two runs on the same estimator.
+Without the step adjustment's frame (:mod:`rh2_sim.balance.step_adjustment`): with it on,
+equal to the online estimate only until a foothold is adjusted."""
 
 from __future__ import annotations
 
