@@ -32,7 +32,8 @@ landing's error does not carry into the following footholds (1), and does not lo
 double support (2). Used by :class:`~rh2_sim.balance.stabilizer.Stabilizer` when the
 plan turns (:func:`plan_turns`; ``[stabilizer] heading_feedback = "always"`` or ``"off"``
 overrides, :func:`heading_feedback_runs`); by default a plan whose footholds all keep one
-yaw gets none of it, so its walk is unchanged bit for bit.
+yaw gets none of it, so its walk is unchanged bit for bit, unless the step adjustment
+(:mod:`rh2_sim.balance.step_adjustment`, which runs with it) is on.
 """
 
 from __future__ import annotations
@@ -68,9 +69,11 @@ def plan_turns(gait: Gait) -> bool:
 def heading_feedback_runs(params: StabilizerParams, gait: Gait) -> bool:
     """Whether a walk of ``gait`` with the stabilizer ``params`` gets the heading feedback
     and landing consistency (``[stabilizer] heading_feedback``: ``"turning"`` when
-    :func:`plan_turns`, ``"always"``, ``"off"``)."""
+    :func:`plan_turns` or the step adjustment is on (``step_adjustment_gain`` > 0,
+    :mod:`rh2_sim.balance.step_adjustment`), ``"always"``, ``"off"``)."""
     mode = params.heading_feedback
-    return mode == "always" or (mode == "turning" and plan_turns(gait))
+    return mode == "always" or (mode == "turning" and (plan_turns(gait)
+                                                       or params.step_adjustment_gain > 0))
 
 
 def heading_of_wxyz_rad(quat_wxyz: np.ndarray) -> float:
