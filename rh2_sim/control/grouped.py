@@ -2,6 +2,9 @@
 
 The controllers take scalar gains; per-joint gains are one controller object per joint (or
 per group of joints sharing gains), and :class:`GroupedController` routes the columns.
+When every group is an i-PID (the walk's controller) and the compiled tick is available,
+every tick after the first runs in one C call (:mod:`rh2_sim.control.native_ipid`; the same
+commands and state bit for bit).
 """
 
 from __future__ import annotations
@@ -10,6 +13,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from rh2_sim.control import native_ipid
 from rh2_sim.control.base import DriveCommand, JointController, Observation, Reference
 from rh2_sim.errors import ConfigError
 
@@ -42,8 +46,23 @@ class GroupedController:
         self._shape = tuple(shape)
         for c, idx in zip(self.controllers, self.columns, strict=True):
             c.reset((shape[0], idx.size), dt_s)
+        self._native = None
+        self._bind_native = True  # after the first (Python) tick, which sizes the state
 
     def step(self, obs: Observation) -> DriveCommand:
+        native = self._native
+        if native is not None:
+            cmd = native.step(obs)
+            if cmd is not None:
+                return cmd
+            self._native = None  # inputs the kernel does not take: Python from here on
+        cmd = self._step_python(obs)
+        if self._bind_native:
+            self._bind_native = False
+            self._native = native_ipid.bind(self)
+        return cmd
+
+    def _step_python(self, obs: Observation) -> DriveCommand:
         if len(self.controllers) == 1:  # one gain set: no column routing needed
             return self.controllers[0].step(obs)
         out = [np.empty(self._shape) for _ in range(3)]
