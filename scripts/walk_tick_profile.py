@@ -37,6 +37,7 @@ def _parts():
         (stepper.ClosedLoopStepper, "advance", "advance"),
         (plant.Plant, "step", "  advance: MuJoCo (Plant.step)"),
         (grouped.GroupedController, "step", "  send: controller"),
+        (grouped.GroupedController, "step_into", "  send: controller"),  # the compiled tick
         (reference.PlanReference, "__call__", "  send: reference (2 instants)"),
         (bus.EncoderNoise, "__call__", "  send: encoder noise"),
         (plant.Plant, "encoder", "  send: encoder reading"),

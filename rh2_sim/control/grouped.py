@@ -62,6 +62,13 @@ class GroupedController:
             self._native = native_ipid.bind(self)
         return cmd
 
+    def step_into(self, obs: Observation, out: np.ndarray) -> bool:
+        """:meth:`step` with the command (v, dv/dt, d²v/dt²) written into ``out``
+        (3, n_sim, n_joint) by the compiled tick; False, with nothing done, where that tick
+        is not running (the first tick, no kernel, not i-PIDs): call :meth:`step` then."""
+        native = self._native
+        return native is not None and native.step_into(obs, out)
+
     def _step_python(self, obs: Observation) -> DriveCommand:
         if len(self.controllers) == 1:  # one gain set: no column routing needed
             return self.controllers[0].step(obs)

@@ -289,6 +289,8 @@ class NativeIpid:
         self._groups = groups
         self._args = (ctypes.addressof(groups), len(groups), n_sim, n_joint,
                       self._in.ctypes.data, self._valid.ctypes.data, self._out.ctypes.data)
+        self._into: np.ndarray | None = None  # the last buffer of step_into, its arguments
+        self._into_args = self._args
 
     def _fill(self, g: _Group, ipid: IpidController, around: bool, cols: np.ndarray,
               shape: tuple[int, int], firs_spec: list) -> None:
@@ -329,12 +331,12 @@ class NativeIpid:
             self._firs.append(fir)
             firs_spec.append((spec, fir))
 
-    def step(self, obs: Observation) -> DriveCommand | None:
-        """One tick, or None (nothing changed) for inputs the kernel does not take (a
-        measurement of another shape, arrays that do not broadcast): the caller then
-        runs its Python path, on state that is the Python path's."""
+    def _take(self, obs: Observation) -> bool:
+        """Copy this tick's inputs into the kernel's buffers; False (nothing else changed)
+        for inputs it does not take: a measurement of another shape, arrays that do not
+        broadcast to the controller's shape."""
         if np.shape(obs.link_position_rad) != self.shape:
-            return None
+            return False
         link, rm, rap, rav, raa = self._inputs
         try:
             link[...] = obs.link_position_rad
@@ -345,12 +347,39 @@ class NativeIpid:
             raa[...] = ref.acceleration_rad_s2
             self._valid[...] = obs.valid
         except (ValueError, TypeError):
-            return None
-        self._fn(*self._args)
+            return False
+        return True
+
+    def _run(self, args: tuple) -> None:
+        self._fn(*args)
         for fir, head in zip(self._firs, self._heads.tolist(), strict=True):
             fir._head = head
+
+    def step(self, obs: Observation) -> DriveCommand | None:
+        """One tick, or None (nothing changed) for inputs the kernel does not take: the
+        caller then runs its Python path, on state that is the Python path's."""
+        if not self._take(obs):
+            return None
+        self._run(self._args)
         out = self._out.copy()
         return DriveCommand(out[0], out[1], out[2])
+
+    def step_into(self, obs: Observation, out: np.ndarray) -> bool:
+        """One tick with the command (v, dv/dt, d²v/dt²) written into ``out`` (3, n_sim,
+        n_joint), a C-contiguous float64 array (the closed loop's set-point buffer);
+        False (nothing changed) where :meth:`step` would return None or ``out`` is not
+        such an array."""
+        if out is not self._into:
+            if (type(out) is not np.ndarray or out.shape != self._out.shape
+                    or out.dtype != np.float64 or not out.flags.c_contiguous
+                    or not out.flags.writeable):
+                return False
+            self._into = out
+            self._into_args = (*self._args[:-1], out.ctypes.data)
+        if not self._take(obs):
+            return False
+        self._run(self._into_args)
+        return True
 
 
 def bind(grouped: Any) -> NativeIpid | None:

@@ -17,6 +17,7 @@ import numpy as np
 
 from rh2_sim.errors import ConfigError
 from rh2_sim.params.encoder import quantise_rad
+from rh2_sim.plant import native_command
 from rh2_sim.plant.drive import DriveElements
 from rh2_sim.plant.driver_law import DriverLaw
 from rh2_sim.plant.indexing import as_slice as _as_slice
@@ -385,6 +386,13 @@ class Plant:
         ctrl[pos] = r.reshape(-1)
         ctrl[vel] = r_dot.reshape(-1)
         ctrl[ff] = u_ff.reshape(-1)
+
+    def command_writer(self, parts: np.ndarray) -> native_command.CommandWriter | None:
+        """:meth:`set_command` compiled, reading the set-points from ``parts`` (3, n_sim,
+        n_joint) at every ``write()`` and keeping the controls written in its ``triplets``
+        (:mod:`rh2_sim.plant.native_command`; the same controls bit for bit), or None
+        where unavailable (then call :meth:`set_command`)."""
+        return native_command.writer(parts, self.law, self._triplet_adr, self.data.ctrl)
 
     def set_voltage_modulation(self, u_m: np.ndarray) -> None:
         """Open-loop drivers: terminal voltage E·u_m, u_m clipped to the modulation limit."""

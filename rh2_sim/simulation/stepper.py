@@ -185,6 +185,11 @@ class ClosedLoopStepper:
         self.command_delivered = np.ones(shape, dtype=bool)
         self.diverged = np.zeros(shape, dtype=bool)
         self.setpoint = np.empty((3, *shape))
+        # compiled fast paths (the same numbers; None: the Python calls): the controller
+        # writing its command into self.setpoint, the drivers' controls from it
+        self._step_into = getattr(self.controller, "step_into", None)
+        self._command_writer = (plant.command_writer(self.setpoint) if self.faults is None
+                                else None)
         self._bad_qacc = plant.data.warning[_BAD_QACC]  # a live view of MjData's counter
         self._resets = int(self._bad_qacc.number)
         self._law: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
@@ -215,20 +220,27 @@ class ClosedLoopStepper:
         reference = self.reference
         obs = Observation(t, encoder, self.sample_valid, reference(t - self._t_sc),
                           reference(t + self._t_ca))
-        cmd = self.controller.step(obs)
-        parts[0] = cmd.position_rad
-        parts[1] = cmd.velocity_rad_s
-        parts[2] = cmd.acceleration_rad_s2
+        step_into = self._step_into  # a compiled controller writes into parts itself
+        if step_into is None or not step_into(obs, parts):
+            cmd = self.controller.step(obs)
+            parts[0] = cmd.position_rad
+            parts[1] = cmd.velocity_rad_s
+            parts[2] = cmd.acceleration_rad_s2
         if not _all_finite(parts):
             self._replace_bad_command(obs, t)
-        if faults is None:
+        writer = self._command_writer
+        if writer is not None:  # set_command compiled, reading parts (no faults)
+            writer.write()
+            self.commands.push(step, writer.triplets)
+        elif faults is None:
             plant.set_command(parts[0], parts[1], parts[2])
+            self.commands.push(step, plant.command_triplets())
         else:
             previous = plant.command_triplets()
             plant.set_command(parts[0], parts[1], parts[2])
             self.command_delivered = ~faults.command_lost()
             plant.restore_commands(previous, ~self.command_delivered)
-        self.commands.push(step, plant.command_triplets())
+            self.commands.push(step, plant.command_triplets())
         self.link_rad = link = plant.link_position()
         self.controls_in_effect = self.commands.in_effect(step)
         self._law = None  # the drivers' law at this tick, evaluated when first read

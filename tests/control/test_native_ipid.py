@@ -196,3 +196,23 @@ def test_a_measurement_of_another_shape_hands_back_to_python_with_its_state():
     assert fast._native is None
     for x, y in zip(_state(fast), _state(slow), strict=True):
         assert np.array_equal(_bits(x), _bits(y))
+
+
+def test_step_into_writes_the_python_command_into_the_closed_loop_s_buffer():
+    fast, slow = _grouped(GROUPS, False), _grouped(GROUPS, True)
+    for g in (fast, slow):
+        _reset(g, (2, 12))
+    out = np.full((3, 2, 12), np.nan)
+    into = 0
+    for k, obs in enumerate(_inputs(2, 12, 100, 5)):
+        b = slow.step(obs)
+        if fast.step_into(obs, out):
+            into += 1
+        else:  # the first tick: the Python path, which then binds the compiled one
+            assert k == 0
+            a = fast.step(obs)
+            out[...] = (a.position_rad, a.velocity_rad_s, a.acceleration_rad_s2)
+        expected = np.stack((b.position_rad, b.velocity_rad_s, b.acceleration_rad_s2))
+        assert np.array_equal(_bits(out), _bits(expected)), f"tick {k}"
+    assert into == 99
+    assert not fast.step_into(next(_inputs(2, 12, 1, 0)), np.zeros((3, 2, 12), np.float32))

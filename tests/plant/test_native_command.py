@@ -1,0 +1,60 @@
+"""The compiled drivers' command (rh2_sim.plant.native_command) is Plant.set_command, bit
+for bit: the same r, ṙ, u_ff in MuJoCo's ``ctrl`` and in the triplets handed to the bus."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from rh2_sim.params import ActuatorParams, BusParams, JointFixtureParams
+from rh2_sim.plant import build_fixture, native_command
+
+
+def _plant():
+    """Three rows with different gear ratios and driver gains."""
+    base = ActuatorParams()
+    acts = [base, replace(base, gear=replace(base.gear, ratio=50.0)),
+            replace(base, gear=replace(base.gear, ratio=170.0),
+                    drive=replace(base.drive, natural_frequency_hz=25.0))]
+    buses = [BusParams(sensor_delay_s=0.0, actuator_delay_s=0.0, cycle_s=2.4e-3)] * 3
+    plant = build_fixture([JointFixtureParams(actuator=a) for a in acts], buses)
+    plant.reset(0.0)
+    return plant
+
+
+def test_the_compiled_command_writes_the_controls_of_set_command_bit_for_bit():
+    fast, slow = _plant(), _plant()
+    assert not np.array_equal(fast.law.gear_ratio[0], fast.law.gear_ratio[1])
+    parts = np.zeros((3, *fast.shape))
+    writer = fast.command_writer(parts)
+    assert writer is not None  # built where this suite runs
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        parts[...] = rng.normal(0.0, 1.0, parts.shape) * np.array([0.3, 3.0, 300.0])[:, None,
+                                                                                    None]
+        parts[rng.random(parts.shape) < 0.05] = -0.0
+        writer.write()
+        slow.set_command(parts[0], parts[1], parts[2])
+        assert np.array_equal(fast.data.ctrl.view(np.uint64), slow.data.ctrl.view(np.uint64))
+        assert np.array_equal(writer.triplets.view(np.uint64),
+                              slow.command_triplets().view(np.uint64))
+    assert np.any(slow.data.ctrl != 0.0)
+
+
+def test_rh2_sim_native_0_gives_no_compiled_command(monkeypatch):
+    plant = _plant()
+    monkeypatch.setenv("RH2_SIM_NATIVE", "0")
+    native_command._load.cache_clear()
+    try:
+        assert plant.command_writer(np.zeros((3, *plant.shape))) is None
+    finally:
+        monkeypatch.undo()
+        native_command._load.cache_clear()
+    assert plant.command_writer(np.zeros((3, *plant.shape))) is not None
+
+
+def test_a_buffer_it_cannot_read_in_place_gives_no_compiled_command():
+    plant = _plant()
+    assert plant.command_writer(np.zeros((3, *plant.shape), dtype=np.float32)) is None
+    assert plant.command_writer(np.zeros((3, 2, *plant.shape))[:, 0]) is None  # strided
