@@ -8,6 +8,7 @@ import numpy as np
 
 from rh2_sim.control.base import Reference
 from rh2_sim.errors import ConfigError
+from rh2_sim.walk.native_reference import NativeInstant
 
 __all__ = ["PlanReference"]
 
@@ -62,12 +63,19 @@ class PlanReference:
         self._scale = np.array([1.0, 1.0 / h, 1.0 / (h * h)])
         self._exponents = np.arange(6)
         self._shapes: dict[tuple[int, ...], tuple[int, ...]] = {}
+        self._native = NativeInstant.build(table, self._exponents)
+        """One instant's rows in compiled code (:mod:`rh2_sim.walk.native_reference`; the
+        same numbers), or None: numpy."""
 
     def _at_instant(self, t_s: float, shape: tuple[int, ...]) -> Reference:
         """The reference at one instant ``t_s`` [s] for every joint, shaped ``shape``."""
         x = (t_s - self.t0_s) / self.h_s
         k0 = min(max(math.floor(x), 0), self.n_t - 2)
         s0 = min(max(x - k0, 0.0), 1.0)
+        native = self._native
+        if native is not None and shape[0] == 1:
+            rows = native.rows(k0, s0, x < 0.0 or x > self.n_t - 1)
+            return Reference(rows[0], rows[1], rows[2])
         out = self._table[k0] @ (s0 ** self._exponents)  # (n_joint, 3)
         if x < 0.0 or x > self.n_t - 1:
             out[:, 1:] = 0.0
