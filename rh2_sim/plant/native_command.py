@@ -1,6 +1,7 @@
 """The drivers' command of a tick in compiled code: the joint-side set-points (v, dv/dt,
 d²v/dt²) to the motor-side controls (r, ṙ, u_ff) written into MuJoCo's ``ctrl`` and into a
-triplet buffer for the bus, in one C call (docs/performance.md §1).
+triplet buffer for the bus, in one C call (docs/performance.md §1); and the tick's link
+reading with the closed loop's runaway test (:class:`LinkReader`), in another.
 
 The expressions are :meth:`~rh2_sim.plant.driver_law.DriverLaw.controls`' in numpy's order
 (``r = N v``, ``ṙ = N dv/dt``, ``u_ff = (k_a N) d²v/dt² + k_v ṙ``), compiled with
@@ -21,9 +22,10 @@ import numpy as np
 
 from rh2_sim.native_build import compiled
 
-__all__ = ["C_SOURCE", "CommandWriter", "writer"]
+__all__ = ["C_SOURCE", "CommandWriter", "LinkReader", "link_reader", "writer"]
 
 C_SOURCE = r"""
+#include <math.h>
 #include <stdint.h>
 
 typedef struct {
@@ -53,6 +55,33 @@ void rh2_set_command(const rh2_command* c)
         c->triplets[2 * m + i] = u_ff;
     }
 }
+
+typedef struct {
+    int64_t m;
+    const double* qpos;
+    const double* qvel;
+    const int64_t* qpos_i;  /* the links' qpos addresses */
+    const int64_t* dof_i;   /* their dof addresses */
+    double* link;           /* out: theta_l, m values */
+    double link_limit;
+    double velocity_limit;
+} rh2_links;
+
+/* theta_l into p->link; 1 when every |theta_l| <= link_limit and every |omega_l| <=
+   velocity_limit (NaN fails, as max(|x|) <= limit does in numpy), else 0. */
+int64_t rh2_read_links(const rh2_links* p)
+{
+    int64_t ok = 1;
+    for (int64_t i = 0; i < p->m; ++i) {
+        const double x = p->qpos[p->qpos_i[i]];
+        p->link[i] = x;
+        if (!(fabs(x) <= p->link_limit)) ok = 0;
+    }
+    for (int64_t i = 0; i < p->m; ++i) {
+        if (!(fabs(p->qvel[p->dof_i[i]]) <= p->velocity_limit)) ok = 0;
+    }
+    return ok;
+}
 """
 
 _P, _L = ctypes.c_void_p, ctypes.c_int64
@@ -63,15 +92,27 @@ class _Command(ctypes.Structure):
                 ("ctrl", _P), ("triplets", _P)]
 
 
+class _Links(ctypes.Structure):
+    _fields_ = [("m", _L), ("qpos", _P), ("qvel", _P), ("qpos_i", _P), ("dof_i", _P),
+                ("link", _P), ("link_limit", ctypes.c_double),
+                ("velocity_limit", ctypes.c_double)]
+
+
 @functools.cache
-def _load() -> Any:
+def _library() -> Any:
     lib = compiled("set_command", C_SOURCE)
     if lib is None:
         return None
-    fn = lib.rh2_set_command
-    fn.argtypes = [_P]
-    fn.restype = None
-    return fn
+    lib.rh2_set_command.argtypes = [_P]
+    lib.rh2_set_command.restype = None
+    lib.rh2_read_links.argtypes = [_P]
+    lib.rh2_read_links.restype = _L
+    return lib
+
+
+def _load() -> Any:
+    lib = _library()
+    return None if lib is None else lib.rh2_set_command
 
 
 def _f64(a: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
@@ -111,3 +152,39 @@ def writer(parts: np.ndarray, law: Any, triplet_adr: np.ndarray,
     if adr.size and (adr.min() < 0 or adr.max() >= ctrl.size):
         return None
     return CommandWriter(fn, parts, law, adr, ctrl)
+
+
+class LinkReader:
+    """``read()``: θ_l [rad] of every drive into :attr:`link` (n_sim, n_joint), and 1 when
+    every |θ_l| ≤ ``link_limit_rad`` and every |ω_l| ≤ ``velocity_limit_rad_s`` (0 also
+    for a NaN), as :meth:`~rh2_sim.plant.Plant.link_position` and ``max |x| <= limit``."""
+
+    def __init__(self, fn: Any, qpos: np.ndarray, qvel: np.ndarray, qpos_i: np.ndarray,
+                 dof_i: np.ndarray, shape: tuple[int, int], link_limit_rad: float,
+                 velocity_limit_rad_s: float):
+        self.link = np.zeros(shape)
+        """θ_l of the last read [rad]."""
+        self._keep = (qpos, qvel, np.ascontiguousarray(qpos_i, dtype=np.int64),
+                      np.ascontiguousarray(dof_i, dtype=np.int64), self.link)
+        _, _, qi, di, link = self._keep
+        self._struct = _Links(link.size, qpos.ctypes.data, qvel.ctypes.data, qi.ctypes.data,
+                              di.ctypes.data, link.ctypes.data, link_limit_rad,
+                              velocity_limit_rad_s)
+        self.read: Callable[[], int] = functools.partial(fn, ctypes.addressof(self._struct))
+
+
+def link_reader(qpos: np.ndarray, qvel: np.ndarray, qpos_i: np.ndarray, dof_i: np.ndarray,
+                shape: tuple[int, int], link_limit_rad: float,
+                velocity_limit_rad_s: float) -> LinkReader | None:
+    """A :class:`LinkReader` on MuJoCo's ``qpos``/``qvel`` at the flat addresses ``qpos_i``,
+    ``dof_i`` (one per drive), or None where the kernel is unavailable."""
+    lib = _library()
+    m = int(np.prod(shape))
+    if (lib is None or np.size(qpos_i) != m or np.size(dof_i) != m
+            or qpos.dtype != np.float64 or qvel.dtype != np.float64
+            or not (qpos.flags.c_contiguous and qvel.flags.c_contiguous)
+            or (m and (np.min(qpos_i) < 0 or np.max(qpos_i) >= qpos.size
+                       or np.min(dof_i) < 0 or np.max(dof_i) >= qvel.size))):
+        return None
+    return LinkReader(lib.rh2_read_links, qpos, qvel, qpos_i, dof_i, shape, link_limit_rad,
+                      velocity_limit_rad_s)

@@ -394,6 +394,15 @@ class Plant:
         where unavailable (then call :meth:`set_command`)."""
         return native_command.writer(parts, self.law, self._triplet_adr, self.data.ctrl)
 
+    def link_reader(self, link_limit_rad: float,
+                    velocity_limit_rad_s: float) -> native_command.LinkReader | None:
+        """:meth:`link_position` and the runaway test ``max |θ_l| <= link_limit_rad and
+        max |ω_l| <= velocity_limit_rad_s`` in one compiled call
+        (:class:`~rh2_sim.plant.native_command.LinkReader`), or None where unavailable."""
+        return native_command.link_reader(self.data.qpos, self.data.qvel, self._link_qpos_i,
+                                          self._link_dof_i, self.shape, link_limit_rad,
+                                          velocity_limit_rad_s)
+
     def set_voltage_modulation(self, u_m: np.ndarray) -> None:
         """Open-loop drivers: terminal voltage E·u_m, u_m clipped to the modulation limit."""
         limit = self.voltage_limit

@@ -190,6 +190,7 @@ class ClosedLoopStepper:
         self._step_into = getattr(self.controller, "step_into", None)
         self._command_writer = (plant.command_writer(self.setpoint) if self.faults is None
                                 else None)
+        self._link_reader = plant.link_reader(RUNAWAY_LINK_RAD, RUNAWAY_LINK_RAD_S)
         self._bad_qacc = plant.data.warning[_BAD_QACC]  # a live view of MjData's counter
         self._resets = int(self._bad_qacc.number)
         self._law: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
@@ -241,13 +242,23 @@ class ClosedLoopStepper:
             self.command_delivered = ~faults.command_lost()
             plant.restore_commands(previous, ~self.command_delivered)
             self.commands.push(step, plant.command_triplets())
-        self.link_rad = link = plant.link_position()
+        reader = self._link_reader
+        if reader is not None:  # θ_l and the runaway test in one compiled call
+            calm = reader.read()
+            self.link_rad = link = reader.link.copy()
+        else:
+            self.link_rad = link = plant.link_position()
         self.controls_in_effect = self.commands.in_effect(step)
         self._law = None  # the drivers' law at this tick, evaluated when first read
         self._law_open = True
-        velocity = plant.link_velocity()
-        # |x| <= limit is False for NaN too: one reduction per quantity covers both checks
-        if not (_max_abs(link) <= RUNAWAY_LINK_RAD and _max_abs(velocity) <= RUNAWAY_LINK_RAD_S):
+        velocity = None
+        if reader is None:
+            velocity = plant.link_velocity()
+            # |x| <= limit is False for NaN too: one reduction per quantity covers both
+            calm = _max_abs(link) <= RUNAWAY_LINK_RAD and _max_abs(velocity) <= RUNAWAY_LINK_RAD_S
+        if not calm:
+            if velocity is None:
+                velocity = plant.link_velocity()
             for values, limit, quantity, unit in (
                     (link, RUNAWAY_LINK_RAD, "link angle θ_l", "rad"),
                     (velocity, RUNAWAY_LINK_RAD_S, "link velocity ω_l", "rad/s")):

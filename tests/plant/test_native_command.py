@@ -45,12 +45,12 @@ def test_the_compiled_command_writes_the_controls_of_set_command_bit_for_bit():
 def test_rh2_sim_native_0_gives_no_compiled_command(monkeypatch):
     plant = _plant()
     monkeypatch.setenv("RH2_SIM_NATIVE", "0")
-    native_command._load.cache_clear()
+    native_command._library.cache_clear()
     try:
         assert plant.command_writer(np.zeros((3, *plant.shape))) is None
     finally:
         monkeypatch.undo()
-        native_command._load.cache_clear()
+        native_command._library.cache_clear()
     assert plant.command_writer(np.zeros((3, *plant.shape))) is not None
 
 
@@ -58,3 +58,25 @@ def test_a_buffer_it_cannot_read_in_place_gives_no_compiled_command():
     plant = _plant()
     assert plant.command_writer(np.zeros((3, *plant.shape), dtype=np.float32)) is None
     assert plant.command_writer(np.zeros((3, 2, *plant.shape))[:, 0]) is None  # strided
+
+
+def test_the_link_reader_reads_link_position_and_tests_for_runaways_as_numpy():
+    plant = _plant()
+    reader = plant.link_reader(100.0, 1000.0)
+    assert reader is not None
+    qpos, qvel = plant.data.qpos, plant.data.qvel
+    rng = np.random.default_rng(2)
+    for case in range(60):
+        qpos[:] = rng.normal(0.0, 1.0, qpos.shape)
+        qvel[:] = rng.normal(0.0, 10.0, qvel.shape)
+        if case % 3 == 1:  # one link past a limit, or NaN
+            bad = [150.0, -101.0, np.nan][case % 9 // 3]
+            qpos[plant._link_qpos_i[case % plant._link_qpos_i.size]] = bad
+        if case % 3 == 2:
+            qvel[plant._link_dof_i[case % plant._link_dof_i.size]] = [2000.0, np.nan, -1e3][
+                case % 9 // 3]
+        calm = reader.read()
+        link, velocity = plant.link_position(), plant.link_velocity()
+        assert np.array_equal(reader.link.view(np.uint64), link.view(np.uint64))
+        expected = np.max(np.abs(link)) <= 100.0 and np.max(np.abs(velocity)) <= 1000.0
+        assert bool(calm) == bool(expected), case
