@@ -97,7 +97,7 @@ def main() -> None:
                                      if not k.startswith(" ") and k != "closed loop")
     print(f"{args.controller}, {'physics frozen, ' if args.frozen else ''}fastest of "
           f"{args.repeats}: µs per tick")
-    for label in ("closed loop", *(p[2] for p in parts)):
+    for label in dict.fromkeys(("closed loop", *(p[2] for p in parts))):  # once each
         if label in best:
             print(f"{best[label]:9.1f}  {label}")
     print(f"{rest:9.1f}  loop body and the rest")
