@@ -1,7 +1,8 @@
 """The drivers' command of a tick in compiled code: the joint-side set-points (v, dv/dt,
 d²v/dt²) to the motor-side controls (r, ṙ, u_ff) written into MuJoCo's ``ctrl`` and into a
-triplet buffer for the bus, in one C call (docs/performance.md §1); and the tick's link
-reading with the closed loop's runaway test (:class:`LinkReader`), in another.
+triplet buffer for the bus, in one C call (docs/performance.md §1); the tick's link
+reading with the closed loop's runaway test (:class:`LinkReader`), and the joint
+recording's plant readings (:class:`StateRecorder`), in one call each.
 
 The expressions are :meth:`~rh2_sim.plant.driver_law.DriverLaw.controls`' in numpy's order
 (``r = N v``, ``ṙ = N dv/dt``, ``u_ff = (k_a N) d²v/dt² + k_v ṙ``), compiled with
@@ -22,7 +23,8 @@ import numpy as np
 
 from rh2_sim.native_build import compiled
 
-__all__ = ["C_SOURCE", "CommandWriter", "LinkReader", "link_reader", "writer"]
+__all__ = ["C_SOURCE", "CommandWriter", "LinkReader", "StateRecorder", "link_reader",
+           "state_recorder", "writer"]
 
 C_SOURCE = r"""
 #include <math.h>
@@ -82,6 +84,51 @@ int64_t rh2_read_links(const rh2_links* p)
     }
     return ok;
 }
+
+typedef struct {
+    int64_t m;
+    const double* qpos;
+    const double* qvel;
+    const double* act;
+    const double* ten_length;
+    const int64_t* rotor_qpos_i;
+    const int64_t* rotor_dof_i;
+    const int64_t* current_i;
+    const int64_t* integrator_i;  /* -1: no integrator (0 recorded) */
+    const int64_t* tendon_i;
+    const double* gear_ratio;
+    const double* scale;
+    const double* stiffness;
+    double* motor;         /* (n_tick, m): theta_m / N */
+    double* current;       /* (n_tick, m): act / scale */
+    double* spring;        /* (n_tick, m): c * tendon length */
+    double* motor_encoder; /* (n_block, m): theta_m (ideal motor encoder) */
+    double* motor_velocity;/* (n_block, m) */
+    double* integral;      /* (n_block, m) */
+} rh2_state_record;
+
+/* Tick k's readings into row k of the per-tick arrays and row slot of the law's block,
+   as Plant.motor_position() / gear_ratio, current_a(), spring_torque_nm() (no backlash)
+   and driver_law_inputs() (ideal motor encoders). */
+void rh2_record_state(const rh2_state_record* p, int64_t k, int64_t slot)
+{
+    const int64_t m = p->m;
+    double* motor = p->motor + k * m;
+    double* current = p->current + k * m;
+    double* spring = p->spring + k * m;
+    double* enc = p->motor_encoder + slot * m;
+    double* vel = p->motor_velocity + slot * m;
+    double* integral = p->integral + slot * m;
+    for (int64_t i = 0; i < m; ++i) {
+        const double theta_m = p->qpos[p->rotor_qpos_i[i]];
+        motor[i] = theta_m / p->gear_ratio[i];
+        current[i] = p->act[p->current_i[i]] / p->scale[i];
+        spring[i] = p->stiffness[i] * p->ten_length[p->tendon_i[i]];
+        enc[i] = theta_m;
+        vel[i] = p->qvel[p->rotor_dof_i[i]];
+        integral[i] = p->integrator_i[i] >= 0 ? p->act[p->integrator_i[i]] : 0.0;
+    }
+}
 """
 
 _P, _L = ctypes.c_void_p, ctypes.c_int64
@@ -107,6 +154,8 @@ def _library() -> Any:
     lib.rh2_set_command.restype = None
     lib.rh2_read_links.argtypes = [_P]
     lib.rh2_read_links.restype = _L
+    lib.rh2_record_state.argtypes = [_P, _L, _L]
+    lib.rh2_record_state.restype = None
     return lib
 
 
@@ -188,3 +237,67 @@ def link_reader(qpos: np.ndarray, qvel: np.ndarray, qpos_i: np.ndarray, dof_i: n
         return None
     return LinkReader(lib.rh2_read_links, qpos, qvel, qpos_i, dof_i, shape, link_limit_rad,
                       velocity_limit_rad_s)
+
+
+class _StateRecord(ctypes.Structure):
+    _fields_ = [(name, _L if name == "m" else _P) for name in (
+        "m", "qpos", "qvel", "act", "ten_length", "rotor_qpos_i", "rotor_dof_i", "current_i",
+        "integrator_i", "tendon_i", "gear_ratio", "scale", "stiffness", "motor", "current",
+        "spring", "motor_encoder", "motor_velocity", "integral")]
+
+
+def _writable_rows(a: np.ndarray, m: int) -> bool:
+    return (type(a) is np.ndarray and a.dtype == np.float64 and a.flags.c_contiguous
+            and a.flags.writeable and a.ndim >= 2 and a[0].size == m)
+
+
+class StateRecorder:
+    """``record(k, slot)``: tick ``k``'s θ_m/N, current [A] and spring torque [N·m] into
+    row ``k`` of ``motor``, ``current``, ``spring`` (n_tick, n_sim, n_joint), and the
+    drivers' law inputs (motor encoder [rad], θ̇_m [rad/s], integral state [rad·s]) into
+    row ``slot`` of ``law_inputs`` (three (n_block, n_sim, n_joint) arrays); the numbers of
+    :meth:`~rh2_sim.plant.Plant.motor_position` / N, :meth:`~rh2_sim.plant.Plant.current_a`,
+    :meth:`~rh2_sim.plant.Plant.spring_torque_nm` and
+    :meth:`~rh2_sim.plant.Plant.driver_law_inputs`. No bounds checks: ``k`` < n_tick and
+    ``slot`` < n_block are the caller's."""
+
+    def __init__(self, fn: Any, data: Any, plant_arrays: dict[str, np.ndarray],
+                 outputs: tuple[np.ndarray, ...]):
+        shape = plant_arrays["gear_ratio"].shape
+        m = int(np.prod(shape))
+        idx = {k: np.ascontiguousarray(np.reshape(v, -1), dtype=np.int64)
+               for k, v in plant_arrays.items() if k.endswith("_i")}
+        const = {k: _f64(v, shape) for k, v in plant_arrays.items() if not k.endswith("_i")}
+        mj = (data.qpos, data.qvel, data.act, data.ten_length)
+        self._keep = (mj, idx, const, outputs)
+        self._struct = _StateRecord(
+            m, *(a.ctypes.data for a in mj),
+            *(idx[k].ctypes.data for k in ("rotor_qpos_i", "rotor_dof_i", "current_i",
+                                           "integrator_i", "tendon_i")),
+            *(const[k].ctypes.data for k in ("gear_ratio", "scale", "stiffness")),
+            *(a.ctypes.data for a in outputs))
+        self.record: Callable[[int, int], None] = functools.partial(
+            fn, ctypes.addressof(self._struct))
+
+
+def state_recorder(data: Any, plant_arrays: dict[str, np.ndarray],
+                   outputs: tuple[np.ndarray, ...]) -> StateRecorder | None:
+    """A :class:`StateRecorder` (``outputs``: motor, current, spring, motor encoder, motor
+    velocity, integral), or None where the kernel is unavailable or an array is not as it
+    needs (C-contiguous float64 rows of n_sim × n_joint, MuJoCo arrays of float64)."""
+    lib = _library()
+    m = int(np.size(plant_arrays["gear_ratio"]))
+    mj = (data.qpos, data.qvel, data.act, data.ten_length)
+    if lib is None or len(outputs) != 6 or not all(_writable_rows(a, m) for a in outputs) \
+            or not all(a.dtype == np.float64 and a.flags.c_contiguous for a in mj):
+        return None
+    sizes = {"rotor_qpos_i": mj[0].size, "rotor_dof_i": mj[1].size, "current_i": mj[2].size,
+             "integrator_i": mj[2].size, "tendon_i": mj[3].size}
+    for key, size in sizes.items():
+        a = np.reshape(plant_arrays[key], -1)
+        low = -1 if key == "integrator_i" else 0
+        if a.size != m or (m and (a.min() < low or a.max() >= size)):
+            return None
+    if any(np.size(plant_arrays[k]) != m for k in ("scale", "stiffness")):
+        return None
+    return StateRecorder(lib.rh2_record_state, data, plant_arrays, outputs)

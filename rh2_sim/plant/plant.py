@@ -403,6 +403,25 @@ class Plant:
                                           self._link_dof_i, self.shape, link_limit_rad,
                                           velocity_limit_rad_s)
 
+    def state_recorder(self, motor: np.ndarray, current: np.ndarray, spring: np.ndarray,
+                       law_inputs: tuple[np.ndarray, np.ndarray, np.ndarray],
+                       ) -> native_command.StateRecorder | None:
+        """The joint recording's plant readings in one compiled call per tick
+        (:class:`~rh2_sim.plant.native_command.StateRecorder`: the same numbers as
+        :meth:`motor_position` / N, :meth:`current_a`, :meth:`spring_torque_nm` and
+        :meth:`driver_law_inputs`), or None where unavailable: with backlash or a quantised
+        motor encoder (not in the kernel), no kernel, or arrays it cannot write."""
+        if self._backlash or self._any_motor_quantised:
+            return None
+        arrays = {"rotor_qpos_i": self._rotor_qpos_i, "rotor_dof_i": self._rotor_dof_i,
+                  "current_i": self._current_i,
+                  "integrator_i": np.where(self._has_integrator.reshape(-1),
+                                           self._integrator_i, -1),
+                  "tendon_i": self._tendon_i, "gear_ratio": self.gear_ratio,
+                  "scale": self.scale, "stiffness": self.stiffness}
+        return native_command.state_recorder(self.data, arrays,
+                                             (motor, current, spring, *law_inputs))
+
     def set_voltage_modulation(self, u_m: np.ndarray) -> None:
         """Open-loop drivers: terminal voltage E·u_m, u_m clipped to the modulation limit."""
         limit = self.voltage_limit

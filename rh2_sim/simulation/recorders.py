@@ -57,6 +57,9 @@ class JointRecorder:
         self._law_inputs = tuple(np.empty(block) for _ in range(3))
         self._law_from = 0  # first tick whose law is not evaluated yet
         self._recorded = 0
+        # the plant's readings of a tick in one compiled call (the same numbers), or None
+        self._state = stepper.plant.state_recorder(self.motor, self.current, self.spring,
+                                                   self._law_inputs)
 
     law_block_ticks = 256
     """Ticks of driver-law inputs kept before they are evaluated together."""
@@ -65,16 +68,21 @@ class JointRecorder:
         plant = stepper.plant
         self.link[k] = stepper.link_rad
         self.encoder[k] = stepper.encoder_rad
-        np.divide(plant.motor_position(), plant.gear_ratio, out=self.motor[k])
-        self.current[k] = plant.current_a()
-        self.spring[k] = plant.spring_torque_nm()
+        slot = k - self._law_from
+        encoder, velocity, integral = self._law_inputs
+        state = self._state
+        if state is not None and 0 <= slot and k < self.motor.shape[0]:  # compiled: motor,
+            # current, spring and the law's inputs (rows k and slot exist: no bounds checks)
+            state.record(k, slot)
+        else:
+            np.divide(plant.motor_position(), plant.gear_ratio, out=self.motor[k])
+            self.current[k] = plant.current_a()
+            self.spring[k] = plant.spring_torque_nm()
+            encoder[slot], velocity[slot], integral[slot] = plant.driver_law_inputs()
         if self._load is not None:
             self.load[k] = self._load(stepper.t_s)
         self.setpoint[k] = stepper.setpoint[0]
-        slot = k - self._law_from
         self._law_controls[:, slot] = stepper.controls_in_effect
-        encoder, velocity, integral = self._law_inputs
-        encoder[slot], velocity[slot], integral[slot] = plant.driver_law_inputs()
         self._recorded = k + 1
         if slot + 1 == encoder.shape[0]:
             self._evaluate_law(k + 1)

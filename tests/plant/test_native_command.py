@@ -80,3 +80,42 @@ def test_the_link_reader_reads_link_position_and_tests_for_runaways_as_numpy():
         assert np.array_equal(reader.link.view(np.uint64), link.view(np.uint64))
         expected = np.max(np.abs(link)) <= 100.0 and np.max(np.abs(velocity)) <= 1000.0
         assert bool(calm) == bool(expected), case
+
+
+def test_the_state_recorder_records_the_plant_s_readings_bit_for_bit():
+    base = ActuatorParams()
+    acts = [base, replace(base, gear=replace(base.gear, ratio=50.0),
+                          drive=replace(base.drive, integral_ratio=0.0))]
+    buses = [BusParams(sensor_delay_s=0.0, actuator_delay_s=0.0, cycle_s=2.4e-3)] * 2
+    plant = build_fixture([JointFixtureParams(actuator=a) for a in acts], buses)
+    plant.reset(0.0)
+    assert not plant._has_integrator.all()  # one drive without an integral term
+    n_tick, block = 7, 3
+    motor, current, spring = (np.full((n_tick, *plant.shape), np.nan) for _ in range(3))
+    law = tuple(np.full((block, *plant.shape), np.nan) for _ in range(3))
+    rec = plant.state_recorder(motor, current, spring, law)
+    assert rec is not None
+    rng = np.random.default_rng(3)
+    data = plant.data
+    for k in range(n_tick):
+        for a in (data.qpos, data.qvel, data.act, data.ten_length):
+            a[:] = rng.normal(0.0, 3.0, a.shape)
+        rec.record(k, k % block)
+        expected = (plant.motor_position() / plant.gear_ratio, plant.current_a(),
+                    plant.spring_torque_nm())
+        for got, want in zip((motor[k], current[k], spring[k]), expected, strict=True):
+            assert np.array_equal(got.view(np.uint64), want.view(np.uint64))
+        for got, want in zip((a[k % block] for a in law), plant.driver_law_inputs(),
+                             strict=True):
+            assert np.array_equal(got.view(np.uint64), want.view(np.uint64))
+
+
+def test_no_state_recorder_where_the_plant_needs_more_than_the_kernel_does():
+    base = ActuatorParams()
+    buses = [BusParams(sensor_delay_s=0.0, actuator_delay_s=0.0, cycle_s=2.4e-3)]
+    shape = (5, 1, 1)
+    for act in (replace(base, backlash_rad=3e-4),
+                replace(base, encoder=replace(base.encoder, motor_counts_per_rev=2000))):
+        plant = build_fixture([JointFixtureParams(actuator=act)], buses)
+        rows = tuple(np.zeros(shape) for _ in range(6))
+        assert plant.state_recorder(*rows[:3], rows[3:]) is None
