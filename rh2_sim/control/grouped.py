@@ -46,7 +46,7 @@ class GroupedController:
         self._shape = tuple(shape)
         for c, idx in zip(self.controllers, self.columns, strict=True):
             c.reset((shape[0], idx.size), dt_s)
-        self._native = None
+        self._native: native_ipid.NativeIpid | None = None
         self._bind_native = True  # after the first (Python) tick, which sizes the state
 
     def step(self, obs: Observation) -> DriveCommand:

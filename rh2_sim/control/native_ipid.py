@@ -256,11 +256,11 @@ def _inner(controller: Any) -> tuple[Any, bool] | None:
     return inner, around
 
 
-def _owned(a: Any, shape: tuple[int, int]) -> np.ndarray | None:
-    """A C-contiguous float64 copy of ``a`` if it has ``shape``, else None."""
-    if not isinstance(a, np.ndarray) or a.shape != shape:
-        return None
-    return np.array(a, dtype=np.float64, order="C", copy=True)
+def _owned(a: Any, shape: tuple[int, int]) -> np.ndarray:
+    """A C-contiguous float64 copy of ``a``, an array of ``shape`` (:func:`bind` checked)."""
+    out = np.array(a, dtype=np.float64, order="C", copy=True)
+    assert out.shape == shape
+    return out
 
 
 class NativeIpid:
@@ -325,6 +325,7 @@ class NativeIpid:
             if fir is None:
                 spec.buf = None
                 continue
+            assert fir._buf is not None  # bind checked every ring is sized
             spec.n, spec.size = fir.length, shape[0] * shape[1]
             spec.ring, spec.buf = fir._ring_w.ctypes.data, fir._buf.ctypes.data
             self._keep += [fir._ring_w, fir._buf]

@@ -404,7 +404,7 @@ class Plant:
                                           velocity_limit_rad_s)
 
     def state_recorder(self, motor: np.ndarray, current: np.ndarray, spring: np.ndarray,
-                       law_inputs: tuple[np.ndarray, np.ndarray, np.ndarray],
+                       law_inputs: tuple[np.ndarray, ...],
                        ) -> native_command.StateRecorder | None:
         """The joint recording's plant readings in one compiled call per tick
         (:class:`~rh2_sim.plant.native_command.StateRecorder`: the same numbers as
