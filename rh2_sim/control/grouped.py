@@ -39,6 +39,8 @@ class GroupedController:
         self.controllers = tuple(controllers)
         self.columns = tuple(np.asarray(c, dtype=int) for c in columns)
         self.n_joint = len(flat)
+        self._native: native_ipid.NativeIpid | None = None  # bound after reset's first tick
+        self._bind_native = False
 
     def reset(self, shape: tuple[int, int], dt_s: float) -> None:
         if shape[1] != self.n_joint:
@@ -46,7 +48,7 @@ class GroupedController:
         self._shape = tuple(shape)
         for c, idx in zip(self.controllers, self.columns, strict=True):
             c.reset((shape[0], idx.size), dt_s)
-        self._native: native_ipid.NativeIpid | None = None
+        self._native = None
         self._bind_native = True  # after the first (Python) tick, which sizes the state
 
     def step(self, obs: Observation) -> DriveCommand:
