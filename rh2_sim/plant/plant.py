@@ -17,6 +17,7 @@ import numpy as np
 
 from rh2_sim.errors import ConfigError
 from rh2_sim.params.encoder import quantise_rad
+from rh2_sim.plant import native_command
 from rh2_sim.plant.drive import DriveElements
 from rh2_sim.plant.driver_law import DriverLaw
 from rh2_sim.plant.indexing import as_slice as _as_slice
@@ -385,6 +386,41 @@ class Plant:
         ctrl[pos] = r.reshape(-1)
         ctrl[vel] = r_dot.reshape(-1)
         ctrl[ff] = u_ff.reshape(-1)
+
+    def command_writer(self, parts: np.ndarray) -> native_command.CommandWriter | None:
+        """:meth:`set_command` compiled, reading the set-points from ``parts`` (3, n_sim,
+        n_joint) at every ``write()`` and keeping the controls written in its ``triplets``
+        (:mod:`rh2_sim.plant.native_command`; the same controls bit for bit), or None
+        where unavailable (then call :meth:`set_command`)."""
+        return native_command.writer(parts, self.law, self._triplet_adr, self.data.ctrl)
+
+    def link_reader(self, link_limit_rad: float,
+                    velocity_limit_rad_s: float) -> native_command.LinkReader | None:
+        """:meth:`link_position` and the runaway test ``max |θ_l| <= link_limit_rad and
+        max |ω_l| <= velocity_limit_rad_s`` in one compiled call
+        (:class:`~rh2_sim.plant.native_command.LinkReader`), or None where unavailable."""
+        return native_command.link_reader(self.data.qpos, self.data.qvel, self._link_qpos_i,
+                                          self._link_dof_i, self.shape, link_limit_rad,
+                                          velocity_limit_rad_s)
+
+    def state_recorder(self, motor: np.ndarray, current: np.ndarray, spring: np.ndarray,
+                       law_inputs: tuple[np.ndarray, ...],
+                       ) -> native_command.StateRecorder | None:
+        """The joint recording's plant readings in one compiled call per tick
+        (:class:`~rh2_sim.plant.native_command.StateRecorder`: the same numbers as
+        :meth:`motor_position` / N, :meth:`current_a`, :meth:`spring_torque_nm` and
+        :meth:`driver_law_inputs`), or None where unavailable: with backlash or a quantised
+        motor encoder (not in the kernel), no kernel, or arrays it cannot write."""
+        if self._backlash or self._any_motor_quantised:
+            return None
+        arrays = {"rotor_qpos_i": self._rotor_qpos_i, "rotor_dof_i": self._rotor_dof_i,
+                  "current_i": self._current_i,
+                  "integrator_i": np.where(self._has_integrator.reshape(-1),
+                                           self._integrator_i, -1),
+                  "tendon_i": self._tendon_i, "gear_ratio": self.gear_ratio,
+                  "scale": self.scale, "stiffness": self.stiffness}
+        return native_command.state_recorder(self.data, arrays,
+                                             (motor, current, spring, *law_inputs))
 
     def set_voltage_modulation(self, u_m: np.ndarray) -> None:
         """Open-loop drivers: terminal voltage E·u_m, u_m clipped to the modulation limit."""
