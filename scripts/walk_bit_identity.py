@@ -2,8 +2,10 @@
 
     python scripts/walk_bit_identity.py --save BEFORE.npz [--controller ipid] [--stabilizer]
     python scripts/walk_bit_identity.py --compare BEFORE.npz [--controller ipid] [--stabilizer]
+        [--scenario gaits/walk_forward.toml]
 
-Runs the default walk (``gaits/acyclic_step.toml``, the given controller, seed 0) and saves,
+Runs the default walk (``gaits/acyclic_step.toml``, or ``--scenario``; the given controller,
+seed 0) and saves,
 or compares with ``np.array_equal`` (NaN equal to NaN), every array of its joint, body and
 sensor recordings (and the stabilizer's, when on) plus the final MuJoCo state. Run
 ``--save`` on the code before the change and ``--compare`` after: the exit status is 1 and
@@ -24,12 +26,15 @@ sys.path.insert(0, str(ROOT / "scripts"))
 from compare_runs import differing_arrays  # noqa: E402  (scripts/ is not a package)
 
 
-def walk_arrays(controller: str, stabilizer: bool) -> dict[str, np.ndarray]:
-    """Every recorded array of one default walk, by a ``group.name`` key."""
+def walk_arrays(controller: str, stabilizer: bool,
+                scenario_path: Path = ROOT / "gaits" / "acyclic_step.toml"
+                ) -> dict[str, np.ndarray]:
+    """Every recorded array of one walk (default: the default walk), by a ``group.name``
+    key."""
     from rh2_sim.planning import load_scenario, plan_gait
     from rh2_sim.walk import WalkConfig, run_walk
 
-    scenario = load_scenario(ROOT / "gaits" / "acyclic_step.toml")
+    scenario = load_scenario(scenario_path)
     if stabilizer:
         scenario = replace(scenario, stabilizer=replace(scenario.stabilizer, enabled=True))
     plan = plan_gait(scenario)
@@ -53,8 +58,10 @@ def main() -> int:
     group.add_argument("--compare", type=Path, metavar="NPZ")
     ap.add_argument("--controller", default="ipid")
     ap.add_argument("--stabilizer", action="store_true", help="the balance stabilizer on")
+    ap.add_argument("--scenario", type=Path, default=ROOT / "gaits" / "acyclic_step.toml",
+                    help="the walk's scenario (default: gaits/acyclic_step.toml)")
     args = ap.parse_args()
-    arrays = walk_arrays(args.controller, args.stabilizer)
+    arrays = walk_arrays(args.controller, args.stabilizer, args.scenario)
     if args.save is not None:
         np.savez(args.save, **arrays)
         print(f"{len(arrays)} arrays -> {args.save}")

@@ -15,6 +15,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from rh2_sim.balance import native_update
 from rh2_sim.balance.estimator import estimate_tick
 from rh2_sim.balance.heading import HeadingFeedback, heading_of_wxyz_rad
 from rh2_sim.balance.law import StabilizerLaw
@@ -112,9 +113,15 @@ class Stabilizer:
             fields(StabilizerRecording),
             ((2,), (2,), (2,), (2,), (2,), (2, 2), (self.lin.q_rad.shape[1],)), strict=True)}
         self.n = 0
+        # the compiled update (balance/native_update.py; None: this Python one)
+        self._native = native_update.bind(self, n_tick, stepper)
 
     def update(self, k: int, stepper: ClosedLoopStepper) -> None:
         """Tick ``k``: estimate, run the law, write the reference's offset."""
+        if self._native is not None:  # the same numbers, compiled
+            self._native.update(k, stepper)
+            self.n = k + 1
+            return
         lin, t = self.lin, stepper.t_s
         values, fz, cop = self.sensors.read(k, stepper)
         s = self._sample(t - self.t_sc)  # what the readings are of
@@ -179,4 +186,6 @@ class Stabilizer:
         """Nothing: :meth:`update` logs the tick."""
 
     def result(self) -> StabilizerRecording:
+        if self._native is not None:
+            self._native.sync()
         return StabilizerRecording(**{k: v[:self.n].copy() for k, v in self.log.items()})

@@ -125,8 +125,20 @@ def test_the_stabilizer_reads_the_recorded_frames_under_bus_faults(step):
     np.testing.assert_allclose(dcm, run.stabilizer.dcm_error_m, rtol=0, atol=1e-12)
 
 
+@pytest.fixture
+def python_update(monkeypatch):
+    """The stabilizer's Python update (``RH2_SIM_NATIVE=0``: the compiled one,
+    balance/native_update.py, calls none of the Python functions counted below)."""
+    from rh2_sim.balance import native_update
+
+    monkeypatch.setenv("RH2_SIM_NATIVE", "0")
+    native_update._load.cache_clear()
+    yield
+    native_update._load.cache_clear()
+
+
 def test_the_sensors_are_read_once_per_tick_for_the_stabilizer_and_the_recording(
-        step, monkeypatch):
+        step, monkeypatch, python_update):
     """One gather of the delayed sensor values and one noise draw per tick, shared by the
     stabilizer and sensors.npz (before: each read and drew its own), so the offline
     estimate from the recording is the online one bit for bit."""
@@ -153,6 +165,18 @@ def test_the_sensors_are_read_once_per_tick_for_the_stabilizer_and_the_recording
     com, dcm = estimated_errors(run)
     np.testing.assert_array_equal(com, run.stabilizer.com_error_m)
     np.testing.assert_array_equal(dcm, run.stabilizer.dcm_error_m)
+
+
+def test_the_compiled_update_estimates_from_what_sensors_npz_records(stabilized):
+    """The compiled update (the default where a C compiler is found) reads the sensors
+    once per tick too: the offline estimate from sensors.npz (Python) is its online one."""
+    from rh2_sim.balance import native_update
+    from rh2_sim.balance.offline import estimated_errors
+
+    assert native_update.kernel() is not None
+    com, dcm = estimated_errors(stabilized)
+    np.testing.assert_array_equal(com, stabilized.stabilizer.com_error_m)
+    np.testing.assert_array_equal(dcm, stabilized.stabilizer.dcm_error_m)
 
 
 def _force_split_error_n(r, lin) -> np.ndarray:
