@@ -40,7 +40,15 @@ class CorrectedReference:
         self.offset_rad = np.zeros(shape)
         self.offset_rate_rad_s = np.zeros(shape)
 
-    def __call__(self, t_s: np.ndarray) -> Reference:
+    @property
+    def scalar_instant(self) -> bool:
+        """``base``'s: whether a float ``t_s`` is one instant for every joint, the same
+        numbers as the (n_sim, n_joint) array of it (``PlanReference.scalar_instant``; the
+        offset is per joint, the same at every instant of the tick), so the closed loop
+        asks the walk's reference at float instants as it asks the plan's."""
+        return bool(getattr(self.base, "scalar_instant", False))
+
+    def __call__(self, t_s: np.ndarray | float) -> Reference:
         r = self.base(t_s)
         return Reference(r.position_rad + self.offset_rad,
                          r.velocity_rad_s + self.offset_rate_rad_s, r.acceleration_rad_s2)

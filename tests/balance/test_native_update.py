@@ -140,3 +140,29 @@ def test_the_contractions_check_rejects_another_summation_order():
                 out[i] = acc
 
     assert not native_update._contractions_match(PlainOrder, 12)
+
+
+def test_the_corrected_reference_answers_float_instants_as_the_plan_does(shipped_plan):
+    """The stabilized walk's reference (plan + offset) declares ``scalar_instant`` like
+    the plan's, so the closed loop asks it at float instants (before: arrays of instants,
+    the slower path, for the same numbers)."""
+    from rh2_sim.balance.stabilizer import CorrectedReference
+    from rh2_sim.simulation.stepper import _scalar_instants
+    from rh2_sim.walk.reference import PlanReference
+
+    _, plan = shipped_plan(STEP)
+    n_j = plan.q_rad.shape[1]
+    base = PlanReference(plan.time_s, plan.q_rad, plan.qd_rad_per_s, plan.qdd_rad_per_s2,
+                         time_offset_s=0.6)
+    ref = CorrectedReference(base, (1, n_j))
+    rng = np.random.default_rng(3)
+    ref.offset_rad[:], ref.offset_rate_rad_s[:] = rng.normal(0, 0.01, (2, 1, n_j))
+    delays = np.full((1, n_j), 0.002)
+    assert _scalar_instants(ref, (1, n_j), delays, delays)
+    for t_s in (0.0, 0.61234567, 1.3, 2.0 - 0.002, 10.0):
+        at_float, at_array = ref(t_s), ref(np.full((1, n_j), t_s))
+        for name in ("position_rad", "velocity_rad_s", "acceleration_rad_s2"):
+            a, b = getattr(at_float, name), getattr(at_array, name)
+            assert a.shape == b.shape == (1, n_j)
+            np.testing.assert_array_equal(a.view(np.int64), b.view(np.int64))
+    assert np.ptp(ref(1.3).velocity_rad_s) > 0  # a moving instant: the test can fail
