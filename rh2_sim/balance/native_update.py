@@ -662,8 +662,10 @@ class NativeUpdate:
         s.fz, s.cop = ptr(sensors.normal_force_n), ptr(sensors.cop_m)
         s.foot = ptr(_f64([[*w, *m, h, ox, oy] for w, m, h, ox, oy in sensors._cop.feet]))
         s.min_normal_force = MIN_NORMAL_FORCE_N
-        self._encoder = np.zeros(n_j)
-        self._valid = np.ones(n_j, dtype=np.uint8)
+        self._encoder = np.zeros((1, n_j))
+        self._valid = np.ones((1, n_j), dtype=np.uint8)
+        # without encoder faults every sample is valid: the flags are not copied per tick
+        self._copy_valid = stepper.faults is not None
         self.held_encoder_rad = np.zeros((1, n_j))
         """The encoders as the stabilizer holds them (a lost frame: the last valid)."""
         s.encoder, s.valid, s.held = (ptr(self._encoder), ptr(self._valid),
@@ -743,8 +745,9 @@ class NativeUpdate:
             if self._rng is not None:
                 self._rng.standard_normal(out=self._draws)
             sensors.n = k + 1
-        np.copyto(self._encoder, stepper.encoder_rad.reshape(-1))
-        np.copyto(self._valid, stepper.sample_valid.reshape(-1))
+        np.copyto(self._encoder, stepper.encoder_rad)
+        if self._copy_valid:
+            np.copyto(self._valid, stepper.sample_valid)
         if self._tick(self._ref, k, stepper.t_s):
             # the landing consistency's soles' mismatch, as HeadingFeedback.step: numpy (BLAS)
             jac = self._sole_jacobian[self._struct.s]

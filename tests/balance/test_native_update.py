@@ -106,8 +106,9 @@ def test_compiled_update_is_the_python_update_bit_for_bit(variant, shipped_plan,
         np.testing.assert_array_equal(h_c.correction, h_py.correction)
         assert np.abs(h_c.correction).max() > 0
         assert handed > 10  # the landing consistency ran (≈ 0.15 s after the landing)
-    if variant == "sensor faults":
+    if variant == "sensor faults":  # lost sensor frames and encoder samples (held)
         assert not compiled["sensors.sensor_frame_valid"].all()
+        assert not compiled["joints.sample_valid"].all()
 
 
 def test_rh2_sim_native_0_turns_the_compiled_update_off(monkeypatch):
