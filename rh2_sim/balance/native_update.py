@@ -616,8 +616,9 @@ def _f64(a) -> np.ndarray:
 def _sole_trig(yaw_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``np.cos``, ``np.sin`` of every plan sample's two sole yaws [rad], (n_s, 2), each
     computed as the law computes it (``StabilizerLaw._cos_sin``: numpy on the pair), once
-    per distinct pair."""
-    rows, inverse = np.unique(yaw_rad, axis=0, return_inverse=True)
+    per distinct pair (distinct bits: −0.0 is not 0.0, whose sine differs in sign)."""
+    bits, inverse = np.unique(_f64(yaw_rad).view(np.int64), axis=0, return_inverse=True)
+    rows = bits.view(np.float64)
     cos, sin = np.empty_like(rows), np.empty_like(rows)
     for i, row in enumerate(rows):
         angle = np.array(row.tolist())

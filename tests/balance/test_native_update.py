@@ -167,3 +167,16 @@ def test_the_corrected_reference_answers_float_instants_as_the_plan_does(shipped
             assert a.shape == b.shape == (1, n_j)
             np.testing.assert_array_equal(a.view(np.int64), b.view(np.int64))
     assert np.ptp(ref(1.3).velocity_rad_s) > 0  # a moving instant: the test can fail
+
+
+def test_the_soles_trigonometry_table_is_the_laws_own_call_per_sample():
+    """The kernel's table of the soles' ``np.cos``/``np.sin`` holds, for every sample, what
+    the law computes for its pair (``np.cos(np.array(pair))``), the sign of zero included
+    (−0.0 and 0.0 are distinct pairs: their sines differ)."""
+    yaw = np.array([[0.0, -0.0], [-0.0, 0.0], [0.3, 0.1], [0.0, -0.0], [0.3, 0.1],
+                    [-1e-300, 2.5]])
+    cos, sin = native_update._sole_trig(yaw)
+    for row, c, s in zip(yaw, cos, sin, strict=True):
+        pair = np.array(row.tolist())
+        np.testing.assert_array_equal(c.view(np.int64), np.cos(pair).view(np.int64))
+        np.testing.assert_array_equal(s.view(np.int64), np.sin(pair).view(np.int64))
