@@ -15,6 +15,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from rh2_sim.balance import native_update
 from rh2_sim.balance.estimator import estimate_tick
 from rh2_sim.balance.heading import HeadingFeedback, heading_of_wxyz_rad
 from rh2_sim.balance.law import StabilizerLaw
@@ -40,7 +41,15 @@ class CorrectedReference:
         self.offset_rad = np.zeros(shape)
         self.offset_rate_rad_s = np.zeros(shape)
 
-    def __call__(self, t_s: np.ndarray) -> Reference:
+    @property
+    def scalar_instant(self) -> bool:
+        """``base``'s: whether a float ``t_s`` is one instant for every joint, the same
+        numbers as the (n_sim, n_joint) array of it (``PlanReference.scalar_instant``; the
+        offset is per joint, the same at every instant of the tick), so the closed loop
+        asks the walk's reference at float instants as it asks the plan's."""
+        return bool(getattr(self.base, "scalar_instant", False))
+
+    def __call__(self, t_s: np.ndarray | float) -> Reference:
         r = self.base(t_s)
         return Reference(r.position_rad + self.offset_rad,
                          r.velocity_rad_s + self.offset_rate_rad_s, r.acceleration_rad_s2)
@@ -117,9 +126,15 @@ class Stabilizer:
             fields(StabilizerRecording),
             ((2,), (2,), (2,), (2,), (2,), (2, 2), (self.lin.q_rad.shape[1],)), strict=True)}
         self.n = 0
+        # the compiled update (balance/native_update.py; None: this Python one)
+        self._native = native_update.bind(self, n_tick, stepper)
 
     def update(self, k: int, stepper: ClosedLoopStepper) -> None:
         """Tick ``k``: estimate, run the law, write the reference's offset."""
+        if self._native is not None:  # the same numbers, compiled
+            self._native.update(k, stepper)
+            self.n = k + 1
+            return
         lin, t = self.lin, stepper.t_s
         values, fz, cop = self.sensors.read(k, stepper)
         s = self._sample(t - self.t_sc)  # what the readings are of
@@ -203,4 +218,6 @@ class Stabilizer:
         """Nothing: :meth:`update` logs the tick."""
 
     def result(self) -> StabilizerRecording:
+        if self._native is not None:
+            self._native.sync()
         return StabilizerRecording(**{k: v[:self.n].copy() for k, v in self.log.items()})
