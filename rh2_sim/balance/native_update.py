@@ -768,7 +768,10 @@ class NativeUpdate:
 def bind(stabilizer, n_tick: int, stepper) -> NativeUpdate | None:
     """The compiled update for ``stabilizer``'s walk (after its ``start`` and its sensor
     channel's), or ``None``: no kernel (no compiler, ``RH2_SIM_NATIVE=0``), a numpy whose
-    ``einsum`` sums in another order than the C code, or sizes beyond its buffers."""
+    ``einsum`` sums in another order than the C code, sizes beyond its buffers, or the
+    step adjustment on (:mod:`rh2_sim.balance.step_adjustment`: the Python update only)."""
+    if getattr(stabilizer, "step_adjustment", None) is not None:
+        return None
     lib = _load()
     n_joint = stabilizer.lin.q_rad.shape[1]
     if (lib is None or n_joint > _MAX_JOINTS

@@ -123,10 +123,11 @@ class StabilizerParams:
         check_range("stabilizer.step_adjustment_threshold_m", self.step_adjustment_threshold_m,
                     0.0, 0.1)
         check_range("stabilizer.max_step_adjustment_m", self.max_step_adjustment_m, 0.0, 0.15)
-        if self.step_adjustment_gain > 0 and self.heading_feedback == "off":
-            raise ParameterError("stabilizer.step_adjustment_gain", self.step_adjustment_gain,
-                                 "0 while heading_feedback = 'off' (the step adjustment "
-                                 "runs with the landing consistency)")
+        for key in ("step_adjustment_gain", "step_adjustment_lateral_gain"):
+            if getattr(self, key) > 0 and self.heading_feedback == "off":
+                raise ParameterError(f"stabilizer.{key}", getattr(self, key),
+                                     "0 while heading_feedback = 'off' (the step adjustment "
+                                     "runs with the landing consistency)")
 
     def enabled_for(self, kind: str) -> bool:
         """Whether the stabilizer runs for a scenario of ``kind`` (``"step"``, ``"walk"``,

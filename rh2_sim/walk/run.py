@@ -223,7 +223,9 @@ def _stabilizer(config: WalkConfig, plan: GaitPlan, legs: LegPlant, reference: P
                                sc.bus.cycle_s, sc.stabilizer)
                if heading_feedback_runs(sc.stabilizer, plan.gait) else None)
     adjust = (StepAdjustment(heading.lin, sc.stabilizer)
-              if heading is not None and sc.stabilizer.step_adjustment_gain > 0 else None)
+              if heading is not None and (sc.stabilizer.step_adjustment_gain > 0
+                                          or sc.stabilizer.step_adjustment_lateral_gain > 0)
+              else None)
     return Stabilizer(sc.stabilizer, lin, CorrectedReference(reference, shape), sensors,
                       plan_start_s=config.settle_s,
                       plan_dt_s=float(plan.time_s[1] - plan.time_s[0]),

@@ -180,3 +180,11 @@ def test_the_soles_trigonometry_table_is_the_laws_own_call_per_sample():
         pair = np.array(row.tolist())
         np.testing.assert_array_equal(c.view(np.int64), np.cos(pair).view(np.int64))
         np.testing.assert_array_equal(s.view(np.int64), np.sin(pair).view(np.int64))
+
+
+def test_the_step_adjustment_keeps_the_python_update():
+    """The compiled update has no step adjustment: with one, bind refuses (the Python
+    update runs, whose numbers include it)."""
+    from types import SimpleNamespace
+
+    assert native_update.bind(SimpleNamespace(step_adjustment=object()), 10, None) is None
