@@ -19,6 +19,7 @@ from rh2_sim.balance.estimator import estimate_tick
 from rh2_sim.balance.heading import HeadingFeedback, heading_of_wxyz_rad
 from rh2_sim.balance.law import StabilizerLaw
 from rh2_sim.balance.linearisation import PlanLinearisation
+from rh2_sim.balance.posture import SoleTiltCompensation
 from rh2_sim.control.base import Reference
 from rh2_sim.params.stabilizer import StabilizerParams
 from rh2_sim.robot.contact import STANDARD_GRAVITY_M_S2
@@ -85,7 +86,8 @@ class Stabilizer:
     def __init__(self, params: StabilizerParams, lin: PlanLinearisation,
                  reference: CorrectedReference, sensors: SensorRecorder,
                  *, plan_start_s: float, plan_dt_s: float, cycle_s: float,
-                 sensor_delay_s: float, heading: HeadingFeedback | None = None):
+                 sensor_delay_s: float, heading: HeadingFeedback | None = None,
+                 posture: SoleTiltCompensation | None = None):
         if not sensors.live:
             raise ValueError("the stabilizer reads a live SensorRecorder (live=True)")
         self.params, self.lin, self.reference = params, lin, reference
@@ -94,6 +96,7 @@ class Stabilizer:
         self.omega_per_s = float(np.sqrt(STANDARD_GRAVITY_M_S2 / lin.com_height_m))
         self.law = StabilizerLaw(params, self.omega_per_s, cycle_s, n=1)
         self.heading = heading  # a turning walk's heading feedback (balance/heading.py)
+        self.posture = posture  # the sole tilt compensation (balance/posture.py)
         # per plan sample: the joints' motion [rad/m] for Δz (left sole raised by Δz/2,
         # right lowered by Δz/2)
         self._lift_rad_per_m = 0.5 * (lin.sole_lift_correction_rad_per_m[:, 0]
@@ -107,6 +110,8 @@ class Stabilizer:
         self.law.reset()
         if self.heading is not None:
             self.heading.reset()
+        if self.posture is not None:
+            self.posture.reset()
         self._encoder = np.empty(0)  # set at tick 0
         self.log = {f.name: np.full((n_tick, *shape), np.nan) for f, shape in zip(
             fields(StabilizerRecording),
@@ -137,6 +142,12 @@ class Stabilizer:
                 + np.einsum("fjc,nfc->nj", h, np.concatenate([law.ankle_offset_rad,
                                                               law.ankle_rate_rad_s])))
         ref.offset_rad[:], ref.offset_rate_rad_s[:] = both[:1], both[1:]
+        if self.posture is not None:  # the stance sole's measured tilt, at its ankle
+            self.posture.step(s, self._encoder[0], values[:4], fz,
+                              correct=t >= self.plan_start_s - 1e-9)
+            offset, rate = self.posture.joint_offsets(h)
+            ref.offset_rad[:] += offset
+            ref.offset_rate_rad_s[:] += rate
         if self.params.foot_force_gain_m_per_n_s > 0 and t >= self.plan_start_s - 1e-9:
             law.foot_force_step(fz[None], lin.sole_xy_m[s][None], lin.zmp_m[s][None],
                                 lin.both_feet_planned[s][None])

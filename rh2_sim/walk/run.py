@@ -225,4 +225,19 @@ def _stabilizer(config: WalkConfig, plan: GaitPlan, legs: LegPlant, reference: P
                       plan_start_s=config.settle_s,
                       plan_dt_s=float(plan.time_s[1] - plan.time_s[0]),
                       cycle_s=sc.bus.cycle_s, sensor_delay_s=sc.bus.sensor_delay_s,
-                      heading=heading)
+                      heading=heading, posture=_sole_tilt(config, plan, legs))
+
+
+def _sole_tilt(config: WalkConfig, plan: GaitPlan, legs: LegPlant):
+    """The stabilizer's sole tilt compensation (:mod:`rh2_sim.balance.posture`), ``None``
+    when ``[stabilizer] sole_tilt_gain`` is 0 (off: nothing runs)."""
+    from rh2_sim.balance.posture import SoleTiltCompensation, linearise_sole_tilt
+
+    sc = config.scenario
+    p = sc.stabilizer
+    if not p.sole_tilt_gain > 0:
+        return None
+    lin = linearise_sole_tilt(plan, config.robot, (sc.robot.left_sole_frame,
+                                                   sc.robot.right_sole_frame), legs.joint_names)
+    return SoleTiltCompensation(lin, p.sole_tilt_gain, p.sole_tilt_time_s,
+                                p.max_sole_tilt_offset_rad, sc.bus.cycle_s)

@@ -1,0 +1,179 @@
+"""Sole tilt compensation: in single support the stance ankle turns the leg back towards
+upright when the loaded sole tilts on the compliant contact (``[stabilizer]
+sole_tilt_gain``; off by default).
+
+The plan assumes a rigid floor. On the soft contact a loaded sole rolls and pitches under
+its CoP's moment, and the position-controlled robot above it turns with it as one rigid
+body: the CoM moves by about the tilt times its height (docs/walking.md, "Stabilizer", the
+DCM error under the model errors). Each sole's tilt is measured, never read from the
+simulation: its orientation is the IMU's trunk orientation composed with the leg's
+kinematics at the encoders,
+
+    R_sole = R_IMU R_ts(θ_plan) (I + [J_f (θ_enc − θ_plan)]×),
+
+R_ts the plan's sole orientation relative to the trunk and J_f its angular Jacobian in the
+sole's own frame (one Pinocchio pass over the plan, :func:`linearise_sole_tilt`). The world
+vertical seen in the sole frame, u = R_soleᵀ e_z, against the plan's gives the sole's roll
+u_y − u_y,plan and pitch −(u_x − u_x,plan) [rad] about its own axes (φ_f). The ankle
+correction δφ_f (the sole's roll and pitch relative to the shank, the same joint mapping
+H_f as the ankle CoP admittance) follows, through a first-order lag of time constant τ,
+
+    δφ̇_f = (g φ_f − δφ_f)/τ   for the plan's single-support stance sole carrying
+                               ≥ SOLE_TILT_MIN_FORCE_N,
+    δφ̇_f = −δφ_f/τ            otherwise (swing, landing, double support),
+
+|δφ_f| ≤ max_sole_tilt_offset_rad: the shank turns back towards its planned orientation in
+the world while the sole lies tilted on the floor (the measured tilt does not depend on
+the correction itself: the IMU and the encoders both see the ankle move). A unit g rings
+and falls: turning the body back over the ankle takes an ankle torque that tilts the sole
+further, and the rocking on the contact spring loses its damping; g = 0.5 is the
+largest tried that keeps the walks' targets (docs/walking.md).
+
+After the foot-orientation part of the ground reaction force control of Honda's
+stabilizer (Hirai et al. 1998: the ankles adjust the feet's orientation from the measured
+body inclination), on the measured state; per tick a few 3 × 3 and 3 × 12 products.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+import pinocchio as pin
+
+from rh2_sim.balance.estimator import rotation_wxyz
+from rh2_sim.planning.gait_plan import GaitPlan
+from rh2_sim.robot.registry import robot_entry
+
+__all__ = ["SOLE_TILT_MIN_FORCE_N", "SoleTiltCompensation", "SoleTiltLinearisation",
+           "linearise_sole_tilt", "measured_sole_tilt_rad"]
+
+SOLE_TILT_MIN_FORCE_N = 50.0
+"""A sole carrying at least this measured normal force [N] is compensated; below it its
+correction returns to the plan."""
+
+_FEET = ("left", "right")
+
+
+@dataclass(frozen=True)
+class SoleTiltLinearisation:
+    """Per plan sample (first axis, n_s samples); joints in ``joint_names`` order."""
+
+    joint_names: tuple[str, ...]
+    q_rad: np.ndarray
+    """Planned joint angles [rad], (n_s, n_joint)."""
+    sole_in_trunk: np.ndarray
+    """R_ts: the planned sole orientation in the trunk frame [-], (n_s, 2 feet, 3, 3)."""
+    sole_angular_jacobian: np.ndarray
+    """J_f: the sole's angular velocity relative to the trunk, in the sole's own frame,
+    per joint velocity [rad/rad], (n_s, 2 feet, 3, n_joint)."""
+    planned_up: np.ndarray
+    """The world vertical in the planned sole frame, R_sole,planᵀ e_z [-], (n_s, 2, 3)."""
+    on_ground: np.ndarray
+    """Whether the plan keeps each sole on the ground [bool], (n_s, 2 feet)."""
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)
+
+    @property
+    def n_samples(self) -> int:
+        return int(self.q_rad.shape[0])
+
+
+def linearise_sole_tilt(plan: GaitPlan, robot: str, sole_frames: tuple[str, str],
+                        joint_names: tuple[str, ...]) -> SoleTiltLinearisation:
+    """R_ts, J_f and the planned up vectors of ``plan`` (robot ``robot``, soles
+    ``sole_frames`` = (left, right)) at every plan sample, joints in ``joint_names``
+    order."""
+    model = pin.Model(robot_entry(robot).pinocchio_model())
+    data = model.createData()
+    vj = np.array([model.joints[model.getJointId(n)].idx_v for n in joint_names])
+    qj = np.array([model.joints[model.getJointId(n)].idx_q for n in joint_names])
+    fid = [model.getFrameId(f) for f in sole_frames]
+    n_s, n_j = plan.n_samples, len(joint_names)
+    rot, jac, up = np.zeros((n_s, 2, 3, 3)), np.zeros((n_s, 2, 3, n_j)), np.zeros((n_s, 2, 3))
+    for s in range(n_s):
+        q_world = np.array(plan.configuration[s], dtype=float)
+        q = q_world.copy()
+        q[:3], q[3:7] = 0.0, (0.0, 0.0, 0.0, 1.0)  # the trunk frame as the world
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        base = pin.XYZQUATToSE3(q_world[:7]).rotation
+        for f in range(2):
+            r = data.oMf[fid[f]].rotation
+            rot[s, f] = r
+            jac[s, f] = pin.getFrameJacobian(model, data, fid[f], pin.LOCAL)[3:, vj]
+            up[s, f] = (base @ r).T[:, 2]
+    phase = np.asarray(plan.phase)
+    ground = np.stack([plan.gait.on_ground(f)[phase] for f in _FEET], axis=1)
+    return SoleTiltLinearisation(tuple(joint_names),
+                                 np.asarray(plan.configuration)[:, qj].copy(), rot, jac, up,
+                                 ground)
+
+
+def measured_sole_tilt_rad(lin: SoleTiltLinearisation, sample: int, encoder_rad: np.ndarray,
+                           orientation_wxyz) -> np.ndarray:
+    """Each sole's measured roll and pitch about its own x and y axes relative to the plan
+    [rad], (2 feet, 2), at plan sample ``sample`` from the encoders (n_joint,) and the IMU
+    orientation (4,) (module docstring)."""
+    s = sample
+    w = lin.sole_angular_jacobian[s] @ (np.asarray(encoder_rad, dtype=float) - lin.q_rad[s])
+    r_imu = rotation_wxyz(orientation_wxyz)
+    out = np.empty((2, 2))
+    for f in range(2):
+        wx, wy, wz = w[f]
+        # u = (I + [w]×)ᵀ R_tsᵀ R_IMUᵀ e_z = (I − [w]×) v
+        vx, vy, vz = lin.sole_in_trunk[s, f].T @ r_imu[2]
+        ux, uy = vx - (wy * vz - wz * vy), vy - (wz * vx - wx * vz)
+        px, py, _ = lin.planned_up[s, f]
+        out[f] = (uy - py, -(ux - px))
+    return out
+
+
+class SoleTiltCompensation:
+    """State and tick of the compensation of one walk (module docstring): the soles' roll
+    and pitch corrections relative to their shanks ``offset_rad`` (2 feet, 2) [rad] and
+    their rates ``rate_rad_s``; ``tilt_rad`` the last measured tilt (2, 2) [rad]."""
+
+    def __init__(self, lin: SoleTiltLinearisation, gain: float, time_s: float,
+                 max_offset_rad: float, dt_s: float):
+        if not (time_s > 0 and dt_s > 0 and max_offset_rad >= 0 and math.isfinite(gain)):
+            raise ValueError("time_s and dt_s must be > 0, max_offset_rad >= 0, gain finite")
+        self.lin, self.gain, self.max_offset_rad = lin, float(gain), float(max_offset_rad)
+        self.dt, self.alpha = float(dt_s), 1.0 - math.exp(-dt_s / time_s)
+        self.reset()
+
+    def reset(self) -> None:
+        self.offset_rad = np.zeros((2, 2))
+        self.rate_rad_s = np.zeros((2, 2))
+        self.tilt_rad = np.zeros((2, 2))
+
+    def step(self, sample: int, encoder_rad: np.ndarray, orientation_wxyz,
+             normal_force_n, correct: bool = True) -> None:
+        """One tick at plan sample ``sample`` (the readings' instant) from the encoders,
+        the IMU orientation and the feet's measured normal forces (2,) [N]; ``correct``
+        False: measure only (the corrections stay zero)."""
+        lin = self.lin
+        self.tilt_rad = measured_sole_tilt_rad(lin, sample, encoder_rad, orientation_wxyz)
+        if not correct:
+            return
+        fz = np.nan_to_num(np.asarray(normal_force_n, dtype=float).reshape(2))
+        # the plan's single support only, its stance sole loaded: a landing or lifting
+        # foot, and both feet in double support, return to the plan
+        ground = lin.on_ground[sample]
+        active = (fz >= SOLE_TILT_MIN_FORCE_N) & ground & (int(ground.sum()) == 1)
+        target = np.where(active[:, None], self.gain * self.tilt_rad, 0.0)
+        lim = self.max_offset_rad
+        new = np.clip(self.offset_rad + self.alpha * (target - self.offset_rad), -lim, lim)
+        self.rate_rad_s = (new - self.offset_rad) / self.dt
+        self.offset_rad = new
+
+    def joint_offsets(self, ankle_correction: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(offset, rate) of the joints [rad, rad/s], (n_joint,) each, through the ankle
+        mapping ``ankle_correction`` (2 feet, n_joint, 2) of the current plan sample."""
+        return (np.einsum("fjc,fc->j", ankle_correction, self.offset_rad),
+                np.einsum("fjc,fc->j", ankle_correction, self.rate_rad_s))

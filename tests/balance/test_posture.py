@@ -1,0 +1,161 @@
+"""The sole tilt compensation (rh2_sim/balance/posture.py): the measured sole tilt against
+Pinocchio's kinematics, its independence of the ankle's own correction, the law's response
+on synthetic inputs, and in the loop on the paper's step (MuJoCo's true state is read here,
+in a test, only)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from rh2_sim.balance.posture import (
+    SOLE_TILT_MIN_FORCE_N,
+    SoleTiltCompensation,
+    SoleTiltLinearisation,
+    linearise_sole_tilt,
+    measured_sole_tilt_rad,
+)
+from rh2_sim.planning import load_scenario, plan_gait
+from rh2_sim.robot.registry import robot_entry
+
+N_J = 3
+
+
+def _quat_wxyz(axis: tuple[float, float, float], angle_rad: float) -> np.ndarray:
+    a = np.asarray(axis, dtype=float) * math.sin(angle_rad / 2)
+    return np.array([math.cos(angle_rad / 2), *a])
+
+
+def _synthetic(jacobian: np.ndarray | None = None, ground=(True, False)) -> SoleTiltLinearisation:
+    """One plan sample, soles aligned with the trunk, upright; joint 0 turns the left sole
+    about its own x by ``jacobian`` (default none)."""
+    jac = np.zeros((1, 2, 3, N_J)) if jacobian is None else jacobian
+    return SoleTiltLinearisation(
+        joint_names=("a", "b", "c"), q_rad=np.zeros((1, N_J)),
+        sole_in_trunk=np.broadcast_to(np.eye(3), (1, 2, 3, 3)).copy(),
+        sole_angular_jacobian=jac, planned_up=np.tile([0.0, 0.0, 1.0], (1, 2, 1)),
+        on_ground=np.array([ground]))
+
+
+@pytest.mark.parametrize("axis, index", [((1, 0, 0), 0), ((0, 1, 0), 1)])
+def test_a_tilted_trunk_over_a_planned_leg_is_the_soles_tilt(axis, index):
+    """The leg as planned: each sole tilts as the IMU does (roll about x, pitch about y:
+    toes down positive)."""
+    angle = 0.01
+    tilt = measured_sole_tilt_rad(_synthetic(), 0, np.zeros(N_J), _quat_wxyz(axis, angle))
+    expected = np.zeros(2)
+    expected[index] = math.sin(angle)
+    np.testing.assert_allclose(tilt, [expected, expected], atol=1e-12)
+
+
+def test_the_ankle_turning_the_leg_back_leaves_the_sole_flat():
+    """IMU rolled +φ, the left ankle's joint turned −φ about the sole's x: the left sole is
+    flat (to second order), the right one (no joint) still rolled φ."""
+    jac = np.zeros((1, 2, 3, N_J))
+    jac[0, 0, 0, 0] = 1.0
+    phi = 0.01
+    tilt = measured_sole_tilt_rad(_synthetic(jac), 0, np.array([-phi, 0.0, 0.0]),
+                                  _quat_wxyz((1, 0, 0), phi))
+    assert abs(tilt[0, 0]) < phi ** 2 and abs(tilt[0, 1]) < phi ** 2
+    assert tilt[1, 0] == pytest.approx(math.sin(phi))
+
+
+@pytest.fixture(scope="module")
+def step_plan():
+    scenario = load_scenario("gaits/acyclic_step.toml")
+    return scenario, plan_gait(scenario)
+
+
+def test_measured_tilt_matches_pinocchios_kinematics(step_plan):
+    """At a plan sample, the trunk rotated in the world and the joints moved a little: the
+    linearised measurement against the soles' orientation by Pinocchio's forward
+    kinematics (to the linearisation's second order)."""
+    scenario, plan = step_plan
+    model = pin.Model(robot_entry("rh2").pinocchio_model())
+    data = model.createData()
+    names = tuple(model.names[j] for j in range(2, model.njoints))
+    lin = linearise_sole_tilt(plan, "rh2", ("left_sole", "right_sole"), names)
+    s = plan.n_samples // 2
+    rng = np.random.default_rng(1)
+    dq = rng.normal(0.0, 2e-3, len(names))
+    trunk = pin.exp3(np.array([0.004, -0.006, 0.0]))
+    q = np.array(plan.configuration[s], dtype=float)
+    base = pin.XYZQUATToSE3(q[:7])
+    base.rotation = trunk @ base.rotation
+    q[:7] = pin.SE3ToXYZQUAT(base)
+    for j, n in enumerate(names):
+        q[model.joints[model.getJointId(n)].idx_q] += dq[j]
+    pin.framesForwardKinematics(model, data, q)
+    quat = pin.Quaternion(base.rotation)
+    imu = np.array([quat.w, quat.x, quat.y, quat.z])
+    tilt = measured_sole_tilt_rad(lin, s, lin.q_rad[s] + dq, imu)
+    for f, frame in enumerate(("left_sole", "right_sole")):
+        u = data.oMf[model.getFrameId(frame)].rotation.T[:, 2]
+        truth = (u[1] - lin.planned_up[s, f, 1], -(u[0] - lin.planned_up[s, f, 0]))
+        np.testing.assert_allclose(tilt[f], truth, atol=5e-5)
+        assert np.abs(tilt[f]).max() > 2e-3  # a tilt was there to measure
+
+
+def _law(lin, gain=0.5, max_offset_rad=0.05):
+    return SoleTiltCompensation(lin, gain, 0.02, max_offset_rad, 0.0024)
+
+
+def test_the_stance_ankle_follows_the_tilt_the_swing_and_double_support_return():
+    lin = _synthetic(ground=(True, False))  # left stance, right swing
+    law = _law(lin, gain=0.5)
+    imu = _quat_wxyz((1, 0, 0), 0.01)
+    for _ in range(200):  # 0.48 s = 24 τ
+        law.step(0, np.zeros(N_J), imu, np.array([500.0, 0.0]))
+    assert law.offset_rad[0, 0] == pytest.approx(0.5 * math.sin(0.01), rel=1e-6)
+    assert np.all(law.offset_rad[1] == 0.0)  # the swing foot: nothing
+    # an unloaded stance sole (below the threshold) returns to the plan
+    for _ in range(200):
+        law.step(0, np.zeros(N_J), imu, np.array([SOLE_TILT_MIN_FORCE_N - 1.0, 0.0]))
+    assert abs(law.offset_rad[0, 0]) < 1e-8
+    # double support: both soles return to the plan even when loaded
+    both = _law(_synthetic(ground=(True, True)), gain=0.5)
+    both.offset_rad[:] = 0.01
+    for _ in range(200):
+        both.step(0, np.zeros(N_J), imu, np.array([300.0, 300.0]))
+    assert np.abs(both.offset_rad).max() < 1e-8
+
+
+def test_limit_and_measure_only():
+    lin = _synthetic(ground=(True, False))
+    law = _law(lin, gain=1.0, max_offset_rad=1e-3)
+    for _ in range(200):
+        law.step(0, np.zeros(N_J), _quat_wxyz((0, 1, 0), -0.01), np.array([500.0, 0.0]))
+    assert law.offset_rad[0, 1] == pytest.approx(-1e-3)  # −0.01 rad asked: limited
+    quiet = _law(lin, gain=1.0)
+    quiet.step(0, np.zeros(N_J), _quat_wxyz((1, 0, 0), 0.01), np.array([500.0, 0.0]),
+               correct=False)
+    assert np.all(quiet.offset_rad == 0.0) and quiet.tilt_rad[0, 0] > 0
+
+
+def test_in_the_loop_the_stance_sole_tilt_is_compensated(step_plan):
+    """The paper's step with the stabilizer, through its single support (t = 1.3–1.8 s):
+    with g = 0.5 the ankle offsets reach the reference the errors are measured against,
+    and the trunk (MuJoCo's true orientation) rolls less than without."""
+    from rh2_sim.walk import WalkConfig, run_walk
+
+    scenario, plan = step_plan
+    stop = 1.8
+    on = replace(scenario, stabilizer=replace(scenario.stabilizer, sole_tilt_gain=0.5))
+    without = run_walk(WalkConfig(scenario=scenario, stabilizer=True), plan, stop_s=stop)
+    with_tilt = run_walk(WalkConfig(scenario=on, stabilizer=True), plan, stop_s=stop)
+    ss = without.time_s >= 1.3
+
+    def roll_rms_rad(r):
+        w, x, y, z = r.bodies.body_quaternion_wxyz[:, r.bodies.body_names.index("trunk")].T
+        roll = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+        return float(np.sqrt(np.mean(roll[ss] ** 2)))
+
+    assert roll_rms_rad(with_tilt) < 0.85 * roll_rms_rad(without)  # 0.75 measured
+    ankles = [with_tilt.legs.joint_names.index(n) for n in with_tilt.legs.joint_names
+              if "ankle" in n]
+    diff = (with_tilt.stabilizer.joint_offset_rad - without.stabilizer.joint_offset_rad)
+    assert np.abs(diff[ss][:, ankles]).max() > 1e-4
