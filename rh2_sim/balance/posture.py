@@ -1,6 +1,6 @@
 """Sole tilt compensation: in single support the stance ankle turns the leg back towards
 upright when the loaded sole tilts on the compliant contact (``[stabilizer]
-sole_tilt_gain``; off by default).
+sole_roll_gain``, ``sole_pitch_gain``; off by default).
 
 The plan assumes a rigid floor. On the soft contact a loaded sole rolls and pitches under
 its CoP's moment, and the position-controlled robot above it turns with it as one rigid
@@ -24,10 +24,11 @@ H_f as the ankle CoP admittance) follows, through a first-order lag of time cons
 
 |δφ_f| ≤ max_sole_tilt_offset_rad: the shank turns back towards its planned orientation in
 the world while the sole lies tilted on the floor (the measured tilt does not depend on
-the correction itself: the IMU and the encoders both see the ankle move). A unit g rings
-and falls: turning the body back over the ankle takes an ankle torque that tilts the sole
-further, and the rocking on the contact spring loses its damping; g = 0.5 is the
-largest tried that keeps the walks' targets (docs/walking.md).
+the correction itself: the IMU and the encoders both see the ankle move); g = (g_roll,
+g_pitch) per axis. A unit g makes the rocking worse: turning the body back over the ankle
+takes an ankle torque that tilts the sole further, and the rocking on the contact spring
+loses its damping. g_roll = 0.5 keeps the shipped walks' targets; any pitch gain tried
+(0.3, 0.5) makes turn_left's landing slide (docs/walking.md).
 
 After the foot-orientation part of the ground reaction force control of Honda's
 stabilizer (Hirai et al. 1998: the ankles adjust the feet's orientation from the measured
@@ -139,11 +140,14 @@ class SoleTiltCompensation:
     and pitch corrections relative to their shanks ``offset_rad`` (2 feet, 2) [rad] and
     their rates ``rate_rad_s``; ``tilt_rad`` the last measured tilt (2, 2) [rad]."""
 
-    def __init__(self, lin: SoleTiltLinearisation, gain: float, time_s: float,
+    def __init__(self, lin: SoleTiltLinearisation, gain: tuple[float, float], time_s: float,
                  max_offset_rad: float, dt_s: float):
-        if not (time_s > 0 and dt_s > 0 and max_offset_rad >= 0 and math.isfinite(gain)):
-            raise ValueError("time_s and dt_s must be > 0, max_offset_rad >= 0, gain finite")
-        self.lin, self.gain, self.max_offset_rad = lin, float(gain), float(max_offset_rad)
+        """``gain``: (roll, pitch) [-]; ``time_s`` τ [s]; ``dt_s`` the control cycle [s]."""
+        self.gain = np.array(gain, dtype=float).reshape(2)
+        if not (time_s > 0 and dt_s > 0 and max_offset_rad >= 0
+                and np.isfinite(self.gain).all()):
+            raise ValueError("time_s and dt_s must be > 0, max_offset_rad >= 0, gains finite")
+        self.lin, self.max_offset_rad = lin, float(max_offset_rad)
         self.dt, self.alpha = float(dt_s), 1.0 - math.exp(-dt_s / time_s)
         self.reset()
 

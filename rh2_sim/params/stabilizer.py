@@ -75,11 +75,14 @@ class StabilizerParams:
     max_foot_height_difference_m: float = 0.02
     """Largest |Δz| of the foot force difference control [m]."""
     # -- sole tilt compensation (rh2_sim/balance/posture.py) --
-    sole_tilt_gain: float = 0.0
-    """g: fraction of each loaded sole's measured tilt on the compliant contact (IMU and
-    encoders) that its ankle turns back in the plan's single support, so the leg above
-    keeps nearer its planned orientation [-]; 0 (the default): off, the walk unchanged bit
-    for bit (rh2_sim/balance/posture.py; 0.5 keeps the shipped walks' targets, 1 falls)."""
+    sole_roll_gain: float = 0.0
+    """g_roll: fraction of the plan's single-support stance sole's measured roll on the
+    compliant contact (IMU and encoders) that its ankle turns back, so the leg above keeps
+    nearer its planned orientation [-]; 0 (the default): off (rh2_sim/balance/posture.py;
+    0.5 keeps the shipped walks' targets, 1 makes the rocking worse)."""
+    sole_pitch_gain: float = 0.0
+    """g_pitch: the same for the sole's pitch [-]; 0 (the default): off (0.3 and 0.5 make
+    turn_left's fourth landing slide past the fall detector's 5 mm)."""
     sole_tilt_time_s: float = 0.02
     """Time constant of the sole tilt compensation's first-order lag [s]."""
     max_sole_tilt_offset_rad: float = 0.05
@@ -112,7 +115,8 @@ class StabilizerParams:
         check_range("stabilizer.landing_absorb_time_s", self.landing_absorb_time_s, 0.005, 1.0)
         check_range("stabilizer.landing_absorb_window_s", self.landing_absorb_window_s, 0.0, 1.0)
         check_positive("stabilizer.landing_contact_force_n", self.landing_contact_force_n)
-        check_range("stabilizer.sole_tilt_gain", self.sole_tilt_gain, 0.0, 2.0)
+        check_range("stabilizer.sole_roll_gain", self.sole_roll_gain, 0.0, 2.0)
+        check_range("stabilizer.sole_pitch_gain", self.sole_pitch_gain, 0.0, 2.0)
         check_range("stabilizer.sole_tilt_time_s", self.sole_tilt_time_s, 0.005, 1.0)
         check_range("stabilizer.max_sole_tilt_offset_rad", self.max_sole_tilt_offset_rad,
                     0.0, 0.3)

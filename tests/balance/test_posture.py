@@ -101,7 +101,7 @@ def test_measured_tilt_matches_pinocchios_kinematics(step_plan):
 
 
 def _law(lin, gain=0.5, max_offset_rad=0.05):
-    return SoleTiltCompensation(lin, gain, 0.02, max_offset_rad, 0.0024)
+    return SoleTiltCompensation(lin, (gain, gain), 0.02, max_offset_rad, 0.0024)
 
 
 def test_the_stance_ankle_follows_the_tilt_the_swing_and_double_support_return():
@@ -138,13 +138,13 @@ def test_limit_and_measure_only():
 
 def test_in_the_loop_the_stance_sole_tilt_is_compensated(step_plan):
     """The paper's step with the stabilizer, through its single support (t = 1.3–1.8 s):
-    with g = 0.5 the ankle offsets reach the reference the errors are measured against,
+    with g_roll = 0.5 the ankle offsets reach the reference the errors are measured against,
     and the trunk (MuJoCo's true orientation) rolls less than without."""
     from rh2_sim.walk import WalkConfig, run_walk
 
     scenario, plan = step_plan
     stop = 1.8
-    on = replace(scenario, stabilizer=replace(scenario.stabilizer, sole_tilt_gain=0.5))
+    on = replace(scenario, stabilizer=replace(scenario.stabilizer, sole_roll_gain=0.5))
     without = run_walk(WalkConfig(scenario=scenario, stabilizer=True), plan, stop_s=stop)
     with_tilt = run_walk(WalkConfig(scenario=on, stabilizer=True), plan, stop_s=stop)
     ss = without.time_s >= 1.3

@@ -158,7 +158,7 @@ FILES: dict[str, str | bytes] = {
     "stab_negative_integral": "[stabilizer]\ndcm_integral_gain_per_s = -1.0\n",
     "stab_foot_force_too_large": "[stabilizer]\nfoot_force_gain_m_per_n_s = 0.5\n",
     # -- sole tilt compensation (issue 13) --
-    "stab_sole_tilt_gain_high": "[stabilizer]\nsole_tilt_gain = 3.0\n",
+    "stab_sole_roll_gain_high": "[stabilizer]\nsole_roll_gain = 3.0\n",
     "stab_sole_tilt_time_zero": "[stabilizer]\nsole_tilt_time_s = 0.0\n",
     "stab_sole_tilt_max_nan": "[stabilizer]\nmax_sole_tilt_offset_rad = nan\n",
 }
@@ -655,8 +655,8 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      ["walk", "{stab_foot_force_too_large}"],
      "stabilizer.foot_force_gain_m_per_n_s = 0.5 is invalid; allowed: a number in [0, 0.01]", 2),
     # -- sole tilt compensation (issue 13) --
-    ("walk: a sole tilt gain above 2", ["walk", "{stab_sole_tilt_gain_high}"],
-     "stabilizer.sole_tilt_gain = 3.0 is invalid; allowed: a number in [0, 2]", 2),
+    ("walk: a sole roll gain above 2", ["walk", "{stab_sole_roll_gain_high}"],
+     "stabilizer.sole_roll_gain = 3.0 is invalid; allowed: a number in [0, 2]", 2),
     ("walk: a zero sole tilt time constant", ["walk", "{stab_sole_tilt_time_zero}"],
      "stabilizer.sole_tilt_time_s = 0.0 is invalid; allowed: a number in [0.005, 1]", 2),
     ("walk: a NaN sole tilt limit", ["walk", "{stab_sole_tilt_max_nan}"],
