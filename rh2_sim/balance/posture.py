@@ -27,8 +27,9 @@ the world while the sole lies tilted on the floor (the measured tilt does not de
 the correction itself: the IMU and the encoders both see the ankle move); g = (g_roll,
 g_pitch) per axis. A unit g makes the rocking worse: turning the body back over the ankle
 takes an ankle torque that tilts the sole further, and the rocking on the contact spring
-loses its damping. g_roll = 0.5 keeps the shipped walks' targets; any pitch gain tried
-(0.3, 0.5) makes turn_left's landing slide (docs/walking.md).
+loses its damping. g_roll = 0.5 keeps the shipped walks' targets on seed 0 (not turn_left's
+on seeds 1–3); any pitch gain tried (0.3, 0.5) makes a landing of turn_left slide
+(docs/walking.md).
 
 After the foot-orientation part of the ground reaction force control of Honda's
 stabilizer (Hirai et al. 1998: the ankles adjust the feet's orientation from the measured

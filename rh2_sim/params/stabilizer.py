@@ -79,10 +79,11 @@ class StabilizerParams:
     """g_roll: fraction of the plan's single-support stance sole's measured roll on the
     compliant contact (IMU and encoders) that its ankle turns back, so the leg above keeps
     nearer its planned orientation [-]; 0 (the default): off (rh2_sim/balance/posture.py;
-    0.5 keeps the shipped walks' targets, 1 makes the rocking worse)."""
+    0.5 keeps the shipped walks' targets on seed 0 but not turn_left's on seeds 1-3; 1
+    makes the rocking worse)."""
     sole_pitch_gain: float = 0.0
-    """g_pitch: the same for the sole's pitch [-]; 0 (the default): off (0.3 and 0.5 make
-    turn_left's fourth landing slide past the fall detector's 5 mm)."""
+    """g_pitch: the same for the sole's pitch [-]; 0 (the default): off (with it at 0.3 or
+    0.5 a landing of turn_left slides past the fall detector's 5 mm)."""
     sole_tilt_time_s: float = 0.02
     """Time constant of the sole tilt compensation's first-order lag [s]."""
     max_sole_tilt_offset_rad: float = 0.05
