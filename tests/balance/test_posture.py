@@ -159,3 +159,15 @@ def test_in_the_loop_the_stance_sole_tilt_is_compensated(step_plan):
               if "ankle" in n]
     diff = (with_tilt.stabilizer.joint_offset_rad - without.stabilizer.joint_offset_rad)
     assert np.abs(diff[ss][:, ankles]).max() > 1e-4
+
+
+def test_each_axis_has_its_own_gain():
+    """g = (0.5, 0): the roll is compensated, the pitch not."""
+    law = SoleTiltCompensation(_synthetic(ground=(True, False)), (0.5, 0.0), 0.02, 0.05,
+                               0.0024)
+    imu = _quat_wxyz((1, 1, 0) / np.sqrt(2), 0.014)  # rolled and pitched 0.01 rad each
+    for _ in range(200):
+        law.step(0, np.zeros(N_J), imu, np.array([500.0, 0.0]))
+    assert law.tilt_rad[0, 1] == pytest.approx(0.01, rel=0.02)
+    assert law.offset_rad[0, 0] == pytest.approx(0.5 * law.tilt_rad[0, 0], rel=1e-6)
+    assert law.offset_rad[0, 1] == 0.0
