@@ -89,6 +89,20 @@ class StabilizerParams:
     """θ: the DCM error per axis the ankle strategy is left to absorb [m]."""
     max_step_adjustment_m: float = 0.05
     """Largest foothold adjustment per horizontal axis [m]."""
+    # -- sole tilt compensation (rh2_sim/balance/posture.py) --
+    sole_roll_gain: float = 0.0
+    """g_roll: fraction of the plan's single-support stance sole's measured roll on the
+    compliant contact (IMU and encoders) that its ankle turns back, so the leg above keeps
+    nearer its planned orientation [-]; 0 (the default): off (rh2_sim/balance/posture.py;
+    0.5 keeps the shipped walks' targets on seed 0 but not turn_left's on seeds 1-3; 1
+    makes the rocking worse)."""
+    sole_pitch_gain: float = 0.0
+    """g_pitch: the same for the sole's pitch [-]; 0 (the default): off (with it at 0.3 or
+    0.5 a landing of turn_left slides past the fall detector's 5 mm)."""
+    sole_tilt_time_s: float = 0.02
+    """Time constant of the sole tilt compensation's first-order lag [s]."""
+    max_sole_tilt_offset_rad: float = 0.05
+    """Largest sole tilt compensation per foot and axis (roll, pitch) [rad]."""
 
     def __post_init__(self) -> None:
         if self.enabled is not None and not isinstance(self.enabled, bool):
@@ -128,6 +142,11 @@ class StabilizerParams:
                 raise ParameterError(f"stabilizer.{key}", getattr(self, key),
                                      "0 while heading_feedback = 'off' (the step adjustment "
                                      "runs with the landing consistency)")
+        check_range("stabilizer.sole_roll_gain", self.sole_roll_gain, 0.0, 2.0)
+        check_range("stabilizer.sole_pitch_gain", self.sole_pitch_gain, 0.0, 2.0)
+        check_range("stabilizer.sole_tilt_time_s", self.sole_tilt_time_s, 0.005, 1.0)
+        check_range("stabilizer.max_sole_tilt_offset_rad", self.max_sole_tilt_offset_rad,
+                    0.0, 0.3)
 
     def enabled_for(self, kind: str) -> bool:
         """Whether the stabilizer runs for a scenario of ``kind`` (``"step"``, ``"walk"``,

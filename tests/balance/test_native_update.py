@@ -182,9 +182,11 @@ def test_the_soles_trigonometry_table_is_the_laws_own_call_per_sample():
         np.testing.assert_array_equal(s.view(np.int64), np.sin(pair).view(np.int64))
 
 
-def test_the_step_adjustment_keeps_the_python_update():
-    """The compiled update has no step adjustment: with one, bind refuses (the Python
-    update runs, whose numbers include it)."""
+def test_the_step_adjustment_and_sole_tilt_keep_the_python_update():
+    """The compiled update has no step adjustment and no sole tilt compensation: with
+    either, bind refuses (the Python update runs, whose numbers include them)."""
     from types import SimpleNamespace
 
-    assert native_update.bind(SimpleNamespace(step_adjustment=object()), 10, None) is None
+    for extra in ({"step_adjustment": object(), "posture": None},
+                  {"step_adjustment": None, "posture": object()}):
+        assert native_update.bind(SimpleNamespace(**extra), 10, None) is None

@@ -164,6 +164,10 @@ FILES: dict[str, str | bytes] = {
     "stab_step_lateral_nan": "[stabilizer]\nstep_adjustment_lateral_gain = nan\n",
     "stab_step_without_heading": ("[stabilizer]\nstep_adjustment_gain = 1.0\n"
                                   "heading_feedback = \"off\"\n"),
+    # -- sole tilt compensation (issue 13) --
+    "stab_sole_roll_gain_high": "[stabilizer]\nsole_roll_gain = 3.0\n",
+    "stab_sole_tilt_time_zero": "[stabilizer]\nsole_tilt_time_s = 0.0\n",
+    "stab_sole_tilt_max_nan": "[stabilizer]\nmax_sole_tilt_offset_rad = nan\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -665,6 +669,13 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      ["walk", "{stab_step_without_heading}"],
      "stabilizer.step_adjustment_gain = 1.0 is invalid; allowed: 0 while heading_feedback = "
      "'off'", 2),
+    # -- sole tilt compensation (issue 13) --
+    ("walk: a sole roll gain above 2", ["walk", "{stab_sole_roll_gain_high}"],
+     "stabilizer.sole_roll_gain = 3.0 is invalid; allowed: a number in [0, 2]", 2),
+    ("walk: a zero sole tilt time constant", ["walk", "{stab_sole_tilt_time_zero}"],
+     "stabilizer.sole_tilt_time_s = 0.0 is invalid; allowed: a number in [0.005, 1]", 2),
+    ("walk: a NaN sole tilt limit", ["walk", "{stab_sole_tilt_max_nan}"],
+     "stabilizer.max_sole_tilt_offset_rad = nan is invalid; allowed: a finite real number", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
