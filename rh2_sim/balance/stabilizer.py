@@ -20,8 +20,8 @@ from rh2_sim.balance.estimator import estimate_tick
 from rh2_sim.balance.heading import HeadingFeedback, heading_of_wxyz_rad
 from rh2_sim.balance.law import StabilizerLaw
 from rh2_sim.balance.linearisation import PlanLinearisation
-from rh2_sim.balance.step_adjustment import StepAdjustment
 from rh2_sim.balance.posture import SoleTiltCompensation
+from rh2_sim.balance.step_adjustment import StepAdjustment
 from rh2_sim.control.base import Reference
 from rh2_sim.params.stabilizer import StabilizerParams
 from rh2_sim.robot.contact import STANDARD_GRAVITY_M_S2
@@ -51,7 +51,7 @@ class CorrectedReference:
         return bool(getattr(self.base, "scalar_instant", False))
 
     def __call__(self, t_s: np.ndarray | float) -> Reference:
-        r = self.base(t_s)
+        r = self.base(t_s)  # type: ignore[arg-type]  # a float only when scalar_instant
         return Reference(r.position_rad + self.offset_rad,
                          r.velocity_rad_s + self.offset_rate_rad_s, r.acceleration_rad_s2)
 
