@@ -18,6 +18,14 @@ that delay (:class:`~rh2_sim.walk.reference.PlanReference` has a faster, differe
 rounded path for one instant), and the encoder noise of member i comes from its own
 generator, drawing the single loop's blocks (:class:`~rh2_sim.bus.PerRowNoise`).
 
+Compiled path (:mod:`rh2_sim.simulation.native_batch`, where a C compiler is found): each
+thread steps its chunk of members, gathers their readings into the stacked arrays and
+records their attached body recorders (:meth:`attach_bodies`) in one C call with the GIL
+released, so the per-member work runs in the threads rather than on the main thread
+between ticks; a member pushed during the period is stepped by its
+:class:`~rh2_sim.simulation.pushes.PushSchedule` (Python) and then gathered by the same C
+code. The same numbers as the Python path (tests/simulation/test_native_batch.py).
+
 Members that are :meth:`stop`\\ ped keep their last state and readings, are neither
 gathered, written nor stepped, and cost nothing but their rows of the controller's
 vectorised arithmetic.
@@ -25,6 +33,7 @@ vectorised arithmetic.
 
 from __future__ import annotations
 
+import ctypes
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 
@@ -36,6 +45,7 @@ from rh2_sim.control.base import JointController, Observation, Reference
 from rh2_sim.errors import ConfigError
 from rh2_sim.plant.driver_law import DriverLaw
 from rh2_sim.plant.plant import Plant
+from rh2_sim.simulation import native_batch
 from rh2_sim.simulation.pushes import PushSchedule
 from rh2_sim.simulation.signals import ReferenceSignal
 from rh2_sim.simulation.stepper import (
@@ -147,6 +157,12 @@ class BatchStepper:
         self._sc_groups = self._groups(timing.sensor_delay_s)
         self._ca_groups = self._groups(timing.actuator_delay_s)
         self._pool = ThreadPoolExecutor(threads - 1) if threads > 1 else None
+        self._native = native_batch.library()
+        """The compiled per-member work, or None (the Python path)."""
+        self._bodies_native: list[native_batch.BodiesStruct | None] = [None] * n
+        self._pushed_members = [i for i, p in enumerate(self.pushes) if p is not None]
+        self._fresh = False
+        """True when :meth:`advance` gathered the readings already (compiled path)."""
 
     @staticmethod
     def _groups(delay_s: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -188,15 +204,59 @@ class BatchStepper:
         self._act = np.empty((n, 2 * shape[1]))
         self._tendon = np.empty(shape)
         self._encoder = np.empty(shape)
-        self._resets = [int(p.data.warning[_BAD_QACC].number) for p in self.plants]
+        self._resets = np.array([int(p.data.warning[_BAD_QACC].number) for p in self.plants],
+                                dtype=np.int64)
+        self._warnings = self._resets.copy()
+        self._active_idx = np.arange(n, dtype=np.int64)
         self._step = 0
         self.t_s = 0.0
         self._gather(range(n))
+        self._fresh = False
+        if self._native is not None:
+            self._build_native()
+
+    def _build_native(self) -> None:
+        """Each member's C view (:class:`native_batch.MemberStruct`) of its model, data,
+        indices and rows of the stacked arrays."""
+        keep = []
+
+        def index(a) -> int:
+            a = np.ascontiguousarray(np.reshape(a, -1), dtype=np.int64)
+            keep.append(a)
+            return a.ctypes.data
+
+        structs = []
+        for i, p in enumerate(self.plants):
+            s = native_batch.MemberStruct()
+            s.m, s.d, s.nj = p.model._address, p.data._address, self._nj
+            s.qpos_idx, s.qvel_idx = index(self._qpos_idx[i]), index(self._qvel_idx[i])
+            s.act_idx, s.ten_idx = index(self._act_idx[i]), index(p.tendon[0])
+            s.sensor_idx = index(p.link_sensor_adr[0]) if self._sensor[i] else None
+            s.qpos, s.qvel, s.act = (a[i].ctypes.data for a in (self._qpos, self._qvel,
+                                                                self._act))
+            s.ten, s.enc = self._tendon[i].ctypes.data, self._encoder[i].ctypes.data
+            s.warnings = self._warnings[i:i + 1].ctypes.data
+            bodies = self._bodies_native[i]
+            s.bodies = None if bodies is None else ctypes.addressof(bodies)
+            structs.append(s)
+        self._member_structs, self._native_keep = structs, keep
+        self._member_ptrs = np.array([ctypes.addressof(s) for s in structs], dtype=np.uint64)
+
+    def attach_bodies(self, member: int, bodies: native_batch.BodiesStruct) -> None:
+        """Let the stepping threads record ``member``'s body recorder (its C view, from
+        :class:`rh2_sim.walk.bodies.BodyRecorder`) right after each of its physics steps,
+        at the tick the step reaches (compiled path only; the recorder's own
+        ``record`` then only completes the tick)."""
+        self._bodies_native[member] = bodies
+        structs = getattr(self, "_member_structs", None)
+        if structs is not None:
+            structs[member].bodies = ctypes.addressof(bodies)
 
     def stop(self, members: Sequence[int]) -> None:
         """Stop ``members``: from now on they keep their state and last readings."""
         self.active[list(members)] = False
         self.active_members = [int(i) for i in np.flatnonzero(self.active)]
+        self._active_idx = np.array(self.active_members, dtype=np.int64)
 
     # -- readings ----------------------------------------------------------------------------
     def _gather(self, members) -> None:
@@ -212,14 +272,17 @@ class BatchStepper:
             np.take(d.ten_length, p.tendon[0], out=ten[i])
             if self._sensor[i]:
                 np.take(d.sensordata, p.link_sensor_adr[0], out=enc[i])
-        nj = self._nj
+            else:
+                enc[i] = qpos[i, :self._nj]
+        self._publish()
+
+    def _publish(self) -> None:
+        """The tick's readings from the stacked arrays (after a gather)."""
+        nj, qpos, qvel = self._nj, self._qpos, self._qvel
         self.link_rad = qpos[:, :nj].copy()
         self._motor = qpos[:, nj:]
         self._link_velocity = qvel[:, :nj]
         self._motor_velocity = qvel[:, nj:]
-        for i in members:
-            if not self._sensor[i]:
-                enc[i] = qpos[i, :nj]
 
     def motor_position(self) -> np.ndarray:
         """θ_m at the tick [rad, motor side]."""
@@ -255,7 +318,11 @@ class BatchStepper:
         t = step * self.physics_step_s
         self._step, self.t_s = step, t
         if k > 0:
-            self._gather(self.active_members)
+            if self._fresh:  # gathered by the stepping threads
+                self._publish()
+            else:
+                self._gather(self.active_members)
+        self._fresh = False
         encoder = self.encoder_rad = self.noise(self._encoder)
         obs = Observation(t, encoder, self.sample_valid,
                           self._reference_at(t, [(-d, m) for d, m in self._sc_groups]),
@@ -294,9 +361,51 @@ class BatchStepper:
             else:
                 mujoco.mj_step(p.model, p.data, cyc)
 
+    def _native_chunk(self, members: np.ndarray, pushed: Sequence[int]) -> None:
+        """The compiled path's work of one thread: ``pushed`` members stepped by their push
+        schedules, then gathered; the others stepped and gathered in one C call."""
+        lib, cyc, step = self._native, self.cycle_steps, self._step
+        tick = step // cyc + 1
+        ptrs = self._member_ptrs.ctypes.data
+        for i in pushed:
+            self.pushes[i].step(self.plants[i], step, cyc)
+            one = np.array([i], dtype=np.int64)
+            lib.advance(lib.mj_step, ptrs, one.ctypes.data, 1, 0, tick)
+        lib.advance(lib.mj_step, ptrs, members.ctypes.data, members.size, cyc, tick)
+
+    def _advance_native(self) -> None:
+        members = self._active_idx
+        cyc, step = self.cycle_steps, self._step
+        pushed = {i for i in self._pushed_members
+                  if self.active[i] and self.pushes[i].touches(step, cyc)}
+        n = 1 if self._pool is None else max(1, min(self.threads, members.size))
+        bounds = [round(j * members.size / n) for j in range(n + 1)]
+        jobs = []
+        for a, b in zip(bounds[:-1], bounds[1:], strict=True):
+            chunk = members[a:b]
+            if pushed:
+                mine = [int(i) for i in chunk if int(i) in pushed]
+                chunk = np.array([i for i in chunk if int(i) not in pushed], dtype=np.int64)
+                jobs.append((chunk, mine))
+            else:
+                jobs.append((chunk, ()))
+        futures = [self._pool.submit(self._native_chunk, *job) for job in jobs[1:]]
+        self._native_chunk(*jobs[0])
+        for f in futures:
+            f.result()
+        grew = self._warnings[members] > self._resets[members]
+        if grew.any():
+            for i in members[grew]:
+                self._resets[i] = self._warnings[i]
+                self.diverged[i] = True
+        self._fresh = True
+
     def advance(self) -> None:
         """Step every active member's physics over the control period (on the threads);
         flag a member whose MuJoCo data was reset (a divergence) in every joint."""
+        if self._native is not None:
+            self._advance_native()
+            return
         members = self.active_members
         pool = self._pool
         if pool is None or len(members) < 2:

@@ -1,15 +1,25 @@
 """Tick-by-tick recording of what the joint recording does not hold: bodies, soles, CoM,
 contacts. A recorder of the closed loop (:class:`rh2_sim.simulation.recorders.Recorder`):
-it records the tick's state before the physics advances."""
+it records the tick's state before the physics advances.
+
+Where the compiled functions of :mod:`rh2_sim.simulation.native_batch` are available, a
+tick's copies and contact sums are one C call (the same numbers: tests/simulation/
+test_native_batch.py), and a recorder started on a batch member
+(:class:`~rh2_sim.simulation.batch_stepper.MemberView`) is recorded by the batch's stepping
+threads right after the member's physics step; only the trunk's tilt (``numpy.arccos`` of
+the recorded cosine, as the Python path) is left to :meth:`BodyRecorder.record`."""
 
 from __future__ import annotations
 
+import ctypes
 from dataclasses import dataclass, fields
 
 import numpy as np
 
 from rh2_sim.npz_header import ArraySpec
 from rh2_sim.robot import FLOOR_NAME
+from rh2_sim.simulation import native_batch
+from rh2_sim.simulation.batch_stepper import MemberView
 from rh2_sim.simulation.stepper import ClosedLoopStepper
 
 __all__ = ["BodyRecording", "BodyRecorder", "BODY_ARRAYS"]
@@ -118,9 +128,37 @@ class BodyRecorder:
         self._left_geom, self._right_geom = (int(g) for g in self.sole_geoms)
         self._contact_key: bytes | None = None  # the last classified contacts' geom pairs
         self._contacts: tuple[np.ndarray, np.ndarray, int] = (np.empty(0, bool),) * 2 + (-1,)
+        self._native = self._native_struct(n_tick)
+        if self._native is not None and isinstance(stepper, MemberView):
+            stepper.batch.attach_bodies(stepper.index, self._native)
+
+    def _native_struct(self, n_tick: int) -> native_batch.BodiesStruct | None:
+        """The C recorder's view of this recorder's arrays (None: the Python path)."""
+        lib = native_batch.library()
+        if lib is None or self.foreign.dtype != np.int64:
+            return None
+        self._cos = np.empty(n_tick)
+        """The trunk's z·z per tick (the tilt's cosine), written by the C recorder."""
+        self._filled = np.zeros(1, dtype=np.int64)
+        """The last tick the C recorder wrote + 1 (a batch's threads write ahead)."""
+        s = native_batch.BodiesStruct()
+        s.m, s.d, s.n_tick, s.trunk = self.m._address, self.d._address, n_tick, self.trunk
+        s.site_left, s.site_right = (int(i) for i in self.sites)
+        s.geom_left, s.geom_right, s.floor = self._left_geom, self._right_geom, self.floor
+        s.pos, s.quat, s.soles = (a.ctypes.data for a in (self.pos, self.quat, self.soles))
+        s.com, s.cos_tilt, s.fn = (a.ctypes.data for a in (self.com, self._cos, self.fn))
+        s.foreign, s.filled = self.foreign.ctypes.data, self._filled.ctypes.data
+        self._record_c, self._native_ref = lib.bodies_record, ctypes.byref(s)
+        return s
 
     def record(self, k: int, stepper: ClosedLoopStepper) -> None:
         """Keep tick ``k`` of the data's current state."""
+        if self._native is not None:
+            if self._filled[0] <= k:  # not written ahead by a batch's stepping thread
+                self._record_c(self._native_ref, k)
+            self.tilt[k] = np.arccos(min(max(float(self._cos[k]), -1.0), 1.0))
+            self.n = k + 1
+            return
         d = self.d
         self.pos[k] = self._xpos
         self.quat[k] = self._xquat
