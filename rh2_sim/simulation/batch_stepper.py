@@ -19,12 +19,14 @@ rounded path for one instant), and the encoder noise of member i comes from its 
 generator, drawing the single loop's blocks (:class:`~rh2_sim.bus.PerRowNoise`).
 
 Compiled path (:mod:`rh2_sim.simulation.native_batch`, where a C compiler is found): each
-thread steps its chunk of members, gathers their readings into the stacked arrays and
-records their attached body recorders (:meth:`attach_bodies`) in one C call with the GIL
-released, so the per-member work runs in the threads rather than on the main thread
-between ticks; a member pushed during the period is stepped by its
-:class:`~rh2_sim.simulation.pushes.PushSchedule` (Python) and then gathered by the same C
-code. The same numbers as the Python path (tests/simulation/test_native_batch.py).
+thread writes its chunk of members' controls (the tick's, computed by :meth:`send`; a
+member stopped before :meth:`advance` gets them in :meth:`stop`), steps them, gathers
+their readings into the stacked arrays and records their attached body recorders
+(:meth:`attach_bodies`) in one C call with the GIL released, so the per-member work runs
+in the threads rather than on the main thread between ticks; a member pushed during the
+period is stepped by its :class:`~rh2_sim.simulation.pushes.PushSchedule` (Python) and
+then gathered by the same C code. The same numbers as the Python path
+(tests/simulation/test_native_batch.py).
 
 Members that are :meth:`stop`\\ ped keep their last state and readings, are neither
 gathered, written nor stepped, and cost nothing but their rows of the controller's
@@ -163,6 +165,9 @@ class BatchStepper:
         self._pushed_members = [i for i, p in enumerate(self.pushes) if p is not None]
         self._fresh = False
         """True when :meth:`advance` gathered the readings already (compiled path)."""
+        self._triplets: np.ndarray | None = None
+        """The tick's control triplets (3, n_member, n_joint) :meth:`advance` writes into the
+        members' controls (compiled path; None once written)."""
 
     @staticmethod
     def _groups(delay_s: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -211,7 +216,7 @@ class BatchStepper:
         self._step = 0
         self.t_s = 0.0
         self._gather(range(n))
-        self._fresh = False
+        self._fresh, self._triplets = False, None
         if self._native is not None:
             self._build_native()
 
@@ -228,7 +233,8 @@ class BatchStepper:
         structs = []
         for i, p in enumerate(self.plants):
             s = native_batch.MemberStruct()
-            s.m, s.d, s.nj = p.model._address, p.data._address, self._nj
+            s.m, s.d, s.index, s.nj = p.model._address, p.data._address, i, self._nj
+            s.ctrl_idx = index(p._triplet_adr[:, 0])
             s.qpos_idx, s.qvel_idx = index(self._qpos_idx[i]), index(self._qvel_idx[i])
             s.act_idx, s.ten_idx = index(self._act_idx[i]), index(p.tendon[0])
             s.sensor_idx = index(p.link_sensor_adr[0]) if self._sensor[i] else None
@@ -254,6 +260,10 @@ class BatchStepper:
 
     def stop(self, members: Sequence[int]) -> None:
         """Stop ``members``: from now on they keep their state and last readings."""
+        if self._triplets is not None:  # the tick's controls not yet written (compiled path)
+            for i in members:
+                if self.active[i]:
+                    self._write_controls(int(i), self._triplets)
         self.active[list(members)] = False
         self.active_members = [int(i) for i in np.flatnonzero(self.active)]
         self._active_idx = np.array(self.active_members, dtype=np.int64)
@@ -339,9 +349,11 @@ class BatchStepper:
             parts[0] = np.where(bad, obs.ref_actuated.position_rad, parts[0])
         law = self.law
         triplets = np.stack(law.controls(parts[0], parts[1], parts[2]))
-        for i in self.active_members:
-            p = self.plants[i]
-            p.data.ctrl[p._triplet_adr[:, 0]] = triplets[:, i]
+        if self._native is not None:  # written by the stepping threads (advance, stop)
+            self._triplets = np.ascontiguousarray(triplets)
+        else:
+            for i in self.active_members:
+                self._write_controls(i, triplets)
         self.commands.push(step, triplets)
         demand = self.voltage_demand = law.voltage_demand(
             self.commands.in_effect(step), self._motor, self._motor_velocity,
@@ -351,6 +363,10 @@ class BatchStepper:
                               (self._link_velocity, RUNAWAY_LINK_RAD_S)):
             if not np.abs(values).max() <= limit:
                 self.diverged |= ~np.isfinite(values) | (np.abs(values) > limit)
+
+    def _write_controls(self, i: int, triplets: np.ndarray) -> None:
+        p = self.plants[i]
+        p.data.ctrl[p._triplet_adr[:, 0]] = triplets[:, i]
 
     def _step_members(self, members: Sequence[int]) -> None:
         cyc, step = self.cycle_steps, self._step
@@ -362,16 +378,22 @@ class BatchStepper:
                 mujoco.mj_step(p.model, p.data, cyc)
 
     def _native_chunk(self, members: np.ndarray, pushed: Sequence[int]) -> None:
-        """The compiled path's work of one thread: ``pushed`` members stepped by their push
-        schedules, then gathered; the others stepped and gathered in one C call."""
+        """The compiled path's work of one thread: ``pushed`` members' controls written and
+        their physics stepped by their push schedules, then gathered; the others' controls
+        written, stepped and gathered in one C call."""
         lib, cyc, step = self._native, self.cycle_steps, self._step
         tick = step // cyc + 1
         ptrs = self._member_ptrs.ctypes.data
+        triplets = self._triplets
+        address = None if triplets is None else triplets.ctypes.data
         for i in pushed:
+            if triplets is not None:
+                self._write_controls(i, triplets)
             self.pushes[i].step(self.plants[i], step, cyc)
             one = np.array([i], dtype=np.int64)
-            lib.advance(lib.mj_step, ptrs, one.ctypes.data, 1, 0, tick)
-        lib.advance(lib.mj_step, ptrs, members.ctypes.data, members.size, cyc, tick)
+            lib.advance(lib.mj_step, ptrs, one.ctypes.data, 1, 0, tick, None, self.n_member)
+        lib.advance(lib.mj_step, ptrs, members.ctypes.data, members.size, cyc, tick, address,
+                    self.n_member)
 
     def _advance_native(self) -> None:
         members = self._active_idx
@@ -393,6 +415,7 @@ class BatchStepper:
         self._native_chunk(*jobs[0])
         for f in futures:
             f.result()
+        self._triplets = None
         grew = self._warnings[members] > self._resets[members]
         if grew.any():
             for i in members[grew]:

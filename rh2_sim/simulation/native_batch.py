@@ -1,13 +1,14 @@
-"""Batched walks' per-member work in compiled code: each member's ``mj_step`` over the
-control period, the gather of its readings into the batch's stacked arrays and its body
-recorder's tick, in one C call per thread chunk per tick (docs/performance.md §7).
+"""Batched walks' per-member work in compiled code: each member's controls written, its
+``mj_step`` over the control period, the gather of its readings into the batch's stacked
+arrays and its body recorder's tick, in one C call per thread chunk per tick
+(docs/performance.md §7).
 
 Why: after the controllers were vectorised, what each walk of a batch still costs in
-Python — its state gather (five ``np.take``), its body recorder (copies, contact sums), the
-stepping loop's per-member calls and its warning check — runs on the main thread between
-ticks, serial, beside the stepping threads (Amdahl). Here one ``ctypes`` call per chunk does
-all of it for the chunk's members with the GIL released, so each stepping thread gathers
-and records its own members, in parallel.
+Python — its controls written, its state gather (five ``np.take``), its body recorder
+(copies, contact sums), the stepping loop's per-member calls and its warning check — runs
+on the main thread between ticks, serial, beside the stepping threads (Amdahl). Here one
+``ctypes`` call per chunk does all of it for the chunk's members with the GIL released, so
+each stepping thread does it for its own members, in parallel.
 
 Bit identity: the C code only copies doubles and sums the contacts' normal forces in the
 order and grouping of ``numpy.add.reduce`` (its pairwise summation, reproduced in
@@ -149,7 +150,9 @@ void rh2_bodies_record(const rh2_bodies* b, int64_t k)
 typedef struct {
     const mjModel* m;
     mjData* d;
+    int64_t index;              /* the member's row in the batch */
     int64_t nj;                 /* joints */
+    const int64_t* ctrl_idx;    /* 3 nj: the 'pos', 'vel' and 'ff' controls per joint */
     const int64_t* qpos_idx;    /* 2 nj: links then rotors */
     const int64_t* qvel_idx;    /* 2 nj */
     const int64_t* act_idx;     /* 2 nj: currents then integrators */
@@ -181,13 +184,22 @@ static void gather(const rh2_member* p)
     }
 }
 
-/* For the n members members[index[0..n)]: cyc physics steps, the gather of the readings,
-   the warnings' count and (if attached) the body recording of tick `tick`. */
+/* For the n members members[index[0..n)]: their controls written from the tick's triplets
+   (3, n_member, nj) (if not NULL), cyc physics steps, the gather of the readings, the
+   warnings' count and (if attached) the body recording of tick `tick`. */
 void rh2_advance(mj_step_fn step, rh2_member* const* members, const int64_t* index,
-                 int64_t n, int64_t cyc, int64_t tick)
+                 int64_t n, int64_t cyc, int64_t tick, const double* triplets,
+                 int64_t n_member)
 {
     for (int64_t a = 0; a < n; ++a) {
         const rh2_member* p = members[index[a]];
+        if (triplets) {
+            const int64_t nj = p->nj;
+            for (int64_t c = 0; c < 3; ++c) {
+                const double* row = triplets + (c * n_member + p->index) * nj;
+                for (int64_t j = 0; j < nj; ++j) p->d->ctrl[p->ctrl_idx[c * nj + j]] = row[j];
+            }
+        }
         for (int64_t s = 0; s < cyc; ++s) step(p->m, p->d);
         gather(p);
         p->warnings[0] = p->d->warning[mjWARN_BADQACC].number;
@@ -215,7 +227,8 @@ class BodiesStruct(ctypes.Structure):
 class MemberStruct(ctypes.Structure):
     """``rh2_member``."""
 
-    _fields_ = [("m", _P), ("d", _P), ("nj", _L), ("qpos_idx", _P), ("qvel_idx", _P),
+    _fields_ = [("m", _P), ("d", _P), ("index", _L), ("nj", _L), ("ctrl_idx", _P),
+                ("qpos_idx", _P), ("qvel_idx", _P),
                 ("act_idx", _P), ("ten_idx", _P), ("sensor_idx", _P), ("qpos", _P),
                 ("qvel", _P), ("act", _P), ("ten", _P), ("enc", _P), ("warnings", _P),
                 ("bodies", _P)]
@@ -248,7 +261,7 @@ class Library:
         lib.rh2_add_reduce.restype = ctypes.c_double
         lib.rh2_bodies_record.argtypes = [ctypes.POINTER(BodiesStruct), _L]
         lib.rh2_bodies_record.restype = None
-        lib.rh2_advance.argtypes = [_P, _P, _P, _L, _L, _L]
+        lib.rh2_advance.argtypes = [_P, _P, _P, _L, _L, _L, _P, _L]
         lib.rh2_advance.restype = None
         self.bodies_record = lib.rh2_bodies_record
         self.advance = lib.rh2_advance

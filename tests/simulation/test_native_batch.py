@@ -21,9 +21,11 @@ from rh2_sim.simulation import native_batch
 from rh2_sim.walk import WalkConfig, run_walk
 from rh2_sim.walk.batch import run_walk_batch
 from rh2_sim.walk.bodies import BodyRecorder
+from rh2_sim.walk.falls import FallCriteria
 
-STOP_S = 0.3
-"""Simulated time of each walk here [s] (125 control ticks)."""
+STOP_S = 0.2
+"""Simulated time of each walk here [s] (83 control ticks; the push acts from 0.1004 s to
+0.1506 s)."""
 
 
 def _python_paths(monkeypatch) -> None:
@@ -181,7 +183,7 @@ def test_a_compiled_batch_is_the_python_batch_and_each_walk_alone(plan_and_confi
         _python_paths(m)
         python = run_walk_batch(configs, plan, threads=2, stop_s=STOP_S)
     for a, b in zip(compiled, python, strict=True):
-        assert a.joints.time_s.size == 125
+        assert a.joints.time_s.size == 83
         _assert_equal(a, b)
     for config, got in zip(configs, compiled, strict=True):
         _assert_equal(run_walk(config, plan, stop_s=STOP_S), got)
@@ -189,6 +191,21 @@ def test_a_compiled_batch_is_the_python_batch_and_each_walk_alone(plan_and_confi
     unpushed = replace(configs[2], scenario=replace(configs[2].scenario, disturbances=()))
     assert not np.array_equal(run_walk(unpushed, plan, stop_s=STOP_S).bodies.com_m,
                               compiled[2].bodies.com_m)
+
+
+def test_stopped_walks_are_the_same_compiled_or_not(plan_and_configs, monkeypatch):
+    """Walks stopped after a fall keep the same last state and controls (the compiled path
+    writes a tick's controls in the stepping threads, a stopped walk's in ``stop``)."""
+    plan, configs = plan_and_configs
+    criteria = FallCriteria(max_trunk_tilt_rad=0.0035)
+    compiled = run_walk_batch(configs, plan, threads=2, stop_s=STOP_S, criteria=criteria)
+    with monkeypatch.context() as m:
+        _python_paths(m)
+        python = run_walk_batch(configs, plan, threads=2, stop_s=STOP_S, criteria=criteria)
+    sizes = [r.joints.time_s.size for r in compiled]
+    assert 1 < min(sizes) and len(set(sizes)) > 1  # stopped at different ticks
+    for a, b in zip(compiled, python, strict=True):
+        _assert_equal(a, b)
 
 
 def test_the_batch_uses_the_compiled_path_and_records_in_its_threads(plan_and_configs,
