@@ -213,6 +213,7 @@ class BatchStepper:
                                 dtype=np.int64)
         self._warnings = self._resets.copy()
         self._active_idx = np.arange(n, dtype=np.int64)
+        self._active_address = self._active_idx.ctypes.data
         self._step = 0
         self.t_s = 0.0
         self._gather(range(n))
@@ -247,6 +248,10 @@ class BatchStepper:
             structs.append(s)
         self._member_structs, self._native_keep = structs, keep
         self._member_ptrs = np.array([ctypes.addressof(s) for s in structs], dtype=np.uint64)
+        self._ptrs_address = self._member_ptrs.ctypes.data
+        self._triplet_buf = np.empty((3, *self.shape))
+        """The tick's control triplets, written by :meth:`send` (compiled path)."""
+        self._triplet_address = self._triplet_buf.ctypes.data
 
     def attach_bodies(self, member: int, bodies: native_batch.BodiesStruct) -> None:
         """Let the stepping threads record ``member``'s body recorder (its C view, from
@@ -267,6 +272,7 @@ class BatchStepper:
         self.active[list(members)] = False
         self.active_members = [int(i) for i in np.flatnonzero(self.active)]
         self._active_idx = np.array(self.active_members, dtype=np.int64)
+        self._active_address = self._active_idx.ctypes.data
 
     # -- readings ----------------------------------------------------------------------------
     def _gather(self, members) -> None:
@@ -348,10 +354,11 @@ class BatchStepper:
             parts[:] = np.where(bad, 0.0, parts)
             parts[0] = np.where(bad, obs.ref_actuated.position_rad, parts[0])
         law = self.law
-        triplets = np.stack(law.controls(parts[0], parts[1], parts[2]))
         if self._native is not None:  # written by the stepping threads (advance, stop)
-            self._triplets = np.ascontiguousarray(triplets)
+            triplets = self._triplets = np.stack(law.controls(parts[0], parts[1], parts[2]),
+                                                 out=self._triplet_buf)
         else:
+            triplets = np.stack(law.controls(parts[0], parts[1], parts[2]))
             for i in self.active_members:
                 self._write_controls(i, triplets)
         self.commands.push(step, triplets)
@@ -377,48 +384,57 @@ class BatchStepper:
             else:
                 mujoco.mj_step(p.model, p.data, cyc)
 
-    def _native_chunk(self, members: np.ndarray, pushed: Sequence[int]) -> None:
-        """The compiled path's work of one thread: ``pushed`` members' controls written and
-        their physics stepped by their push schedules, then gathered; the others' controls
-        written, stepped and gathered in one C call."""
+    def _native_run(self, a: int, b: int, cyc: int, tick: int) -> None:
+        """The compiled path's work of one thread: active members ``a`` to ``b`` (positions in
+        :attr:`active_members`) get their controls, step ``cyc`` physics steps and are
+        gathered (and body-recorded at ``tick``), in one C call."""
+        lib = self._native
+        lib.advance(lib.mj_step, self._ptrs_address, self._active_address + 8 * a, b - a,
+                    cyc, tick, None if self._triplets is None else self._triplet_address,
+                    self.n_member)
+
+    def _native_chunk(self, members: np.ndarray, pushed: Sequence[int], tick: int) -> None:
+        """As :meth:`_native_run` for the ``members`` (ids) of a chunk during a push window:
+        the ``pushed`` members get their controls written and their physics stepped by their
+        push schedules (Python), then are gathered by the C code."""
         lib, cyc, step = self._native, self.cycle_steps, self._step
-        tick = step // cyc + 1
-        ptrs = self._member_ptrs.ctypes.data
         triplets = self._triplets
-        address = None if triplets is None else triplets.ctypes.data
+        address = None if triplets is None else self._triplet_address
         for i in pushed:
             if triplets is not None:
                 self._write_controls(i, triplets)
             self.pushes[i].step(self.plants[i], step, cyc)
             one = np.array([i], dtype=np.int64)
-            lib.advance(lib.mj_step, ptrs, one.ctypes.data, 1, 0, tick, None, self.n_member)
-        lib.advance(lib.mj_step, ptrs, members.ctypes.data, members.size, cyc, tick, address,
-                    self.n_member)
+            lib.advance(lib.mj_step, self._ptrs_address, one.ctypes.data, 1, 0, tick, None,
+                        self.n_member)
+        lib.advance(lib.mj_step, self._ptrs_address, members.ctypes.data, members.size, cyc,
+                    tick, address, self.n_member)
 
     def _advance_native(self) -> None:
-        members = self._active_idx
+        count = self._active_idx.size
         cyc, step = self.cycle_steps, self._step
-        pushed = {i for i in self._pushed_members
-                  if self.active[i] and self.pushes[i].touches(step, cyc)}
-        n = 1 if self._pool is None else max(1, min(self.threads, members.size))
-        bounds = [round(j * members.size / n) for j in range(n + 1)]
-        jobs = []
-        for a, b in zip(bounds[:-1], bounds[1:], strict=True):
-            chunk = members[a:b]
-            if pushed:
-                mine = [int(i) for i in chunk if int(i) in pushed]
-                chunk = np.array([i for i in chunk if int(i) not in pushed], dtype=np.int64)
-                jobs.append((chunk, mine))
-            else:
-                jobs.append((chunk, ()))
-        futures = [self._pool.submit(self._native_chunk, *job) for job in jobs[1:]]
-        self._native_chunk(*jobs[0])
+        tick = step // cyc + 1
+        pushed = [i for i in self._pushed_members
+                  if self.active[i] and self.pushes[i].touches(step, cyc)]
+        n = 1 if self._pool is None else max(1, min(self.threads, count))
+        bounds = [round(j * count / n) for j in range(n + 1)]
+        if not pushed:
+            futures = [self._pool.submit(self._native_run, bounds[j], bounds[j + 1], cyc, tick)
+                       for j in range(1, n)]
+            self._native_run(bounds[0], bounds[1], cyc, tick)
+        else:
+            jobs = []
+            for a, b in zip(bounds[:-1], bounds[1:], strict=True):
+                chunk = [int(i) for i in self._active_idx[a:b]]
+                jobs.append((np.array([i for i in chunk if i not in pushed], dtype=np.int64),
+                             [i for i in chunk if i in pushed], tick))
+            futures = [self._pool.submit(self._native_chunk, *job) for job in jobs[1:]]
+            self._native_chunk(*jobs[0])
         for f in futures:
             f.result()
         self._triplets = None
-        grew = self._warnings[members] > self._resets[members]
-        if grew.any():
-            for i in members[grew]:
+        if (self._warnings > self._resets).any():  # only the stepped members' counts move
+            for i in np.flatnonzero(self._warnings > self._resets):
                 self._resets[i] = self._warnings[i]
                 self.diverged[i] = True
         self._fresh = True

@@ -208,21 +208,27 @@ def test_stopped_walks_are_the_same_compiled_or_not(plan_and_configs, monkeypatc
         _assert_equal(a, b)
 
 
+class _CountingLibrary:
+    """The compiled library, its batch calls counted: (members, physics steps, controls
+    written) per call."""
+
+    def __init__(self, lib: native_batch.Library):
+        self.lib, self.mj_step, self.bodies_record = lib, lib.mj_step, lib.bodies_record
+        self.calls: list[tuple[int, int, bool]] = []
+
+    def advance(self, step, members, index, n, cyc, tick, triplets, n_member):
+        self.calls.append((n, cyc, triplets is not None))
+        self.lib.advance(step, members, index, n, cyc, tick, triplets, n_member)
+
+
 def test_the_batch_uses_the_compiled_path_and_records_in_its_threads(plan_and_configs,
                                                                      monkeypatch):
-    """Not a vacuous comparison: every member's period (the pushed one's too) went through
-    the compiled chunks, and the stepping threads recorded the bodies (each recorder's own
-    call to the C recorder was for tick 0 only)."""
-    from rh2_sim.simulation import batch_stepper
-
+    """Not a vacuous comparison: every member's period went through the C calls (the pushed
+    one's gather too), with its controls, and the stepping threads recorded the bodies
+    (each recorder's own call to the C recorder was for tick 0 only)."""
     plan, configs = plan_and_configs
-    chunks, own_calls = [], []
-    chunk = batch_stepper.BatchStepper._native_chunk
-
-    def spy_chunk(self, members, pushed):
-        chunks.append((len(members), len(pushed)))
-        chunk(self, members, pushed)
-
+    counting = _CountingLibrary(native_batch.library())
+    own_calls = []
     native_struct = BodyRecorder._native_struct
 
     def spy_struct(self, n_tick):
@@ -231,12 +237,15 @@ def test_the_batch_uses_the_compiled_path_and_records_in_its_threads(plan_and_co
         self._record_c = lambda ref, k: (own_calls.append(k), record(ref, k))
         return out
 
-    monkeypatch.setattr(batch_stepper.BatchStepper, "_native_chunk", spy_chunk)
+    monkeypatch.setattr(native_batch, "library", lambda: counting)
     monkeypatch.setattr(BodyRecorder, "_native_struct", spy_struct)
     results = run_walk_batch(configs[:3], plan, threads=2, stop_s=0.12)
     n_tick = results[0].joints.time_s.size
     assert n_tick == 50 and all(r.bodies.com_m.shape == (50, 3) for r in results)
+    stepped = [(n, written) for n, cyc, written in counting.calls if cyc > 0]
+    pushed = [n for n, cyc, _ in counting.calls if cyc == 0]  # stepped by the push schedule
     # advanced after every tick (the last one's state is the walk's final state)
-    assert sum(n + p for n, p in chunks) == 3 * n_tick
-    assert any(p for _, p in chunks)  # the push (from 0.1004 s, inside a period) too
+    assert sum(n for n, _ in stepped) + sum(pushed) == 3 * n_tick
+    assert all(written for n, written in stepped if n)  # the controls written in C
+    assert pushed  # the push (from 0.1004 s, inside a period) too
     assert own_calls == [0, 0, 0]
