@@ -76,6 +76,11 @@ class MemberView:
         return self.batch.t_s
 
 
+def _touches(schedule: PushSchedule | None, step: int, cyc: int) -> bool:
+    """Whether ``schedule`` pushes during the ``cyc`` physics steps from ``step``."""
+    return schedule is not None and schedule.touches(step, cyc)
+
+
 def _stacked(plants: Sequence[Plant], attr: str) -> np.ndarray:
     return np.concatenate([getattr(p, attr) for p in plants], axis=0)
 
@@ -389,6 +394,7 @@ class BatchStepper:
         :attr:`active_members`) get their controls, step ``cyc`` physics steps and are
         gathered (and body-recorded at ``tick``), in one C call."""
         lib = self._native
+        assert lib is not None
         lib.advance(lib.mj_step, self._ptrs_address, self._active_address + 8 * a, b - a,
                     cyc, tick, None if self._triplets is None else self._triplet_address,
                     self.n_member)
@@ -398,28 +404,36 @@ class BatchStepper:
         the ``pushed`` members get their controls written and their physics stepped by their
         push schedules (Python), then are gathered by the C code."""
         lib, cyc, step = self._native, self.cycle_steps, self._step
+        assert lib is not None
         triplets = self._triplets
         address = None if triplets is None else self._triplet_address
         for i in pushed:
             if triplets is not None:
                 self._write_controls(i, triplets)
-            self.pushes[i].step(self.plants[i], step, cyc)
+            schedule = self.pushes[i]
+            assert schedule is not None
+            schedule.step(self.plants[i], step, cyc)
             one = np.array([i], dtype=np.int64)
             lib.advance(lib.mj_step, self._ptrs_address, one.ctypes.data, 1, 0, tick, None,
                         self.n_member)
         lib.advance(lib.mj_step, self._ptrs_address, members.ctypes.data, members.size, cyc,
                     tick, address, self.n_member)
 
+    def _submit(self, fn, *args):
+        """``fn(*args)`` on the stepping threads (there are some when this is called)."""
+        assert self._pool is not None
+        return self._pool.submit(fn, *args)
+
     def _advance_native(self) -> None:
         count = self._active_idx.size
         cyc, step = self.cycle_steps, self._step
         tick = step // cyc + 1
         pushed = [i for i in self._pushed_members
-                  if self.active[i] and self.pushes[i].touches(step, cyc)]
+                  if self.active[i] and _touches(self.pushes[i], step, cyc)]
         n = 1 if self._pool is None else max(1, min(self.threads, count))
         bounds = [round(j * count / n) for j in range(n + 1)]
         if not pushed:
-            futures = [self._pool.submit(self._native_run, bounds[j], bounds[j + 1], cyc, tick)
+            futures = [self._submit(self._native_run, bounds[j], bounds[j + 1], cyc, tick)
                        for j in range(1, n)]
             self._native_run(bounds[0], bounds[1], cyc, tick)
         else:
@@ -428,7 +442,7 @@ class BatchStepper:
                 chunk = [int(i) for i in self._active_idx[a:b]]
                 jobs.append((np.array([i for i in chunk if i not in pushed], dtype=np.int64),
                              [i for i in chunk if i in pushed], tick))
-            futures = [self._pool.submit(self._native_chunk, *job) for job in jobs[1:]]
+            futures = [self._submit(self._native_chunk, *job) for job in jobs[1:]]
             self._native_chunk(*jobs[0])
         for f in futures:
             f.result()
