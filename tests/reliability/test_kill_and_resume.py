@@ -17,7 +17,7 @@ import pyarrow.parquet as pq
 from rh2_sim.cli import main
 from rh2_sim.provenance import without_run_blocks
 
-STUDY = ["montecarlo", "--samples", "16", "--batch-size", "2", "--duration", "0.1",
+STUDY = ["montecarlo", "--samples", "32", "--batch-size", "2", "--duration", "0.1",
          "--pre-roll", "0.05", "--workers", "1", "--controllers", "pidff,ipid"]
 WAIT_S = 60.0
 ROOT = Path(__file__).resolve().parents[2]
@@ -52,11 +52,12 @@ def test_sigkill_then_sigint_then_resume_gives_the_uninterrupted_result(tmp_path
     _wait_for_batches(proc, broken, 3)
     os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C
     _, err = proc.communicate(timeout=WAIT_S)
-    if proc.returncode != 0:  # (0 only if the last batch landed before the signal)
+    # the study may have finished before the signal landed (then it is complete, whatever
+    # the signal did to the exiting interpreter); otherwise it stopped as a Ctrl-C should
+    if not broken.exists():
         assert proc.returncode == 130, err
         assert err.strip().splitlines()[-1] == "rh2-sim montecarlo: interrupted", err
         assert "Traceback" not in err
-        assert not broken.exists()
         assert main([*STUDY, "--out", str(broken), "--resume"]) == 0
 
     assert without_run_blocks(json.loads((broken / "summary.json").read_text())) == \
