@@ -44,10 +44,10 @@ from dataclasses import dataclass, fields
 import numpy as np
 import pinocchio as pin
 
+from rh2_sim.balance.linearisation import pinocchio_joints
 from rh2_sim.params.stabilizer import StabilizerParams
 from rh2_sim.planning.gait import FEET, Gait
 from rh2_sim.planning.gait_plan import GaitPlan
-from rh2_sim.robot.registry import robot_entry
 
 __all__ = ["EARLY_CONTACT_FRACTION", "HeadingFeedback", "HeadingLinearisation",
            "heading_feedback_runs", "heading_of_wxyz_rad", "linearise_heading", "plan_turns"]
@@ -115,10 +115,7 @@ def linearise_heading(plan: GaitPlan, robot: str, sole_frames: tuple[str, str],
     """The sole corrections and Jacobians of ``plan`` (robot ``robot``, soles
     ``sole_frames`` = (left, right)) at every plan sample, joints in ``joint_names``
     order."""
-    model = pin.Model(robot_entry(robot).pinocchio_model())
-    data = model.createData()
-    vj = np.array([model.joints[model.getJointId(n)].idx_v for n in joint_names])
-    fid = [model.getFrameId(f) for f in sole_frames]
+    model, data, _, vj, fid = pinocchio_joints(robot, sole_frames, joint_names)
     legs = [np.array([j for j, n in enumerate(joint_names) if n.startswith(side + "_")])
             for side in FEET]
     n_s, n_j = plan.n_samples, len(joint_names)

@@ -18,6 +18,7 @@ and headings, the cart-table ZMP.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -25,7 +26,7 @@ import pinocchio as pin
 from rh2_sim.planning.gait_plan import GaitPlan
 from rh2_sim.robot.registry import robot_entry
 
-__all__ = ["PlanLinearisation", "linearise_plan", "FEET"]
+__all__ = ["PlanLinearisation", "linearise_plan", "pinocchio_joints", "FEET"]
 
 FEET = ("left", "right")
 
@@ -78,16 +79,25 @@ def _yaw(rotation: np.ndarray) -> float:
     return float(np.arctan2(rotation[1, 0], rotation[0, 0]))
 
 
+def pinocchio_joints(robot: str, sole_frames: tuple[str, str],
+                     joint_names: tuple[str, ...]) -> tuple[Any, Any, np.ndarray, np.ndarray,
+                                                           list[int]]:
+    """Robot ``robot``'s Pinocchio model and data, the configuration and velocity indices
+    of ``joint_names`` (in that order) and the frame ids of ``sole_frames``: what every
+    plan linearisation of the stabilizer starts from."""
+    model = pin.Model(robot_entry(robot).pinocchio_model())
+    q_index = np.array([model.joints[model.getJointId(n)].idx_q for n in joint_names])
+    v_index = np.array([model.joints[model.getJointId(n)].idx_v for n in joint_names])
+    return (model, model.createData(), q_index, v_index,
+            [model.getFrameId(f) for f in sole_frames])
+
+
 def linearise_plan(plan: GaitPlan, robot: str, sole_frames: tuple[str, str],
                    joint_names: tuple[str, ...]) -> PlanLinearisation:
     """Linearise ``plan`` (of robot ``robot``, soles ``sole_frames`` = (left, right)) with
     the joints in ``joint_names`` order (the walk plant's)."""
-    model = pin.Model(robot_entry(robot).pinocchio_model())
-    data = model.createData()
+    model, data, qj, vj, fid = pinocchio_joints(robot, sole_frames, joint_names)
     n_j = len(joint_names)
-    vj = np.array([model.joints[model.getJointId(n)].idx_v for n in joint_names])
-    qj = np.array([model.joints[model.getJointId(n)].idx_q for n in joint_names])
-    fid = [model.getFrameId(f) for f in sole_frames]
     legs = [np.array([j for j, n in enumerate(joint_names) if n.startswith(side + "_")])
             for side in FEET]
     ankles = [[joint_names.index(f"{side}_ankle_roll"), joint_names.index(f"{side}_ankle_pitch")]

@@ -45,8 +45,8 @@ import numpy as np
 import pinocchio as pin
 
 from rh2_sim.balance.estimator import rotation_wxyz
+from rh2_sim.balance.linearisation import pinocchio_joints
 from rh2_sim.planning.gait_plan import GaitPlan
-from rh2_sim.robot.registry import robot_entry
 
 __all__ = ["SOLE_TILT_MIN_FORCE_N", "SoleTiltCompensation", "SoleTiltLinearisation",
            "linearise_sole_tilt", "measured_sole_tilt_rad"]
@@ -91,11 +91,7 @@ def linearise_sole_tilt(plan: GaitPlan, robot: str, sole_frames: tuple[str, str]
     """R_ts, J_f and the planned up vectors of ``plan`` (robot ``robot``, soles
     ``sole_frames`` = (left, right)) at every plan sample, joints in ``joint_names``
     order."""
-    model = pin.Model(robot_entry(robot).pinocchio_model())
-    data = model.createData()
-    vj = np.array([model.joints[model.getJointId(n)].idx_v for n in joint_names])
-    qj = np.array([model.joints[model.getJointId(n)].idx_q for n in joint_names])
-    fid = [model.getFrameId(f) for f in sole_frames]
+    model, data, qj, vj, fid = pinocchio_joints(robot, sole_frames, joint_names)
     n_s, n_j = plan.n_samples, len(joint_names)
     rot, jac, up = np.zeros((n_s, 2, 3, 3)), np.zeros((n_s, 2, 3, n_j)), np.zeros((n_s, 2, 3))
     for s in range(n_s):
