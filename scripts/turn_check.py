@@ -35,7 +35,8 @@ def main() -> None:
     parser.add_argument("--heading-gain", type=float, default=None)
     parser.add_argument("--absorb-window-s", type=float, default=None)
     args = parser.parse_args()
-    scenario = load_scenario(Path("gaits") / f"{args.gait}.toml")
+    gait = Path(args.gait)  # a name in gaits/ (turn_left) or a path to a TOML file
+    scenario = load_scenario(gait if gait.suffix == ".toml" else Path("gaits") / f"{gait}.toml")
     changes = {k: v for k, v in (("heading_gain", args.heading_gain),
                                  ("landing_absorb_window_s", args.absorb_window_s))
                if v is not None}

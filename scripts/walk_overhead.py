@@ -33,7 +33,7 @@ def main() -> None:
     args = parser.parse_args()
     runs = {}
     for g in args.gaits:
-        scenario = load_scenario(f"gaits/{g}.toml")
+        scenario = load_scenario(g if g.endswith(".toml") else f"gaits/{g}.toml")
         runs[g] = (WalkConfig(scenario=scenario), plan_gait(scenario))
     step, loop = Plant.step, walk_run.run_closed_loop
     physics_s, loop_s = [0.0], [0.0]
