@@ -2,7 +2,7 @@
 says, no disturbance; numbers in docs/walking.md "Turning (turn_left)").
 
 Usage: ``PYTHONPATH=. python scripts/turn_check.py [GAIT] [--seeds 0 1 2]
-[--heading-gain K] [--absorb-window-s W]`` (GAIT: a file in ``gaits/``, default
+[--heading-gain K] [--absorb-window-s W]`` (GAIT: a name in ``gaits/`` or a TOML path, default
 ``turn_left``; ``--heading-gain 0`` / ``--absorb-window-s 0`` switch off the heading
 feedback / the landing consistency of ``rh2_sim/balance/heading.py``, for comparison).
 
