@@ -61,7 +61,7 @@ def test_heading_of_a_quaternion():
         == pytest.approx(0.7, abs=1e-12)
 
 
-def _linearisation(trunk_yaw_rad: float = 0.0) -> HeadingLinearisation:
+def two_leg_linearisation(trunk_yaw_rad: float = 0.0) -> HeadingLinearisation:
     """Two 'legs' whose first three joints move their sole by (x, y, yaw) one for one."""
     jac = np.zeros((1, 2, 3, N_JOINT))
     jac[0, 0, :, 0:3] = np.eye(3)
@@ -81,7 +81,7 @@ def test_the_swing_foot_lands_at_its_planned_world_yaw_when_the_trunk_has_turned
     """The trunk heads 0.01 rad left of the plan (IMU): the left foot, swinging, turns by
     −0.01 rad relative to the trunk by its touchdown (world yaw as planned); the right foot,
     on the ground, is not moved; after touchdown the correction is held."""
-    fb = HeadingFeedback(_linearisation(), DT_S)
+    fb = HeadingFeedback(two_leg_linearisation(), DT_S)
     _run(fb, 0.0, 1.0, 0.01)  # standing: filtered, nothing moves
     assert fb.error_rad == pytest.approx(0.01, rel=0.01)
     assert np.all(fb.correction == 0.0)
@@ -96,7 +96,7 @@ def test_the_swing_foot_lands_at_its_planned_world_yaw_when_the_trunk_has_turned
 
 
 def test_before_the_plan_nothing_is_corrected():
-    fb = HeadingFeedback(_linearisation(), DT_S)
+    fb = HeadingFeedback(two_leg_linearisation(), DT_S)
     for t in np.arange(1.0, 1.5, DT_S):
         fb.step(0, 0.01, float(t), np.zeros(N_JOINT), np.zeros(2), correct=False)
     assert np.all(fb.correction == 0.0)
@@ -107,7 +107,7 @@ def test_a_landing_mismatch_is_absorbed_by_the_landing_foot():
     puts it (relative to the right sole): within the absorption window the left reference
     moves there (time constant 0.03 s), the right one does not, then both are held."""
     params = StabilizerParams()
-    fb = HeadingFeedback(_linearisation(), DT_S, params)
+    fb = HeadingFeedback(two_leg_linearisation(), DT_S, params)
     landed = np.array([0.003, 0.0, 0.005])
 
     def error(correction):  # encoders − reference of each sole, left leg's joints 0..2
@@ -129,7 +129,7 @@ def test_a_landing_mismatch_is_absorbed_by_the_landing_foot():
 def test_an_early_touchdown_starts_the_absorption():
     """Measured contact (F/T above the threshold) in the last fifth of the swing ends the
     swing's interpolation at once: the correction then follows the mismatch only."""
-    fb = HeadingFeedback(_linearisation(), DT_S)
+    fb = HeadingFeedback(two_leg_linearisation(), DT_S)
     _run(fb, 0.0, 1.0, 0.01)
     _run(fb, 1.0, 1.42, 0.01)  # τ = 0.84
     before = fb.correction.copy()
@@ -139,13 +139,14 @@ def test_an_early_touchdown_starts_the_absorption():
 
 
 def test_a_heading_gain_of_zero_leaves_the_swing_foot_on_the_plan():
-    fb = HeadingFeedback(_linearisation(), DT_S, StabilizerParams(heading_gain=0.0))
+    fb = HeadingFeedback(two_leg_linearisation(), DT_S, StabilizerParams(heading_gain=0.0))
     _run(fb, 0.0, 1.5, 0.01)
     assert np.all(fb.correction == 0.0)
 
 
 def test_without_an_absorption_window_a_landing_mismatch_stays_in_the_legs():
-    fb = HeadingFeedback(_linearisation(), DT_S, StabilizerParams(landing_absorb_window_s=0.0))
+    fb = HeadingFeedback(two_leg_linearisation(), DT_S,
+                         StabilizerParams(landing_absorb_window_s=0.0))
     error = np.zeros(N_JOINT)
     error[0] = 0.003
     _run(fb, 1.0, 1.9, 0.0, lambda c: error)

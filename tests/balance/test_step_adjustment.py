@@ -9,27 +9,15 @@ import math
 import numpy as np
 import pytest
 
-from rh2_sim.balance.heading import HeadingLinearisation, heading_feedback_runs
+from rh2_sim.balance.heading import heading_feedback_runs
 from rh2_sim.balance.step_adjustment import StepAdjustment, step_adjustment_m
 from rh2_sim.errors import ParameterError
 from rh2_sim.params.stabilizer import StabilizerParams
 from rh2_sim.planning import Footstep, gait_from_footsteps
+from tests.balance.test_heading import DT_S, two_leg_linearisation
 
-DT_S = 0.0024
-N_JOINT = 12
-SWINGS = ((0, 1.0, 1.5), (1, 1.9, 2.4))
-"""Left swings 1.0–1.5 s, right 1.9–2.4 s (plan time); double support 1.5–1.9 s."""
 ON = StabilizerParams(step_adjustment_gain=1.0, step_adjustment_threshold_m=0.01,
                       max_step_adjustment_m=0.05)
-
-
-def _linearisation(trunk_yaw_rad: float = 0.0) -> HeadingLinearisation:
-    """Two 'legs' whose first three joints move their sole by (x, y, yaw) one for one."""
-    jac = np.zeros((1, 2, 3, N_JOINT))
-    jac[0, 0, :, 0:3] = np.eye(3)
-    jac[0, 1, :, 6:9] = np.eye(3)
-    return HeadingLinearisation(tuple(f"j{i}" for i in range(N_JOINT)),
-                                np.array([trunk_yaw_rad]), jac.copy(), jac, SWINGS)
 
 
 def _run(adjust: StepAdjustment, t0_s: float, t1_s: float, dcm=lambda t: np.zeros(2),
@@ -51,7 +39,7 @@ def test_a_forward_dcm_error_moves_the_swing_foot_by_it_and_the_trunk_follows():
     move back by 25 mm together (their relative pose kept): the trunk ends over the landed
     foot, whose adjustment is then zero; the right foot's next swing brings it to zero
     (its planned place relative to the trunk, i.e. 25 mm ahead with the walk)."""
-    adjust = StepAdjustment(_linearisation(), ON)
+    adjust = StepAdjustment(two_leg_linearisation(), ON)
     _run(adjust, 0.0, 1.0, dcm=lambda t: np.array([0.035, 0.0]))  # standing: nothing
     assert np.all(adjust.adjustment_m == 0.0)
     _run(adjust, 1.0, 1.5, dcm=lambda t: np.array([0.035, 0.0]))
@@ -73,27 +61,27 @@ def test_a_forward_dcm_error_moves_the_swing_foot_by_it_and_the_trunk_follows():
 
 def test_sideways_only_with_the_lateral_gain():
     """By default the foothold moves forward/backward only; k_y moves it sideways."""
-    adjust = StepAdjustment(_linearisation(), ON)
+    adjust = StepAdjustment(two_leg_linearisation(), ON)
     _run(adjust, 1.0, 1.5, dcm=lambda t: np.array([0.03, -0.04]))
     assert adjust.adjustment_m[0] == pytest.approx([0.02, 0.0], abs=1e-6)
-    lateral = StepAdjustment(_linearisation(), StabilizerParams(
+    lateral = StepAdjustment(two_leg_linearisation(), StabilizerParams(
         step_adjustment_gain=1.0, step_adjustment_lateral_gain=0.5))
     _run(lateral, 1.0, 1.5, dcm=lambda t: np.array([0.03, -0.04]))
     assert lateral.adjustment_m[0] == pytest.approx([0.02, -0.015], abs=1e-6)
 
 
 def test_a_dcm_error_within_the_threshold_moves_nothing():
-    adjust = StepAdjustment(_linearisation(), ON)
+    adjust = StepAdjustment(two_leg_linearisation(), ON)
     _run(adjust, 0.9, 2.5, dcm=lambda t: np.array([0.009, -0.009]))
     assert np.all(adjust.adjustment_m == 0.0)
 
 
 def test_the_target_is_frozen_in_the_last_fifth_and_an_early_contact_holds_it():
-    adjust = StepAdjustment(_linearisation(), ON)
+    adjust = StepAdjustment(two_leg_linearisation(), ON)
     _run(adjust, 1.0, 1.405, dcm=lambda t: np.array([0.03, 0.0]))  # to τ = 0.81
     _run(adjust, 1.405, 1.5, dcm=lambda t: np.array([0.20, 0.0]))  # too late to count
     assert adjust.adjustment_m[0] == pytest.approx([0.02, 0.0], abs=1e-6)
-    early = StepAdjustment(_linearisation(), ON)
+    early = StepAdjustment(two_leg_linearisation(), ON)
     _run(early, 1.0, 1.44, dcm=lambda t: np.array([0.03, 0.0]))  # τ = 0.88
     held = early.adjustment_m.copy()
     _run(early, 1.44, 1.5, dcm=lambda t: np.array([0.03, 0.0]),
@@ -104,7 +92,7 @@ def test_the_target_is_frozen_in_the_last_fifth_and_an_early_contact_holds_it():
 
 def test_the_adjustment_is_in_the_trunk_axes():
     """A trunk heading of 90°: a DCM error along world +y is the trunk's +x."""
-    adjust = StepAdjustment(_linearisation(math.pi / 2), ON)
+    adjust = StepAdjustment(two_leg_linearisation(math.pi / 2), ON)
     _run(adjust, 1.0, 1.5, dcm=lambda t: np.array([0.0, 0.03]))
     assert adjust.adjustment_m[0] == pytest.approx([0.02, 0.0], abs=1e-6)
     # and back in world axes for the estimator: the left foot carries everything
@@ -113,7 +101,7 @@ def test_the_adjustment_is_in_the_trunk_axes():
 
 
 def test_the_estimate_shift_is_force_weighted():
-    adjust = StepAdjustment(_linearisation(), ON)
+    adjust = StepAdjustment(two_leg_linearisation(), ON)
     adjust.adjustment_m[:] = [[0.02, 0.0], [0.0, -0.01]]
     assert adjust.estimate_shift_m(0, np.array([300.0, 100.0])) == pytest.approx(
         np.array([[0.015, -0.0025]]))
