@@ -29,7 +29,7 @@ def main() -> None:
     ap.add_argument("--controller", default="ipid")
     args = ap.parse_args()
     import bench
-    from callgrind_walk_physics import _helper, _totals
+    from callgrind_walk_physics import _counted_closed_loop, _helper, _totals
 
     import rh2_sim.walk.run as walk_run
     from rh2_sim.walk import WalkConfig
@@ -37,21 +37,9 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         lib = _helper(Path(tmp))
         scenario, plan = bench._plan()
-        loop = walk_run.run_closed_loop
-
-        def counted(*a, **k):
-            lib.cg_on()
-            try:
-                return loop(*a, **k)
-            finally:
-                lib.cg_off(b"walk")
-
-        walk_run.run_closed_loop = counted
-        try:
+        with _counted_closed_loop(lib, ["walk"]):
             result = walk_run.run_walk(WalkConfig(scenario=scenario,
                                                   controller=args.controller), plan)
-        finally:
-            walk_run.run_closed_loop = loop
         lib.cg_on()
         bench._bare(result, plan)
         lib.cg_off(b"bare")

@@ -18,6 +18,7 @@ minutes on the 2-core machine. docs/performance.md §1b.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import ctypes
 import re
 import subprocess
@@ -44,6 +45,28 @@ def _helper(tmp: Path) -> ctypes.CDLL:
     return out
 
 
+@contextlib.contextmanager
+def _counted_closed_loop(lib: ctypes.CDLL, label: list[str]):
+    """Within the block, every ``run_closed_loop`` of :mod:`rh2_sim.walk.run` is counted by
+    callgrind and dumped under ``label[0]`` (the caller may change it between walks)."""
+    import rh2_sim.walk.run as walk_run
+
+    loop = walk_run.run_closed_loop
+
+    def counted(*args, **kwargs):
+        lib.cg_on()
+        try:
+            return loop(*args, **kwargs)
+        finally:
+            lib.cg_off(label[0].encode())
+
+    walk_run.run_closed_loop = counted
+    try:
+        yield
+    finally:
+        walk_run.run_closed_loop = loop
+
+
 def _totals(out_file: str) -> dict[str, int]:
     """label -> instruction count, from the dumps ``out_file.N``."""
     found = {}
@@ -68,23 +91,11 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         lib = _helper(Path(tmp))
         scenario, plan = bench._plan()
-        loop, label = walk_run.run_closed_loop, ["walk"]
-
-        def counted(*args, **kwargs):
-            lib.cg_on()
-            try:
-                return loop(*args, **kwargs)
-            finally:
-                lib.cg_off(label[0].encode())
-
-        walk_run.run_closed_loop = counted
-        try:
-            label[0] = "realistic"
+        label = ["realistic"]
+        with _counted_closed_loop(lib, label):
             result = walk_run.run_walk(bench.realistic_config(scenario), plan)
             label[0] = "walk"
             walk_run.run_walk(WalkConfig(scenario=scenario), plan)
-        finally:
-            walk_run.run_closed_loop = loop
         lib.cg_on()
         bench._bare(result, plan)
         lib.cg_off(b"bare")
