@@ -771,8 +771,7 @@ def bind(stabilizer, n_tick: int, stepper) -> NativeUpdate | None:
     ``einsum`` sums in another order than the C code, sizes beyond its buffers, or the
     step adjustment or the sole tilt compensation on (:mod:`rh2_sim.balance.step_adjustment`,
     :mod:`rh2_sim.balance.posture`: the Python update only)."""
-    if (getattr(stabilizer, "step_adjustment", None) is not None
-            or getattr(stabilizer, "posture", None) is not None):
+    if stabilizer.step_adjustment is not None or stabilizer.posture is not None:
         return None
     lib = _load()
     n_joint = stabilizer.lin.q_rad.shape[1]

@@ -209,9 +209,10 @@ def _simulate_batch(study: WalkStudy, k: int) -> pa.Table:
                            for c, d in zip(configs, draws, strict=True)]
             metrics = []
             for r in results:
+                if isinstance(r, Exception):  # a walk alone that failed (_alone)
+                    metrics.append({**nan, "error": _why(r)})
+                    continue
                 try:
-                    if isinstance(r, BaseException):
-                        raise r
                     metrics.append({**walk_row(r), "error": ""})
                 except Exception as exc:  # noqa: BLE001 - the row records why
                     metrics.append({**nan, "error": _why(exc)})
