@@ -47,9 +47,10 @@ import pinocchio as pin
 from rh2_sim.balance.estimator import rotation_wxyz
 from rh2_sim.balance.linearisation import pinocchio_joints
 from rh2_sim.planning.gait_plan import GaitPlan
+from rh2_sim.robot.contact import STANDARD_GRAVITY_M_S2, ContactParams
 
 __all__ = ["SOLE_TILT_MIN_FORCE_N", "SoleTiltCompensation", "SoleTiltLinearisation",
-           "linearise_sole_tilt", "measured_sole_tilt_rad"]
+           "linearise_sole_tilt", "measured_sole_tilt_rad", "sole_tilt_stiffness_n_m_per_rad"]
 
 SOLE_TILT_MIN_FORCE_N = 50.0
 """A sole carrying at least this measured normal force [N] is compensated; below it its
@@ -74,6 +75,11 @@ class SoleTiltLinearisation:
     """The world vertical in the planned sole frame, R_sole,planᵀ e_z [-], (n_s, 2, 3)."""
     on_ground: np.ndarray
     """Whether the plan keeps each sole on the ground [bool], (n_s, 2 feet)."""
+    planned_tilt_rad: np.ndarray
+    """The plan's single-support stance sole's roll and pitch on the nominal compliant
+    contact under the plan's own ZMP and vertical force, (roll, pitch) about the sole's
+    axes [rad], (n_s, 2 feet, 2); zero for a swing foot and in double support
+    (:func:`planned_sole_tilt_rad`)."""
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -86,14 +92,52 @@ class SoleTiltLinearisation:
         return int(self.q_rad.shape[0])
 
 
+def sole_tilt_stiffness_n_m_per_rad(mass_kg: float, sole_length_m: float,
+                                    sole_width_m: float,
+                                    contact: ContactParams | None = None) -> tuple[float, float]:
+    """(roll, pitch) rotational stiffness of one flat sole on the floor [N·m/rad]: its four
+    corner springs K = m g / (8 · sink) (:class:`~rh2_sim.robot.contact.ContactParams`,
+    two soles standing) at ±length/2, ±width/2 give K w² about the sole's x axis and K l²
+    about its y axis (small tilts, all four corners in contact)."""
+    k = (contact or ContactParams()).corner_stiffness_n_per_m(mass_kg, 8)
+    return k * sole_width_m ** 2, k * sole_length_m ** 2
+
+
+def planned_sole_tilt_rad(plan: GaitPlan, sole_yaw_rad: np.ndarray, mass_kg: float,
+                          stiffness_n_m_per_rad: tuple[float, float]) -> np.ndarray:
+    """Per plan sample and foot, the (roll, pitch) [rad] of the plan's single-support
+    stance sole on a compliant contact of (roll, pitch) stiffness ``stiffness_n_m_per_rad``
+    under the plan's wrench: the vertical force F = m (g + c̈_z) at the plan's ZMP, d its
+    offset from the sole's centre in the sole frame (yaw ``sole_yaw_rad`` (n_s, 2)): roll
+    −F d_y / k_roll (the sole's side under the ZMP sinks), pitch +F d_x / k_pitch; zero for
+    the swing foot and in double support (n_s, 2, 2)."""
+    phase = np.asarray(plan.phase)
+    ground = np.stack([plan.gait.on_ground(f)[phase] for f in _FEET], axis=1)
+    single = ground.sum(axis=1) == 1
+    force = mass_kg * (STANDARD_GRAVITY_M_S2 + np.asarray(plan.com_acceleration_m_per_s2)[:, 2])
+    out = np.zeros((plan.n_samples, 2, 2))
+    k_roll, k_pitch = stiffness_n_m_per_rad
+    for f, sole in enumerate((plan.left_sole_m, plan.right_sole_m)):
+        d = np.asarray(plan.zmp_m) - np.asarray(sole)[:, :2]
+        c, s = np.cos(sole_yaw_rad[:, f]), np.sin(sole_yaw_rad[:, f])
+        dx, dy = c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]
+        stance = single & ground[:, f]
+        out[:, f, 0] = np.where(stance, -force * dy / k_roll, 0.0)
+        out[:, f, 1] = np.where(stance, force * dx / k_pitch, 0.0)
+    return out
+
+
 def linearise_sole_tilt(plan: GaitPlan, robot: str, sole_frames: tuple[str, str],
-                        joint_names: tuple[str, ...]) -> SoleTiltLinearisation:
-    """R_ts, J_f and the planned up vectors of ``plan`` (robot ``robot``, soles
-    ``sole_frames`` = (left, right)) at every plan sample, joints in ``joint_names``
-    order."""
+                        joint_names: tuple[str, ...],
+                        sole_size_m: tuple[float, float] = (0.22, 0.12)
+                        ) -> SoleTiltLinearisation:
+    """R_ts, J_f, the planned up vectors and the planned contact tilts of ``plan`` (robot
+    ``robot``, soles ``sole_frames`` = (left, right), of (length, width) ``sole_size_m``)
+    at every plan sample, joints in ``joint_names`` order."""
     model, data, qj, vj, fid = pinocchio_joints(robot, sole_frames, joint_names)
     n_s, n_j = plan.n_samples, len(joint_names)
     rot, jac, up = np.zeros((n_s, 2, 3, 3)), np.zeros((n_s, 2, 3, n_j)), np.zeros((n_s, 2, 3))
+    yaw = np.zeros((n_s, 2))
     for s in range(n_s):
         q_world = np.array(plan.configuration[s], dtype=float)
         q = q_world.copy()
@@ -105,12 +149,17 @@ def linearise_sole_tilt(plan: GaitPlan, robot: str, sole_frames: tuple[str, str]
             r = data.oMf[fid[f]].rotation
             rot[s, f] = r
             jac[s, f] = pin.getFrameJacobian(model, data, fid[f], pin.LOCAL)[3:, vj]
-            up[s, f] = (base @ r).T[:, 2]
+            world = base @ r
+            up[s, f] = world.T[:, 2]
+            yaw[s, f] = math.atan2(world[1, 0], world[0, 0])
     phase = np.asarray(plan.phase)
     ground = np.stack([plan.gait.on_ground(f)[phase] for f in _FEET], axis=1)
+    mass = float(pin.computeTotalMass(model))
+    tilt = planned_sole_tilt_rad(plan, yaw, mass, sole_tilt_stiffness_n_m_per_rad(
+        mass, float(sole_size_m[0]), float(sole_size_m[1])))
     return SoleTiltLinearisation(tuple(joint_names),
                                  np.asarray(plan.configuration)[:, qj].copy(), rot, jac, up,
-                                 ground)
+                                 ground, tilt)
 
 
 def measured_sole_tilt_rad(lin: SoleTiltLinearisation, sample: int, encoder_rad: np.ndarray,
@@ -138,11 +187,15 @@ class SoleTiltCompensation:
     their rates ``rate_rad_s``; ``tilt_rad`` the last measured tilt (2, 2) [rad]."""
 
     def __init__(self, lin: SoleTiltLinearisation, gain: tuple[float, float], time_s: float,
-                 max_offset_rad: float, dt_s: float):
-        """``gain``: (roll, pitch) [-]; ``time_s`` τ [s]; ``dt_s`` the control cycle [s]."""
+                 max_offset_rad: float, dt_s: float,
+                 feedforward_gain: tuple[float, float] = (0.0, 0.0)):
+        """``gain``: (roll, pitch) [-] of the measured tilt; ``feedforward_gain`` (roll,
+        pitch) [-] of the plan's contact tilt; ``time_s`` τ [s]; ``dt_s`` the control cycle
+        [s]."""
         self.gain = np.array(gain, dtype=float).reshape(2)
+        self.feedforward_gain = np.array(feedforward_gain, dtype=float).reshape(2)
         if not (time_s > 0 and dt_s > 0 and max_offset_rad >= 0
-                and np.isfinite(self.gain).all()):
+                and np.isfinite(self.gain).all() and np.isfinite(self.feedforward_gain).all()):
             raise ValueError("time_s and dt_s must be > 0, max_offset_rad >= 0, gains finite")
         self.lin, self.max_offset_rad = lin, float(max_offset_rad)
         self.dt, self.alpha = float(dt_s), 1.0 - math.exp(-dt_s / time_s)
@@ -167,7 +220,8 @@ class SoleTiltCompensation:
         # foot, and both feet in double support, return to the plan
         ground = lin.on_ground[sample]
         active = (fz >= SOLE_TILT_MIN_FORCE_N) & ground & (int(ground.sum()) == 1)
-        target = np.where(active[:, None], self.gain * self.tilt_rad, 0.0)
+        target = (self.feedforward_gain * lin.planned_tilt_rad[sample]
+                  + np.where(active[:, None], self.gain * self.tilt_rad, 0.0))
         lim = self.max_offset_rad
         new = np.clip(self.offset_rad + self.alpha * (target - self.offset_rad), -lim, lim)
         self.rate_rad_s = (new - self.offset_rad) / self.dt

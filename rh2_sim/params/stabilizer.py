@@ -99,6 +99,13 @@ class StabilizerParams:
     sole_pitch_gain: float = 0.0
     """g_pitch: the same for the sole's pitch [-]; 0 (the default): off (with it at 0.3 or
     0.5 a landing of turn_left slides past the fall detector's 5 mm)."""
+    sole_roll_feedforward_gain: float = 0.0
+    """g_ff,roll: fraction of the plan's single-support stance sole's predicted roll on the
+    nominal compliant contact (the plan's ZMP and vertical force on the sole's corner
+    springs, no measurement) that its ankle turns back in advance [-]; 0 (the default):
+    off (rh2_sim/balance/posture.py)."""
+    sole_pitch_feedforward_gain: float = 0.0
+    """g_ff,pitch: the same for the sole's pitch [-]; 0 (the default): off."""
     sole_tilt_time_s: float = 0.02
     """Time constant of the sole tilt compensation's first-order lag [s]."""
     max_sole_tilt_offset_rad: float = 0.05
@@ -144,6 +151,10 @@ class StabilizerParams:
                                      "runs with the landing consistency)")
         check_range("stabilizer.sole_roll_gain", self.sole_roll_gain, 0.0, 2.0)
         check_range("stabilizer.sole_pitch_gain", self.sole_pitch_gain, 0.0, 2.0)
+        check_range("stabilizer.sole_roll_feedforward_gain", self.sole_roll_feedforward_gain,
+                    0.0, 2.0)
+        check_range("stabilizer.sole_pitch_feedforward_gain", self.sole_pitch_feedforward_gain,
+                    0.0, 2.0)
         check_range("stabilizer.sole_tilt_time_s", self.sole_tilt_time_s, 0.005, 1.0)
         check_range("stabilizer.max_sole_tilt_offset_rad", self.max_sole_tilt_offset_rad,
                     0.0, 0.3)

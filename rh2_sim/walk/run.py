@@ -236,14 +236,17 @@ def _stabilizer(config: WalkConfig, plan: GaitPlan, legs: LegPlant, reference: P
 
 def _sole_tilt(config: WalkConfig, plan: GaitPlan, legs: LegPlant):
     """The stabilizer's sole tilt compensation (:mod:`rh2_sim.balance.posture`), ``None``
-    when ``[stabilizer] sole_roll_gain`` and ``sole_pitch_gain`` are 0 (off: nothing runs)."""
+    when ``[stabilizer] sole_roll_gain``, ``sole_pitch_gain`` and their feedforward gains
+    are 0 (off: nothing runs)."""
     from rh2_sim.balance.posture import SoleTiltCompensation, linearise_sole_tilt
 
     sc = config.scenario
     p = sc.stabilizer
-    if not (p.sole_roll_gain > 0 or p.sole_pitch_gain > 0):
+    feedforward = (p.sole_roll_feedforward_gain, p.sole_pitch_feedforward_gain)
+    if not (p.sole_roll_gain > 0 or p.sole_pitch_gain > 0 or max(feedforward) > 0):
         return None
     lin = linearise_sole_tilt(plan, config.robot, (sc.robot.left_sole_frame,
-                                                   sc.robot.right_sole_frame), legs.joint_names)
+                                                   sc.robot.right_sole_frame), legs.joint_names,
+                              (sc.robot.sole_length_m, sc.robot.sole_width_m))
     return SoleTiltCompensation(lin, (p.sole_roll_gain, p.sole_pitch_gain), p.sole_tilt_time_s,
-                                p.max_sole_tilt_offset_rad, sc.bus.cycle_s)
+                                p.max_sole_tilt_offset_rad, sc.bus.cycle_s, feedforward)

@@ -30,15 +30,17 @@ def _quat_wxyz(axis: tuple[float, float, float], angle_rad: float) -> np.ndarray
     return np.array([math.cos(angle_rad / 2), *a])
 
 
-def _synthetic(jacobian: np.ndarray | None = None, ground=(True, False)) -> SoleTiltLinearisation:
+def _synthetic(jacobian: np.ndarray | None = None, ground=(True, False),
+               planned_tilt=((0.0, 0.0), (0.0, 0.0))) -> SoleTiltLinearisation:
     """One plan sample, soles aligned with the trunk, upright; joint 0 turns the left sole
-    about its own x by ``jacobian`` (default none)."""
+    about its own x by ``jacobian`` (default none); ``planned_tilt`` the plan's contact
+    tilt (2 feet, roll and pitch) [rad]."""
     jac = np.zeros((1, 2, 3, N_J)) if jacobian is None else jacobian
     return SoleTiltLinearisation(
         joint_names=("a", "b", "c"), q_rad=np.zeros((1, N_J)),
         sole_in_trunk=np.broadcast_to(np.eye(3), (1, 2, 3, 3)).copy(),
         sole_angular_jacobian=jac, planned_up=np.tile([0.0, 0.0, 1.0], (1, 2, 1)),
-        on_ground=np.array([ground]))
+        on_ground=np.array([ground]), planned_tilt_rad=np.array([planned_tilt], dtype=float))
 
 
 @pytest.mark.parametrize("axis, index", [((1, 0, 0), 0), ((0, 1, 0), 1)])
