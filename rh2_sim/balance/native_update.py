@@ -100,6 +100,18 @@ typedef struct {
     /* this tick, between rh2_stab_tick and rh2_stab_finish */
     int64_t k, s, s_now;
     double t, zmp_x, zmp_y;
+    /* the sole tilt compensation (0: none; balance/posture.py), its linearisation per
+       sample in its own arrays */
+    int64_t posture;
+    const double* p_q;           /* (ns, nj) */
+    const double* p_J;           /* (ns, 2, 3, nj) */
+    const double* p_R;           /* (ns, 2, 3, 3) */
+    const double* p_up;          /* (ns, 2, 3) */
+    const uint8_t* p_ground;     /* (ns, 2) */
+    const double* p_planned;     /* (ns, 2, 2) */
+    const double* p_gains;       /* roll, pitch gain; roll, pitch feedforward gain */
+    double p_alpha, p_dt, p_max, p_min_force;
+    double* p_state;             /* offset (2, 2), rate (2, 2), tilt (2, 2) */
 } rh2_stab;
 
 static int64_t sample_of(const rh2_stab* p, double t)
@@ -328,6 +340,49 @@ static void foot_force(rh2_stab* p, double f0, double f1, const double* xy,
     st[25] = (nw - dz) / p->dt;
 }
 
+/* SoleTiltCompensation.step (measured_sole_tilt_rad included) at sample s from the held
+   encoders, the world vertical in the trunk frame up (R_IMU's third row) and the feet's
+   normal forces fz */
+static void posture_step(rh2_stab* p, int64_t s, const double* up, const double* fz,
+                         int correct)
+{
+    const int64_t nj = p->nj;
+    double dq[64], w[6];
+    for (int64_t j = 0; j < nj; ++j) dq[j] = p->held[j] - p->p_q[s * nj + j];
+    for (int i = 0; i < 6; ++i) w[i] = einsum_dot(p->p_J + (6 * s + i) * nj, dq, nj);
+    double *off = p->p_state, *rate = p->p_state + 4, *tilt = p->p_state + 8;
+    double r0 = up[0], r1 = up[1], r2 = up[2];
+    for (int f = 0; f < 2; ++f) {
+        double wx = w[3 * f], wy = w[3 * f + 1], wz = w[3 * f + 2];
+        const double* a = p->p_R + 9 * (2 * s + f);
+        double vx = a[0] * r0 + a[3] * r1 + a[6] * r2;
+        double vy = a[1] * r0 + a[4] * r1 + a[7] * r2;
+        double vz = a[2] * r0 + a[5] * r1 + a[8] * r2;
+        double ux = vx - (wy * vz - wz * vy), uy = vy - (wz * vx - wx * vz);
+        const double* pu = p->p_up + 3 * (2 * s + f);
+        tilt[2 * f] = uy - pu[1];
+        tilt[2 * f + 1] = -(ux - pu[0]);
+    }
+    if (!correct) return;
+    const uint8_t* ground = p->p_ground + 2 * s;
+    int single = (ground[0] != 0) + (ground[1] != 0) == 1;
+    const double* g = p->p_gains;
+    const double* planned = p->p_planned + 4 * s;
+    double lim = p->p_max;
+    for (int f = 0; f < 2; ++f) {
+        int active = finite_or(fz[f]) >= p->p_min_force && ground[f] != 0 && single;
+        for (int c = 0; c < 2; ++c) {
+            int i = 2 * f + c;
+            double target = g[2 + c] * planned[i] + (active ? g[c] * tilt[i] : 0.0);
+            double o = off[i];
+            double n = o + p->p_alpha * (target - o);
+            n = n < -lim ? -lim : (n > lim ? lim : n);
+            rate[i] = (n - o) / p->p_dt;
+            off[i] = n;
+        }
+    }
+}
+
 /* HeadingFeedback.step; 1 (nothing changed) where it needs the soles' mismatch and
    mismatch is NULL */
 static int heading_step(rh2_stab* p, int64_t s, double imu_yaw, double t_plan,
@@ -501,6 +556,20 @@ int64_t rh2_stab_tick(rh2_stab* p, int64_t k, double t)
             out[j] = e1 + e2;
         }
     }
+    if (p->posture) {  /* the stance sole's measured tilt, at its ankle: H (offset, rate) */
+        posture_step(p, s, R + 6, fz, correct);
+        for (int n = 0; n < 2; ++n) {
+            const double* Y = p->p_state + 4 * n;
+            double* out = n == 0 ? p->offset : p->rate;
+            for (int64_t j = 0; j < nj; ++j) {
+                const double* h0 = H + 2 * j;
+                const double* h1 = H + 2 * nj + 2 * j;
+                double e2 = 0.0 + pair(h0[0] * Y[0], h0[1] * Y[1]);
+                e2 = e2 + pair(h1[0] * Y[2], h1[1] * Y[3]);
+                out[j] = out[j] + e2;
+            }
+        }
+    }
     if (p->kf > 0 && correct) {
         foot_force(p, fz[0], fz[1], p->xy + 4 * s, p->zmp + 2 * s, p->both[s] != 0.0);
         const double* lift = p->lift + s_now * nj;
@@ -553,6 +622,11 @@ class _StabStruct(ctypes.Structure):
         *((name, _P) for name in ("h_error", "corr", "corr_rate", "corr_held", "swing",
                                   "landed", "error")),
         ("k", _L), ("s", _L), ("s_now", _L), ("t", _D), ("zmp_x", _D), ("zmp_y", _D),
+        ("posture", _L),
+        *((name, _P) for name in ("p_q", "p_J", "p_R", "p_up", "p_ground", "p_planned",
+                                  "p_gains")),
+        *((name, _D) for name in ("p_alpha", "p_dt", "p_max", "p_min_force")),
+        ("p_state", _P),
     ]
 
 
@@ -634,6 +708,7 @@ class NativeUpdate:
     def __init__(self, lib: ctypes.CDLL, stabilizer, n_tick: int, stepper):
         from rh2_sim.balance.heading import EARLY_CONTACT_FRACTION
         from rh2_sim.balance.law import FOOT_FORCE_MIN_N
+        from rh2_sim.balance.posture import SOLE_TILT_MIN_FORCE_N
         from rh2_sim.walk.sensors import MIN_NORMAL_FORCE_N
 
         st, lin, law, sensors = stabilizer, stabilizer.lin, stabilizer.law, stabilizer.sensors
@@ -731,6 +806,23 @@ class NativeUpdate:
         s.h_error, s.swing, s.landed = (ptr(self._heading_state), ptr(self._swing),
                                         ptr(self._landed))
         s.error = ptr(self._error)
+        posture = self.posture = st.posture
+        self._posture_state = np.zeros(12)  # offset (2, 2), rate (2, 2), tilt (2, 2)
+        if posture is not None:
+            pl = posture.lin
+            s.posture = 1
+            for name, a in (("p_q", pl.q_rad), ("p_J", pl.sole_angular_jacobian),
+                            ("p_R", pl.sole_in_trunk), ("p_up", pl.planned_up),
+                            ("p_planned", pl.planned_tilt_rad),
+                            ("p_gains", np.concatenate([posture.gain,
+                                                        posture.feedforward_gain]))):
+                setattr(s, name, ptr(_f64(a)))
+            s.p_ground = ptr(np.ascontiguousarray(pl.on_ground, dtype=np.uint8))
+            s.p_alpha, s.p_dt = float(posture.alpha), float(posture.dt)
+            s.p_max, s.p_min_force = float(posture.max_offset_rad), SOLE_TILT_MIN_FORCE_N
+            self._posture_state[:] = np.concatenate(
+                [posture.offset_rad, posture.rate_rad_s, posture.tilt_rad], axis=None)
+        s.p_state = ptr(self._posture_state)
         self._keep = (keep, stepper.plant.data)
         self._struct = s
         self._ref = ctypes.byref(s)
@@ -757,8 +849,13 @@ class NativeUpdate:
             self._finish(self._ref, mismatch.ctypes.data)
 
     def sync(self) -> None:
-        """Copy the kernel's scalar state back to the law and the heading feedback."""
+        """Copy the kernel's scalar state back to the law, the heading feedback and the
+        sole tilt compensation."""
         self._law._started = bool(self._struct.started)
+        if self.posture is not None:
+            offset, rate, tilt = self._posture_state.reshape(3, 2, 2).copy()
+            self.posture.offset_rad, self.posture.rate_rad_s = offset, rate
+            self.posture.tilt_rad = tilt
         if self.heading is not None:
             self.heading.error_rad = float(self._heading_state[0])
             self.heading._swing = [int(v) for v in self._swing]
@@ -769,15 +866,17 @@ def bind(stabilizer, n_tick: int, stepper) -> NativeUpdate | None:
     """The compiled update for ``stabilizer``'s walk (after its ``start`` and its sensor
     channel's), or ``None``: no kernel (no compiler, ``RH2_SIM_NATIVE=0``), a numpy whose
     ``einsum`` sums in another order than the C code, sizes beyond its buffers, or the
-    step adjustment or the sole tilt compensation on (:mod:`rh2_sim.balance.step_adjustment`,
-    :mod:`rh2_sim.balance.posture`: the Python update only)."""
-    if stabilizer.step_adjustment is not None or stabilizer.posture is not None:
+    step adjustment on (:mod:`rh2_sim.balance.step_adjustment`: the Python update only).
+    The sole tilt compensation (:mod:`rh2_sim.balance.posture`) is compiled too."""
+    if stabilizer.step_adjustment is not None:
         return None
     lib = _load()
     n_joint = stabilizer.lin.q_rad.shape[1]
     if (lib is None or n_joint > _MAX_JOINTS
             or stabilizer.sensors.sensors.n_values > _MAX_VALUES
-            or stepper.plant.shape[0] != 1 or not _checked(n_joint)):
+            or stepper.plant.shape[0] != 1 or not _checked(n_joint)
+            or (stabilizer.posture is not None
+                and stabilizer.posture.lin.q_rad.shape[1] != n_joint)):
         return None
     return NativeUpdate(lib, stabilizer, n_tick, stepper)
 

@@ -166,17 +166,25 @@ def measured_sole_tilt_rad(lin: SoleTiltLinearisation, sample: int, encoder_rad:
                            orientation_wxyz) -> np.ndarray:
     """Each sole's measured roll and pitch about its own x and y axes relative to the plan
     [rad], (2 feet, 2), at plan sample ``sample`` from the encoders (n_joint,) and the IMU
-    orientation (4,) (module docstring)."""
+    orientation (4,) (module docstring).
+
+    In a fixed order (the compiled update's, :mod:`rh2_sim.balance.native_update`): J_f Δθ
+    as the estimator's contraction (``numpy.einsum`` ``fij,j->fi``), the rest on Python
+    floats, sums left to right."""
     s = sample
-    w = lin.sole_angular_jacobian[s] @ (np.asarray(encoder_rad, dtype=float) - lin.q_rad[s])
-    r_imu = rotation_wxyz(orientation_wxyz)
+    w = np.einsum("fij,j->fi", lin.sole_angular_jacobian[s],
+                  np.asarray(encoder_rad, dtype=float) - lin.q_rad[s]).tolist()
+    r0, r1, r2 = rotation_wxyz(orientation_wxyz)[2].tolist()  # R_IMUᵀ e_z
     out = np.empty((2, 2))
     for f in range(2):
         wx, wy, wz = w[f]
         # u = (I + [w]×)ᵀ R_tsᵀ R_IMUᵀ e_z = (I − [w]×) v
-        vx, vy, vz = lin.sole_in_trunk[s, f].T @ r_imu[2]
+        (a00, a01, a02), (a10, a11, a12), (a20, a21, a22) = lin.sole_in_trunk[s, f].tolist()
+        vx = a00 * r0 + a10 * r1 + a20 * r2
+        vy = a01 * r0 + a11 * r1 + a21 * r2
+        vz = a02 * r0 + a12 * r1 + a22 * r2
         ux, uy = vx - (wy * vz - wz * vy), vy - (wz * vx - wx * vz)
-        px, py, _ = lin.planned_up[s, f]
+        px, py, _ = lin.planned_up[s, f].tolist()
         out[f] = (uy - py, -(ux - px))
     return out
 
@@ -215,20 +223,33 @@ class SoleTiltCompensation:
         self.tilt_rad = measured_sole_tilt_rad(lin, sample, encoder_rad, orientation_wxyz)
         if not correct:
             return
-        fz = np.nan_to_num(np.asarray(normal_force_n, dtype=float).reshape(2))
+        # per sole and axis on Python floats (the compiled update's order)
+        fz = np.nan_to_num(np.asarray(normal_force_n, dtype=float).reshape(2)).tolist()
         # the plan's single support only, its stance sole loaded: a landing or lifting
         # foot, and both feet in double support, return to the plan
-        ground = lin.on_ground[sample]
-        active = (fz >= SOLE_TILT_MIN_FORCE_N) & ground & (int(ground.sum()) == 1)
-        target = (self.feedforward_gain * lin.planned_tilt_rad[sample]
-                  + np.where(active[:, None], self.gain * self.tilt_rad, 0.0))
-        lim = self.max_offset_rad
-        new = np.clip(self.offset_rad + self.alpha * (target - self.offset_rad), -lim, lim)
-        self.rate_rad_s = (new - self.offset_rad) / self.dt
-        self.offset_rad = new
+        ground = [bool(v) for v in lin.on_ground[sample].tolist()]
+        single = ground[0] + ground[1] == 1
+        gain, feedforward = self.gain.tolist(), self.feedforward_gain.tolist()
+        planned, tilt = lin.planned_tilt_rad[sample].tolist(), self.tilt_rad.tolist()
+        old = self.offset_rad.tolist()
+        lim, alpha, dt = self.max_offset_rad, self.alpha, self.dt
+        new, rate = np.empty((2, 2)), np.empty((2, 2))
+        for f in range(2):
+            active = fz[f] >= SOLE_TILT_MIN_FORCE_N and ground[f] and single
+            for c in range(2):
+                target = (feedforward[c] * planned[f][c]
+                          + (gain[c] * tilt[f][c] if active else 0.0))
+                o = old[f][c]
+                n = o + alpha * (target - o)
+                n = -lim if n < -lim else (lim if n > lim else n)
+                new[f, c], rate[f, c] = n, (n - o) / dt
+        self.rate_rad_s, self.offset_rad = rate, new
 
     def joint_offsets(self, ankle_correction: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(offset, rate) of the joints [rad, rad/s], (n_joint,) each, through the ankle
-        mapping ``ankle_correction`` (2 feet, n_joint, 2) of the current plan sample."""
-        return (np.einsum("fjc,fc->j", ankle_correction, self.offset_rad),
-                np.einsum("fjc,fc->j", ankle_correction, self.rate_rad_s))
+        mapping ``ankle_correction`` (2 feet, n_joint, 2) of the current plan sample: one
+        contraction of the two rows, as the law's ankle offsets (``numpy.einsum``
+        ``fjc,nfc->nj``, each row's sums as alone; the compiled update's order)."""
+        both = np.einsum("fjc,nfc->nj", ankle_correction,
+                         np.stack((self.offset_rad, self.rate_rad_s)))
+        return both[0], both[1]

@@ -182,11 +182,42 @@ def test_the_soles_trigonometry_table_is_the_laws_own_call_per_sample():
         np.testing.assert_array_equal(s.view(np.int64), np.sin(pair).view(np.int64))
 
 
-def test_the_step_adjustment_and_sole_tilt_keep_the_python_update():
-    """The compiled update has no step adjustment and no sole tilt compensation: with
-    either, bind refuses (the Python update runs, whose numbers include them)."""
+def test_the_step_adjustment_keeps_the_python_update():
+    """The compiled update has no step adjustment: with it, bind refuses (the Python update
+    runs, whose numbers include it)."""
     from types import SimpleNamespace
 
-    for extra in ({"step_adjustment": object(), "posture": None},
-                  {"step_adjustment": None, "posture": object()}):
-        assert native_update.bind(SimpleNamespace(**extra), 10, None) is None
+    stabilizer = SimpleNamespace(step_adjustment=object(), posture=None)
+    assert native_update.bind(stabilizer, 10, None) is None
+
+
+SOLE_TILT = {"sole_roll_gain": 0.5, "sole_pitch_gain": 0.3,
+             "sole_roll_feedforward_gain": 0.4, "sole_pitch_feedforward_gain": 0.2}
+
+
+def test_the_sole_tilt_compensation_is_compiled_bit_for_bit(shipped_plan, monkeypatch):
+    """The sole tilt compensation (feedback and feedforward, both axes) in the compiled
+    update: the step's walk into its single support (plan 0.7–1.0 s of 0.7–1.2 s) gives
+    the Python update's recordings bit for bit, and the compensation's state left at the
+    end is the Python one's (before: bind refused a stabilizer with it)."""
+    scenario, plan = shipped_plan(STEP)
+    scenario = replace(scenario, stabilizer=replace(scenario.stabilizer, enabled=True,
+                                                    **SOLE_TILT))
+    stop_s = 1.6
+    compiled, stab_c, _ = _walk(scenario, plan, stop_s, True, monkeypatch)
+    python, stab_py, _ = _walk(scenario, plan, stop_s, False, monkeypatch)
+    assert stab_c.posture is not None and stab_c._native is not None
+    assert stab_py._native is None
+    _assert_same_bits(compiled, python)
+    p_c, p_py = stab_c.posture, stab_py.posture
+    for name in ("offset_rad", "rate_rad_s", "tilt_rad"):
+        np.testing.assert_array_equal(getattr(p_c, name).view(np.int64),
+                                      getattr(p_py, name).view(np.int64), err_msg=name)
+    assert np.abs(p_c.offset_rad).max() > 1e-5  # the compensation ran: the test can fail
+    # its offsets are in the joints' reference: without it the recordings differ
+    off = replace(scenario, stabilizer=replace(scenario.stabilizer, **dict.fromkeys(
+        SOLE_TILT, 0.0)))
+    plain, stab_plain, _ = _walk(off, plan, stop_s, True, monkeypatch)
+    assert stab_plain.posture is None
+    assert not np.array_equal(plain["stabilizer.joint_offset_rad"],
+                              compiled["stabilizer.joint_offset_rad"])
