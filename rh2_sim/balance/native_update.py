@@ -1,7 +1,10 @@
 """The stabilizer's per-tick update in compiled C: the sensor reading (gather, noise, F/T
-centre of pressure), the estimate, the law, the joint offsets and, for a turning plan, the
-heading feedback — what :meth:`rh2_sim.balance.stabilizer.Stabilizer.update` does in
-Python, bit for bit (docs/performance.md §5, "The stabilized walk").
+centre of pressure), the estimate, the law, the joint offsets, the sole tilt compensation
+(:mod:`rh2_sim.balance.posture`: its measured tilt, lag and ankle offsets) and, for a
+turning plan, the heading feedback — what :meth:`rh2_sim.balance.stabilizer.Stabilizer.update`
+does in Python, bit for bit (docs/performance.md §5, "The stabilized walk"). The step
+adjustment (:mod:`rh2_sim.balance.step_adjustment`) is not here: with it on, :func:`bind`
+refuses and the Python update runs.
 
 Why: the Python update is some 100 µs of small numpy and float calls per control tick
 (≈ 0.3 of the tick's ``mj_step``); this is a few µs.
@@ -18,8 +21,10 @@ stops before them and Python computes them, on the few ticks after a landing). T
 ``numpy.einsum`` contractions are done in C in the order numpy's ``einsum`` sums them
 (its two-lane SIMD dot product on this build); :func:`_contractions_match` checks that on
 random data when the kernel is loaded, and the Python path is kept where it does not match
-(another numpy build or CPU). ``tests/balance/test_native_update.py`` checks a walk's
-recordings equal with and without the kernel.
+(another numpy build or CPU); the sole tilt compensation's two contractions have the
+estimator's and the law's shapes (``fij,j->fi``, ``fjc,nfc->nj``), so the same check covers
+them. ``tests/balance/test_native_update.py`` checks a walk's recordings equal with and
+without the kernel (with the sole tilt compensation too).
 
 Where no compiler is found or ``RH2_SIM_NATIVE=0`` is set, :func:`bind` returns ``None``
 and the stabilizer keeps its Python update (same numbers, slower).

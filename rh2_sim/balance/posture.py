@@ -34,6 +34,12 @@ on seeds 1–3); any pitch gain tried (0.3, 0.5) makes a landing of turn_left sl
 After the foot-orientation part of the ground reaction force control of Honda's
 stabilizer (Hirai et al. 1998: the ankles adjust the feet's orientation from the measured
 body inclination), on the measured state; per tick a few 3 × 3 and 3 × 12 products.
+
+In a fixed order, so the compiled stabilizer update (:mod:`rh2_sim.balance.native_update`)
+computes the same numbers bit for bit: J_f (θ_enc − θ_plan) and the ankle mapping's product
+are ``numpy.einsum`` contractions of the estimator's and the law's shapes (``fij,j->fi``,
+``fjc,nfc->nj``, whose summation order the kernel reproduces and checks); the rest is
+Python floats, sums left to right.
 """
 
 from __future__ import annotations
