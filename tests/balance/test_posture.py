@@ -18,8 +18,10 @@ from rh2_sim.balance.posture import (
     SoleTiltLinearisation,
     linearise_sole_tilt,
     measured_sole_tilt_rad,
+    sole_tilt_stiffness_n_m_per_rad,
 )
 from rh2_sim.planning import load_scenario, plan_gait
+from rh2_sim.robot.contact import STANDARD_GRAVITY_M_S2, ContactParams
 from rh2_sim.robot.registry import robot_entry
 
 N_J = 3
@@ -173,3 +175,59 @@ def test_each_axis_has_its_own_gain():
     assert law.tilt_rad[0, 1] == pytest.approx(0.01, rel=0.02)
     assert law.offset_rad[0, 0] == pytest.approx(0.5 * law.tilt_rad[0, 0], rel=1e-6)
     assert law.offset_rad[0, 1] == 0.0
+
+
+def test_a_soles_tilt_stiffness_is_its_four_corner_springs():
+    """K w² and K l², K = m g / (8 sink): four corners at ±l/2, ±w/2 of each of two soles;
+    for RH-2 (56 kg, 0.22 × 0.12 m, 0.75 mm sink) about 1318 and 4432 N·m/rad."""
+    contact = ContactParams()
+    k = 56.0 * STANDARD_GRAVITY_M_S2 / (8 * contact.sink_m)
+    roll, pitch = sole_tilt_stiffness_n_m_per_rad(56.0, 0.22, 0.12, contact)
+    # a tilt φ about x lifts the corners at ±w/2 by ∓φ w/2: moment 4 K (w/2)² φ
+    assert roll == pytest.approx(4 * k * 0.06 ** 2, rel=1e-12)
+    assert pitch == pytest.approx(4 * k * 0.11 ** 2, rel=1e-12)
+    assert roll == pytest.approx(1318.5, abs=0.5) and pitch == pytest.approx(4431.5, abs=0.5)
+    softer = sole_tilt_stiffness_n_m_per_rad(56.0, 0.22, 0.12, ContactParams(sink_m=0.0015))
+    assert softer[0] == pytest.approx(roll / 2, rel=1e-12)
+
+
+def test_the_plans_contact_tilt_is_the_stance_soles_moment_over_its_stiffness(step_plan):
+    """The paper's step: in its single support the right (stance) sole's planned tilt is
+    −F d_y / k_roll, +F d_x / k_pitch with F = m (g + c̈_z) and d the plan's ZMP relative
+    to the sole (yaw 0); the swing foot and the double supports get none."""
+    scenario, plan = step_plan
+    lin = linearise_sole_tilt(plan, "rh2", ("left_sole", "right_sole"),
+                              tuple(f"{s}_{j}" for s in ("left", "right") for j in (
+                                  "hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch",
+                                  "ankle_roll")),
+                              (scenario.robot.sole_length_m, scenario.robot.sole_width_m))
+    mass = float(pin.computeTotalMass(pin.Model(robot_entry("rh2").pinocchio_model())))
+    k_roll, k_pitch = sole_tilt_stiffness_n_m_per_rad(mass, scenario.robot.sole_length_m,
+                                                      scenario.robot.sole_width_m)
+    single = lin.on_ground.sum(axis=1) == 1
+    stance = single & lin.on_ground[:, 1]
+    assert stance.sum() > 100 and not (single & lin.on_ground[:, 0]).any()  # right stance
+    force = mass * (STANDARD_GRAVITY_M_S2 + plan.com_acceleration_m_per_s2[:, 2])
+    d = plan.zmp_m - plan.right_sole_m[:, :2]
+    np.testing.assert_allclose(lin.planned_tilt_rad[stance, 1, 0],
+                               -force[stance] * d[stance, 1] / k_roll, rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(lin.planned_tilt_rad[stance, 1, 1],
+                               force[stance] * d[stance, 0] / k_pitch, rtol=1e-9, atol=1e-15)
+    assert np.abs(lin.planned_tilt_rad[stance, 1]).max() > 1e-3  # the plan's ZMP is off centre
+    assert np.all(lin.planned_tilt_rad[~stance] == 0.0)
+    assert np.all(lin.planned_tilt_rad[:, 0] == 0.0)
+
+
+def test_the_feedforward_follows_the_plans_tilt_without_a_measurement():
+    """Feedforward only (measured-tilt gains 0): the stance ankle's correction goes to g_ff
+    times the plan's tilt through the lag, whatever the IMU reads; a foot the plan has no
+    tilt for returns to zero."""
+    lin = _synthetic(ground=(True, False), planned_tilt=((0.004, -0.002), (0.0, 0.0)))
+    law = SoleTiltCompensation(lin, (0.0, 0.0), 0.02, 0.05, 0.0024, feedforward_gain=(0.5, 0.25))
+    for _ in range(200):  # 24 τ
+        law.step(0, np.zeros(N_J), _quat_wxyz((1, 0, 0), 0.03), np.array([500.0, 0.0]))
+    np.testing.assert_allclose(law.offset_rad[0], (0.5 * 0.004, 0.25 * -0.002), rtol=1e-6)
+    assert np.all(law.offset_rad[1] == 0.0)
+    off = SoleTiltCompensation(lin, (0.0, 0.0), 0.02, 0.05, 0.0024)
+    off.step(0, np.zeros(N_J), _quat_wxyz((1, 0, 0), 0.03), np.array([500.0, 0.0]))
+    assert np.all(off.offset_rad == 0.0)  # the default: no feedforward
