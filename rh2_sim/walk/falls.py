@@ -20,13 +20,22 @@ class FallCriteria:
     max_trunk_tilt_rad: float = np.radians(10.0)
     """Trunk z axis further than this from the vertical [rad]."""
     max_stance_slip_m: float = 0.005
-    """A sole the plan keeps on the ground moving horizontally more than this from where
-    it was at the start of that stance [m] (``a few millimetres``)."""
+    """A sole the plan keeps on the ground sliding horizontally more than this on the floor
+    [m] (``a few millimetres``): its displacement, while it carries at least
+    ``min_stance_force_n``, from where it was at the first such tick of that stance."""
+    min_stance_force_n: float = 50.0
+    """Floor normal force [N] from which a stance sole counts as standing on the floor: a
+    foot still in the air after its planned touchdown (a late landing), or already
+    unloaded before its planned lift-off, is not sliding; 0 counts every tick of the
+    plan's stance (the detector before this threshold)."""
 
     def __post_init__(self) -> None:
         for name in ("max_trunk_tilt_rad", "max_stance_slip_m"):
             if not getattr(self, name) > 0:
                 raise ParameterError(name, getattr(self, name), "a number > 0")
+        if not self.min_stance_force_n >= 0:
+            raise ParameterError("min_stance_force_n", self.min_stance_force_n,
+                                 "a force >= 0 N")
 
 
 @dataclass(frozen=True)
@@ -47,14 +56,18 @@ class FallReport:
                 f"{self.value:.4g} (limit {self.limit:.4g})")
 
 
-def _slip(sole_m: np.ndarray, stance: np.ndarray) -> np.ndarray:
-    """Horizontal distance of a stance sole from its position at the start of that stance
-    [m], shape (n_tick,) (0 outside stance)."""
+def _slip(sole_m: np.ndarray, stance: np.ndarray, normal_force_n: np.ndarray,
+          min_force_n: float) -> np.ndarray:
+    """Horizontal distance [m] of a stance sole, at the ticks it carries at least
+    ``min_force_n`` [N], from its position at the first such tick of that stance, shape
+    (n_tick,) (0 outside stance and while it carries less)."""
     slip = np.zeros(len(sole_m))
     anchor = None
     for k in range(len(sole_m)):
         if not stance[k]:
             anchor = None
+            continue
+        if not normal_force_n[k] >= min_force_n:
             continue
         if anchor is None:
             anchor = sole_m[k, :2]
@@ -80,7 +93,8 @@ def detect_fall(time_s: np.ndarray, bodies: BodyRecording, stance: dict[str, np.
         events.append((k, bodies.body_names[b - 1], "floor contact (not a sole) [-]", 1.0, 0.0))
     slips = {}
     for side in ("left", "right"):
-        slip = _slip(bodies.sole_m(side), np.asarray(stance[side], dtype=bool))
+        slip = _slip(bodies.sole_m(side), np.asarray(stance[side], dtype=bool),
+                     bodies.normal_force_n(side), criteria.min_stance_force_n)
         slips[side] = float(slip.max())
         bad = np.flatnonzero(slip > criteria.max_stance_slip_m)
         if bad.size:
