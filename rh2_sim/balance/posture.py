@@ -1,6 +1,8 @@
 """Sole tilt compensation: in single support the stance ankle turns the leg back towards
 upright when the loaded sole tilts on the compliant contact (``[stabilizer]
-sole_roll_gain``, ``sole_pitch_gain``; off by default).
+sole_roll_gain``, ``sole_pitch_gain``), and in advance by the tilt the plan's own wrench
+gives it there (``sole_roll_feedforward_gain``, ``sole_pitch_feedforward_gain``); off by
+default and in every shipped gait.
 
 The plan assumes a rigid floor. On the soft contact a loaded sole rolls and pitches under
 its CoP's moment, and the position-controlled robot above it turns with it as one rigid
@@ -18,18 +20,25 @@ u_y − u_y,plan and pitch −(u_x − u_x,plan) [rad] about its own axes (φ_f)
 correction δφ_f (the sole's roll and pitch relative to the shank, the same joint mapping
 H_f as the ankle CoP admittance) follows, through a first-order lag of time constant τ,
 
-    δφ̇_f = (g φ_f − δφ_f)/τ   for the plan's single-support stance sole carrying
-                               ≥ SOLE_TILT_MIN_FORCE_N,
-    δφ̇_f = −δφ_f/τ            otherwise (swing, landing, double support),
+    δφ̇_f = (g_ff φ_plan,f + g φ_f − δφ_f)/τ   for the plan's single-support stance sole
+                                             (its g φ_f part while it carries
+                                             ≥ SOLE_TILT_MIN_FORCE_N),
+    δφ̇_f = −δφ_f/τ                          otherwise (swing, landing, double support),
+
+φ_plan,f the plan's stance sole tilt on the nominal contact (:func:`planned_sole_tilt_rad`:
+the plan's vertical force at its ZMP over the sole's four corner springs,
+:func:`sole_tilt_stiffness_n_m_per_rad`), which needs no measurement;
 
 |δφ_f| ≤ max_sole_tilt_offset_rad: the shank turns back towards its planned orientation in
 the world while the sole lies tilted on the floor (the measured tilt does not depend on
 the correction itself: the IMU and the encoders both see the ankle move); g = (g_roll,
 g_pitch) per axis. A unit g makes the rocking worse: turning the body back over the ankle
 takes an ankle torque that tilts the sole further, and the rocking on the contact spring
-loses its damping. g_roll = 0.5 keeps the shipped walks' targets on seed 0 (not turn_left's
-on seeds 1–3); any pitch gain tried (0.3, 0.5) makes a landing of turn_left slide
-(docs/walking.md).
+loses its damping. g_roll = 0.5 alone kept the straight walks' targets on seed 0 (not
+turn_left's on seeds 1–3); any pitch gain tried (0.3, 0.5) makes a landing of turn_left
+slide; g_roll = 0.6 with g_ff,roll = 0.4 (and a slower CoM–ZMP law) halves walk_forward's
+DCM error under the model errors but makes it fall more often under actuator spread, so
+no shipped gait turns it on (docs/walking.md).
 
 After the foot-orientation part of the ground reaction force control of Honda's
 stabilizer (Hirai et al. 1998: the ankles adjust the feet's orientation from the measured

@@ -94,8 +94,9 @@ class StabilizerParams:
     """g_roll: fraction of the plan's single-support stance sole's measured roll on the
     compliant contact (IMU and encoders) that its ankle turns back, so the leg above keeps
     nearer its planned orientation [-]; 0 (the default): off (rh2_sim/balance/posture.py;
-    0.5 keeps the shipped walks' targets on seed 0 but not turn_left's on seeds 1-3; 1
-    makes the rocking worse)."""
+    0.5 alone broke turn_left's targets on seeds 1-3; 1 makes the rocking worse; 0.6 with
+    sole_roll_feedforward_gain 0.4 halves walk_forward's DCM error under model errors but
+    makes it fall more under actuator spread, docs/walking.md)."""
     sole_pitch_gain: float = 0.0
     """g_pitch: the same for the sole's pitch [-]; 0 (the default): off (with it at 0.3 or
     0.5 a landing of turn_left slides past the fall detector's 5 mm)."""

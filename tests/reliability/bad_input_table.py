@@ -168,6 +168,7 @@ FILES: dict[str, str | bytes] = {
     "stab_sole_roll_gain_high": "[stabilizer]\nsole_roll_gain = 3.0\n",
     "stab_sole_tilt_time_zero": "[stabilizer]\nsole_tilt_time_s = 0.0\n",
     "stab_sole_tilt_max_nan": "[stabilizer]\nmax_sole_tilt_offset_rad = nan\n",
+    "stab_sole_feedforward_negative": "[stabilizer]\nsole_roll_feedforward_gain = -0.1\n",
 }
 
 _FAST = ["--duration", "0.01", "--pre-roll", "0"]
@@ -676,6 +677,8 @@ BAD_INPUTS: list[tuple[str, list[str], str, int]] = [
      "stabilizer.sole_tilt_time_s = 0.0 is invalid; allowed: a number in [0.005, 1]", 2),
     ("walk: a NaN sole tilt limit", ["walk", "{stab_sole_tilt_max_nan}"],
      "stabilizer.max_sole_tilt_offset_rad = nan is invalid; allowed: a finite real number", 2),
+    ("walk: a negative sole tilt feedforward gain", ["walk", "{stab_sole_feedforward_negative}"],
+     "stabilizer.sole_roll_feedforward_gain = -0.1 is invalid; allowed: a number in [0, 2]", 2),
 ]
 """(id, command line, text of the one-line message, exit status)."""
 
