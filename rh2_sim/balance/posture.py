@@ -62,6 +62,7 @@ import pinocchio as pin
 from rh2_sim.balance.estimator import rotation_wxyz
 from rh2_sim.balance.linearisation import pinocchio_joints
 from rh2_sim.planning.gait_plan import GaitPlan
+from rh2_sim.planning.multibody_zmp import multibody_zmp_m
 from rh2_sim.robot.contact import STANDARD_GRAVITY_M_S2, ContactParams
 
 __all__ = ["SOLE_TILT_MIN_FORCE_N", "SoleTiltCompensation", "SoleTiltLinearisation",
@@ -119,13 +120,15 @@ def sole_tilt_stiffness_n_m_per_rad(mass_kg: float, sole_length_m: float,
 
 
 def planned_sole_tilt_rad(plan: GaitPlan, sole_yaw_rad: np.ndarray, mass_kg: float,
-                          stiffness_n_m_per_rad: tuple[float, float]) -> np.ndarray:
+                          stiffness_n_m_per_rad: tuple[float, float],
+                          zmp_m: np.ndarray | None = None) -> np.ndarray:
     """Per plan sample and foot, the (roll, pitch) [rad] of the plan's single-support
     stance sole on a compliant contact of (roll, pitch) stiffness ``stiffness_n_m_per_rad``
-    under the plan's wrench: the vertical force F = m (g + c̈_z) at the plan's ZMP, d its
-    offset from the sole's centre in the sole frame (yaw ``sole_yaw_rad`` (n_s, 2)): roll
-    −F d_y / k_roll (the sole's side under the ZMP sinks), pitch +F d_x / k_pitch; zero for
-    the swing foot and in double support (n_s, 2, 2)."""
+    under the plan's wrench: the vertical force F = m (g + c̈_z) at the ZMP ``zmp_m``
+    (n_s, 2) [m] (default the plan's cart-table ZMP; :func:`linearise_sole_tilt` gives the
+    whole-body one), d its offset from the sole's centre in the sole frame (yaw
+    ``sole_yaw_rad`` (n_s, 2)): roll −F d_y / k_roll (the sole's side under the ZMP sinks),
+    pitch +F d_x / k_pitch; zero for the swing foot and in double support (n_s, 2, 2)."""
     phase = np.asarray(plan.phase)
     ground = np.stack([plan.gait.on_ground(f)[phase] for f in _FEET], axis=1)
     single = ground.sum(axis=1) == 1
@@ -133,7 +136,7 @@ def planned_sole_tilt_rad(plan: GaitPlan, sole_yaw_rad: np.ndarray, mass_kg: flo
     out = np.zeros((plan.n_samples, 2, 2))
     k_roll, k_pitch = stiffness_n_m_per_rad
     for f, sole in enumerate((plan.left_sole_m, plan.right_sole_m)):
-        d = np.asarray(plan.zmp_m) - np.asarray(sole)[:, :2]
+        d = np.asarray(plan.zmp_m if zmp_m is None else zmp_m) - np.asarray(sole)[:, :2]
         c, s = np.cos(sole_yaw_rad[:, f]), np.sin(sole_yaw_rad[:, f])
         dx, dy = c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]
         stance = single & ground[:, f]
@@ -170,8 +173,13 @@ def linearise_sole_tilt(plan: GaitPlan, robot: str, sole_frames: tuple[str, str]
     phase = np.asarray(plan.phase)
     ground = np.stack([plan.gait.on_ground(f)[phase] for f in _FEET], axis=1)
     mass = float(pin.computeTotalMass(model))
+    # the CoP the plan's whole motion asks of the floor (its swing leg and trunk included),
+    # not the cart-table ZMP, which the planner shifts to make it so
+    zmp = multibody_zmp_m(model, np.asarray(plan.configuration, dtype=float),
+                          np.asarray(plan.generalized_velocity, dtype=float),
+                          np.asarray(plan.generalized_acceleration, dtype=float))
     tilt = planned_sole_tilt_rad(plan, yaw, mass, sole_tilt_stiffness_n_m_per_rad(
-        mass, float(sole_size_m[0]), float(sole_size_m[1])))
+        mass, float(sole_size_m[0]), float(sole_size_m[1])), zmp)
     return SoleTiltLinearisation(tuple(joint_names),
                                  np.asarray(plan.configuration)[:, qj].copy(), rot, jac, up,
                                  ground, tilt)

@@ -21,6 +21,7 @@ from rh2_sim.balance.posture import (
     sole_tilt_stiffness_n_m_per_rad,
 )
 from rh2_sim.planning import load_scenario, plan_gait
+from rh2_sim.planning.multibody_zmp import multibody_zmp_m
 from rh2_sim.robot.contact import STANDARD_GRAVITY_M_S2, ContactParams
 from rh2_sim.robot.registry import robot_entry
 
@@ -193,8 +194,9 @@ def test_a_soles_tilt_stiffness_is_its_four_corner_springs():
 
 def test_the_plans_contact_tilt_is_the_stance_soles_moment_over_its_stiffness(step_plan):
     """The paper's step: in its single support the right (stance) sole's planned tilt is
-    −F d_y / k_roll, +F d_x / k_pitch with F = m (g + c̈_z) and d the plan's ZMP relative
-    to the sole (yaw 0); the swing foot and the double supports get none."""
+    −F d_y / k_roll, +F d_x / k_pitch with F = m (g + c̈_z) and d the plan's whole-body ZMP
+    (Pinocchio's RNEA of the planned motion) relative to the sole (yaw 0); the swing foot
+    and the double supports get none."""
     scenario, plan = step_plan
     lin = linearise_sole_tilt(plan, "rh2", ("left_sole", "right_sole"),
                               tuple(f"{s}_{j}" for s in ("left", "right") for j in (
@@ -208,7 +210,10 @@ def test_the_plans_contact_tilt_is_the_stance_soles_moment_over_its_stiffness(st
     stance = single & lin.on_ground[:, 1]
     assert stance.sum() > 100 and not (single & lin.on_ground[:, 0]).any()  # right stance
     force = mass * (STANDARD_GRAVITY_M_S2 + plan.com_acceleration_m_per_s2[:, 2])
-    d = plan.zmp_m - plan.right_sole_m[:, :2]
+    model = pin.Model(robot_entry("rh2").pinocchio_model())
+    zmp = multibody_zmp_m(model, np.asarray(plan.configuration), np.asarray(
+        plan.generalized_velocity), np.asarray(plan.generalized_acceleration))
+    d = zmp - plan.right_sole_m[:, :2]
     np.testing.assert_allclose(lin.planned_tilt_rad[stance, 1, 0],
                                -force[stance] * d[stance, 1] / k_roll, rtol=1e-9, atol=1e-15)
     np.testing.assert_allclose(lin.planned_tilt_rad[stance, 1, 1],
