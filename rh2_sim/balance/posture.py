@@ -119,24 +119,29 @@ def sole_tilt_stiffness_n_m_per_rad(mass_kg: float, sole_length_m: float,
     return k * sole_width_m ** 2, k * sole_length_m ** 2
 
 
+def _on_ground(plan: GaitPlan) -> np.ndarray:
+    """Whether the plan keeps each sole on the ground, (n_s, 2 feet) [bool]."""
+    phase = np.asarray(plan.phase)
+    return np.stack([plan.gait.on_ground(f)[phase] for f in _FEET], axis=1)
+
+
 def planned_sole_tilt_rad(plan: GaitPlan, sole_yaw_rad: np.ndarray, mass_kg: float,
                           stiffness_n_m_per_rad: tuple[float, float],
-                          zmp_m: np.ndarray | None = None) -> np.ndarray:
+                          zmp_m: np.ndarray) -> np.ndarray:
     """Per plan sample and foot, the (roll, pitch) [rad] of the plan's single-support
     stance sole on a compliant contact of (roll, pitch) stiffness ``stiffness_n_m_per_rad``
     under the plan's wrench: the vertical force F = m (g + c̈_z) at the ZMP ``zmp_m``
-    (n_s, 2) [m] (default the plan's cart-table ZMP; :func:`linearise_sole_tilt` gives the
-    whole-body one), d its offset from the sole's centre in the sole frame (yaw
-    ``sole_yaw_rad`` (n_s, 2)): roll −F d_y / k_roll (the sole's side under the ZMP sinks),
-    pitch +F d_x / k_pitch; zero for the swing foot and in double support (n_s, 2, 2)."""
-    phase = np.asarray(plan.phase)
-    ground = np.stack([plan.gait.on_ground(f)[phase] for f in _FEET], axis=1)
+    (n_s, 2) [m] (:func:`linearise_sole_tilt` gives the whole-body one), d its offset from
+    the sole's centre in the sole frame (yaw ``sole_yaw_rad`` (n_s, 2)): roll
+    −F d_y / k_roll (the sole's side under the ZMP sinks), pitch +F d_x / k_pitch; zero for
+    the swing foot and in double support (n_s, 2, 2)."""
+    ground = _on_ground(plan)
     single = ground.sum(axis=1) == 1
     force = mass_kg * (STANDARD_GRAVITY_M_S2 + np.asarray(plan.com_acceleration_m_per_s2)[:, 2])
     out = np.zeros((plan.n_samples, 2, 2))
     k_roll, k_pitch = stiffness_n_m_per_rad
     for f, sole in enumerate((plan.left_sole_m, plan.right_sole_m)):
-        d = np.asarray(plan.zmp_m if zmp_m is None else zmp_m) - np.asarray(sole)[:, :2]
+        d = np.asarray(zmp_m) - np.asarray(sole)[:, :2]
         c, s = np.cos(sole_yaw_rad[:, f]), np.sin(sole_yaw_rad[:, f])
         dx, dy = c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]
         stance = single & ground[:, f]
@@ -146,8 +151,7 @@ def planned_sole_tilt_rad(plan: GaitPlan, sole_yaw_rad: np.ndarray, mass_kg: flo
 
 
 def linearise_sole_tilt(plan: GaitPlan, robot: str, sole_frames: tuple[str, str],
-                        joint_names: tuple[str, ...],
-                        sole_size_m: tuple[float, float] = (0.22, 0.12)
+                        joint_names: tuple[str, ...], sole_size_m: tuple[float, float]
                         ) -> SoleTiltLinearisation:
     """R_ts, J_f, the planned up vectors and the planned contact tilts of ``plan`` (robot
     ``robot``, soles ``sole_frames`` = (left, right), of (length, width) ``sole_size_m``)
@@ -170,8 +174,7 @@ def linearise_sole_tilt(plan: GaitPlan, robot: str, sole_frames: tuple[str, str]
             world = base @ r
             up[s, f] = world.T[:, 2]
             yaw[s, f] = math.atan2(world[1, 0], world[0, 0])
-    phase = np.asarray(plan.phase)
-    ground = np.stack([plan.gait.on_ground(f)[phase] for f in _FEET], axis=1)
+    ground = _on_ground(plan)
     mass = float(pin.computeTotalMass(model))
     # the CoP the plan's whole motion asks of the floor (its swing leg and trunk included),
     # not the cart-table ZMP, which the planner shifts to make it so

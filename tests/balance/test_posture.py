@@ -83,7 +83,8 @@ def test_measured_tilt_matches_pinocchios_kinematics(step_plan):
     model = pin.Model(robot_entry("rh2").pinocchio_model())
     data = model.createData()
     names = tuple(model.names[j] for j in range(2, model.njoints))
-    lin = linearise_sole_tilt(plan, "rh2", ("left_sole", "right_sole"), names)
+    lin = linearise_sole_tilt(plan, "rh2", ("left_sole", "right_sole"), names,
+                              (scenario.robot.sole_length_m, scenario.robot.sole_width_m))
     s = plan.n_samples // 2
     rng = np.random.default_rng(1)
     dq = rng.normal(0.0, 2e-3, len(names))
