@@ -167,6 +167,16 @@ static double pair(double p0, double p1)  /* einsum_dot of two terms, without th
     return (p0 + 0.0) + (p1 + 0.0);
 }
 
+/* joint j of einsum("fjc,nfc->nj", H, Y) for one row Y (2 feet, 2): the ankle mapping H
+   (2, nj, 2) of one plan sample */
+static double ankle_dot(const double* H, const double* Y, int64_t nj, int64_t j)
+{
+    const double* h0 = H + 2 * j;
+    const double* h1 = H + 2 * nj + 2 * j;
+    double e2 = 0.0 + pair(h0[0] * Y[0], h0[1] * Y[1]);
+    return e2 + pair(h1[0] * Y[2], h1[1] * Y[3]);
+}
+
 /* einsum("fa,faj->j", c, S): per output, c[f, a] * S[f, a, j] added in (f, a) order */
 static void einsum_sole(const double* c, const double* S, int64_t nj, double* out)
 {
@@ -201,13 +211,8 @@ void rh2_stab_contractions(int64_t nj, const double* J, const double* v, const d
     for (int n = 0; n < 2; ++n)
         for (int64_t j = 0; j < nj; ++j) {                                        /* jc,nc->nj */
             double e1 = 0.0 + pair(g[2 * j] * X[2 * n], g[2 * j + 1] * X[2 * n + 1]);
-            const double* h0 = h + 2 * j;
-            const double* h1 = h + 2 * nj + 2 * j;
-            const double* y = Y + 4 * n;
-            double e2 = 0.0 + pair(h0[0] * y[0], h0[1] * y[1]);                 /* fjc,nfc->nj */
-            e2 = e2 + pair(h1[0] * y[2], h1[1] * y[3]);
             out[0] = e1;
-            out[2 * nj] = e2;
+            out[2 * nj] = ankle_dot(h, Y + 4 * n, nj, j);                          /* fjc,nfc->nj */
             ++out;
         }
     out += 2 * nj;
@@ -554,11 +559,7 @@ int64_t rh2_stab_tick(rh2_stab* p, int64_t k, double t)
         double* out = n == 0 ? p->offset : p->rate;
         for (int64_t j = 0; j < nj; ++j) {
             double e1 = 0.0 + pair(G[2 * j] * X0, G[2 * j + 1] * X1);
-            const double* h0 = H + 2 * j;
-            const double* h1 = H + 2 * nj + 2 * j;
-            double e2 = 0.0 + pair(h0[0] * Y[0], h0[1] * Y[1]);
-            e2 = e2 + pair(h1[0] * Y[2], h1[1] * Y[3]);
-            out[j] = e1 + e2;
+            out[j] = e1 + ankle_dot(H, Y, nj, j);
         }
     }
     if (p->posture) {  /* the stance sole's measured tilt, at its ankle: H (offset, rate) */
@@ -566,13 +567,7 @@ int64_t rh2_stab_tick(rh2_stab* p, int64_t k, double t)
         for (int n = 0; n < 2; ++n) {
             const double* Y = p->p_state + 4 * n;
             double* out = n == 0 ? p->offset : p->rate;
-            for (int64_t j = 0; j < nj; ++j) {
-                const double* h0 = H + 2 * j;
-                const double* h1 = H + 2 * nj + 2 * j;
-                double e2 = 0.0 + pair(h0[0] * Y[0], h0[1] * Y[1]);
-                e2 = e2 + pair(h1[0] * Y[2], h1[1] * Y[3]);
-                out[j] = out[j] + e2;
-            }
+            for (int64_t j = 0; j < nj; ++j) out[j] = out[j] + ankle_dot(H, Y, nj, j);
         }
     }
     if (p->kf > 0 && correct) {
