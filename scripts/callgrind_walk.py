@@ -29,7 +29,7 @@ def main() -> None:
     ap.add_argument("--controller", default="ipid")
     args = ap.parse_args()
     import bench
-    from callgrind_walk_physics import _counted_closed_loop, _helper, _totals
+    from callgrind_walk_physics import _count_bare, _counted_closed_loop, _dumps, _helper
 
     import rh2_sim.walk.run as walk_run
     from rh2_sim.walk import WalkConfig
@@ -40,13 +40,9 @@ def main() -> None:
         with _counted_closed_loop(lib, ["walk"]):
             result = walk_run.run_walk(WalkConfig(scenario=scenario,
                                                   controller=args.controller), plan)
-        lib.cg_on()
-        bench._bare(result, plan)
-        lib.cg_off(b"bare")
-    counts = _totals(args.out)
-    if len(counts) < 2:
-        print("no callgrind dumps found: run under valgrind --tool=callgrind "
-              "--instr-atstart=no --callgrind-out-file=FILE")
+        _count_bare(lib, result, plan)
+    counts = _dumps(args.out, ("walk", "bare"))
+    if counts is None:
         return
     w, b = counts["walk"], counts["bare"]
     ticks = result.time_s.size

@@ -79,6 +79,26 @@ def _totals(out_file: str) -> dict[str, int]:
     return found
 
 
+def _count_bare(lib: ctypes.CDLL, result, plan) -> None:
+    """Count ``bench._bare`` (plain ``mj_step`` on ``result``'s model) as the dump "bare"."""
+    import bench
+
+    lib.cg_on()
+    bench._bare(result, plan)
+    lib.cg_off(b"bare")
+
+
+def _dumps(out_file: str, labels: tuple[str, ...]) -> dict[str, int] | None:
+    """The counts of ``labels`` from the dumps of ``out_file`` (:func:`_totals`), or None
+    (and a line saying how to run the script) when valgrind wrote none of them."""
+    counts = _totals(out_file)
+    if not all(name in counts for name in labels):
+        print("no callgrind dumps found: run under valgrind --tool=callgrind "
+              "--instr-atstart=no --callgrind-out-file=FILE")
+        return None
+    return counts
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("out", help="valgrind's --callgrind-out-file (the dumps are OUT.1 ...)")
@@ -96,13 +116,9 @@ def main() -> None:
             result = walk_run.run_walk(bench.realistic_config(scenario), plan)
             label[0] = "walk"
             walk_run.run_walk(WalkConfig(scenario=scenario), plan)
-        lib.cg_on()
-        bench._bare(result, plan)
-        lib.cg_off(b"bare")
-    counts = _totals(args.out)
-    if len(counts) < 3:
-        print("no callgrind dumps found: run under valgrind --tool=callgrind "
-              "--instr-atstart=no --callgrind-out-file=FILE")
+        _count_bare(lib, result, plan)
+    counts = _dumps(args.out, ("realistic", "walk", "bare"))
+    if counts is None:
         return
     r, w, b = counts["realistic"], counts["walk"], counts["bare"]
     print(f"instructions: realistic {r:.4g}, walk {w:.4g}, bare {b:.4g}; "
