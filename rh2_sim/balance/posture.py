@@ -2,7 +2,7 @@
 upright when the loaded sole tilts on the compliant contact (``[stabilizer]
 sole_roll_gain``, ``sole_pitch_gain``), and in advance by the tilt the plan's own wrench
 gives it there (``sole_roll_feedforward_gain``, ``sole_pitch_feedforward_gain``); off by
-default and in every shipped gait.
+default; ``gaits/walk_forward.toml`` turns on the roll feedforward (0.8).
 
 The plan assumes a rigid floor. On the soft contact a loaded sole rolls and pitches under
 its CoP's moment, and the position-controlled robot above it turns with it as one rigid
@@ -36,9 +36,11 @@ g_pitch) per axis. A unit g makes the rocking worse: turning the body back over 
 takes an ankle torque that tilts the sole further, and the rocking on the contact spring
 loses its damping. g_roll = 0.5 alone kept the straight walks' targets on seed 0 (not
 turn_left's on seeds 1–3); any pitch gain tried (0.3, 0.5) makes a landing of turn_left
-slide; g_roll = 0.6 with g_ff,roll = 0.4 (and a slower CoM–ZMP law) halves walk_forward's
-DCM error under the model errors but makes it fall more often under actuator spread, so
-no shipped gait turns it on (docs/walking.md).
+slide. walk_forward.toml sets g_ff,roll = 0.8 alone (τ 0.05 s, a slower CoM–ZMP law and a
+longer landing consistency): its DCM error under the model errors falls to 0.45 of the
+replay's, and it falls no more often under actuator spread than without; with the
+landing consistency's default window the compensated walk fell more often
+(docs/walking.md).
 
 After the foot-orientation part of the ground reaction force control of Honda's
 stabilizer (Hirai et al. 1998: the ankles adjust the feet's orientation from the measured

@@ -95,8 +95,9 @@ class StabilizerParams:
     compliant contact (IMU and encoders) that its ankle turns back, so the leg above keeps
     nearer its planned orientation [-]; 0 (the default): off (rh2_sim/balance/posture.py;
     0.5 alone broke turn_left's targets on seeds 1-3; 1 makes the rocking worse; 0.6 with
-    sole_roll_feedforward_gain 0.4 halves walk_forward's DCM error under model errors but
-    makes it fall more under actuator spread, docs/walking.md)."""
+    sole_roll_feedforward_gain 0.4 halves walk_forward's DCM error under model errors but,
+    with the default landing_absorb_window_s, makes it fall more under actuator spread,
+    docs/walking.md)."""
     sole_pitch_gain: float = 0.0
     """g_pitch: the same for the sole's pitch [-]; 0 (the default): off (with it at 0.3 or
     0.5 a landing of turn_left slides past the fall detector's 5 mm)."""
@@ -104,7 +105,7 @@ class StabilizerParams:
     """g_ff,roll: fraction of the plan's single-support stance sole's predicted roll on the
     nominal compliant contact (the plan's ZMP and vertical force on the sole's corner
     springs, no measurement) that its ankle turns back in advance [-]; 0 (the default):
-    off (rh2_sim/balance/posture.py)."""
+    off (rh2_sim/balance/posture.py); gaits/walk_forward.toml sets 0.8."""
     sole_pitch_feedforward_gain: float = 0.0
     """g_ff,pitch: the same for the sole's pitch [-]; 0 (the default): off."""
     sole_tilt_time_s: float = 0.02
