@@ -1,5 +1,6 @@
-"""scripts/dcm_model_errors.py's pure parts: the DCM error statistics over a window, the
-case names and the refused options (no walk is simulated here)."""
+"""scripts/dcm_model_errors.py: its pure parts (the DCM error statistics over a window, the
+case names, the refused options) and, in two 2.7 s walks, issue 13's DCM target on the
+shipped walk_forward."""
 
 from __future__ import annotations
 
@@ -85,3 +86,22 @@ def test_bad_stabilizer_key_refused_before_any_walk(dme, setting, needle, capsys
     assert dme.main(["--set", setting]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and needle in err
+
+
+def test_the_shipped_walk_forward_halves_the_dcm_error_under_the_model_errors(dme):
+    """Issue 13's target on gaits/walk_forward.toml as shipped: under the four model errors
+    the stabilizer's estimated DCM error over t = 0.6–2.7 s is at most half the replay's
+    (two walks of 2.7 s on one plan; the file before its sole roll feedforward gave 0.71)."""
+    from rh2_sim.planning import plan_gait
+
+    gait = SCRIPT.parents[1] / "gaits" / "walk_forward.toml"
+    args = dme.parse_args(["--gait", str(gait), "--cases", "replay,stabilizer"])
+    scenario, cases = dme._scenarios(args)
+    plan = plan_gait(scenario)
+    rms = {}
+    for case, (_variant, on, sc) in cases.items():
+        result, dcm = dme.run_case(sc, plan, on, args.stop_s)
+        assert dme.fall_text(result) == "no", case
+        rms[case] = dme.dcm_statistics(result.time_s, dcm, args.start_s, args.stop_s)["rms_m"]
+    assert rms["errors-off"] > 0.005  # the replay's error is millimetres, not noise
+    assert rms["errors-on"] <= 0.5 * rms["errors-off"]
