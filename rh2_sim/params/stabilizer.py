@@ -59,7 +59,8 @@ class StabilizerParams:
     relative pose (x, y, yaw) [s]."""
     landing_absorb_window_s: float = 0.15
     """How long after its planned touchdown a landing foot's reference follows the soles'
-    measured relative pose [s]; 0: never."""
+    measured relative pose [s]; 0: never (gaits/walk_forward.toml: 0.25, with its sole roll
+    feedforward)."""
     landing_contact_force_n: float = 50.0
     """Ankle F/T normal force that marks a touchdown before the planned one (in the last
     fifth of the swing) [N]."""
