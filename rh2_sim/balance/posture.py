@@ -64,7 +64,6 @@ import pinocchio as pin
 from rh2_sim.balance.estimator import rotation_wxyz
 from rh2_sim.balance.linearisation import pinocchio_joints
 from rh2_sim.planning.gait_plan import GaitPlan
-from rh2_sim.planning.multibody_zmp import multibody_zmp_m
 from rh2_sim.robot.contact import STANDARD_GRAVITY_M_S2, ContactParams
 
 __all__ = ["SOLE_TILT_MIN_FORCE_N", "SoleTiltCompensation", "SoleTiltLinearisation",
@@ -133,8 +132,9 @@ def planned_sole_tilt_rad(plan: GaitPlan, sole_yaw_rad: np.ndarray, mass_kg: flo
     """Per plan sample and foot, the (roll, pitch) [rad] of the plan's single-support
     stance sole on a compliant contact of (roll, pitch) stiffness ``stiffness_n_m_per_rad``
     under the plan's wrench: the vertical force F = m (g + c̈_z) at the ZMP ``zmp_m``
-    (n_s, 2) [m] (:func:`linearise_sole_tilt` gives the whole-body one), d its offset from
-    the sole's centre in the sole frame (yaw ``sole_yaw_rad`` (n_s, 2)): roll
+    (n_s, 2) [m] (:func:`linearise_sole_tilt` gives the plan's whole-body one,
+    ``plan.whole_body_zmp_m``), d its offset from the sole's centre in the sole frame (yaw
+    ``sole_yaw_rad`` (n_s, 2)): roll
     −F d_y / k_roll (the sole's side under the ZMP sinks), pitch +F d_x / k_pitch; zero for
     the swing foot and in double support (n_s, 2, 2)."""
     ground = _on_ground(plan)
@@ -180,11 +180,8 @@ def linearise_sole_tilt(plan: GaitPlan, robot: str, sole_frames: tuple[str, str]
     mass = float(pin.computeTotalMass(model))
     # the CoP the plan's whole motion asks of the floor (its swing leg and trunk included),
     # not the cart-table ZMP, which the planner shifts to make it so
-    zmp = multibody_zmp_m(model, np.asarray(plan.configuration, dtype=float),
-                          np.asarray(plan.generalized_velocity, dtype=float),
-                          np.asarray(plan.generalized_acceleration, dtype=float))
     tilt = planned_sole_tilt_rad(plan, yaw, mass, sole_tilt_stiffness_n_m_per_rad(
-        mass, float(sole_size_m[0]), float(sole_size_m[1])), zmp)
+        mass, float(sole_size_m[0]), float(sole_size_m[1])), plan.whole_body_zmp_m)
     return SoleTiltLinearisation(tuple(joint_names),
                                  np.asarray(plan.configuration)[:, qj].copy(), rot, jac, up,
                                  ground, tilt)

@@ -41,6 +41,9 @@ PLAN_ARRAYS: dict[str, ArraySpec] = {
     "zmp_m": ArraySpec("m", ("sample", "xy"), "cart-table ZMP of the planned CoM, world"),
     "zmp_margin_m": ArraySpec("m", ("sample",), "distance of zmp_m inside the support "
                                                 "polygon's boundary"),
+    "whole_body_zmp_m": ArraySpec("m", ("sample", "xy"), "ZMP the planned whole-body motion "
+                                                         "asks of the floor (Pinocchio RNEA), "
+                                                         "world"),
     "support_vertices_m": ArraySpec("m", ("sample", "vertex", "xy"),
                                     "support polygon, counter-clockwise, padded by repeating "
                                     "the last vertex"),
@@ -92,6 +95,9 @@ class GaitPlan:
     """Cart-table ZMP of the planned CoM [m], shape (n_t, 2)."""
     zmp_margin_m: np.ndarray
     """Distance of ``zmp_m`` inside the support polygon's boundary [m], shape (n_t,)."""
+    whole_body_zmp_m: np.ndarray
+    """ZMP of the planned whole-body motion (its swing leg and trunk included; Pinocchio's
+    RNEA, :func:`~rh2_sim.planning.multibody_zmp.multibody_zmp_m`) [m], shape (n_t, 2)."""
     support_vertices_m: np.ndarray
     """Support polygon per sample [m], shape (n_t, max_vertex, 2), counter-clockwise,
     padded by repeating the last vertex; ``support_vertex_count`` tells the real count."""
@@ -156,9 +162,15 @@ class GaitPlan:
         try:
             with np.load(Path(path), allow_pickle=False) as npz:
                 header = json.loads(str(npz["header"]))
-                arrays = {f.name: npz[f.name] for f in fields(cls) if f.name not in _META}
+                names = [f.name for f in fields(cls) if f.name not in _META]
+                missing = [n for n in names if n not in npz.files]
+                arrays = {n: npz[n] for n in names if n not in missing}
         except (OSError, KeyError, ValueError) as exc:
             raise ConfigError(f"cannot read gait plan {str(path)!r}: {exc}") from exc
+        if missing:
+            raise ConfigError(f"cannot read gait plan {str(path)!r}: it has no "
+                              f"{', '.join(repr(n) for n in missing)} (written by an older "
+                              "rh2-sim): plan it again")
         if "gait" not in header:
             raise ConfigError(f"cannot read gait plan {str(path)!r}: its header has no 'gait' "
                               "(footsteps and phases; written by an older rh2-sim): plan it "

@@ -66,6 +66,7 @@ def check_zmp(scenario: Scenario, robot: HumanoidModel, plan: GaitPlan) -> None:
     whole_body = multibody_zmp_m(
         robot.model, plan.configuration, plan.generalized_velocity, plan.generalized_acceleration
     )
+    np.testing.assert_array_equal(plan.whole_body_zmp_m, whole_body)  # the plan's own
     if plan.metadata.get("com_whole_body_zmp_passes", 0):  # a walk: the margin is the robot's
         assert margin.min() > 0.0
         assert (polygon_margins(plan, whole_body).min()

@@ -143,6 +143,11 @@ def test_plan_npz_keeps_the_gait_and_refuses_a_plan_without_one(walked, tmp_path
     np.savez(tmp_path / "old.npz", header=np.array(json.dumps(header)), **arrays)
     with pytest.raises(ConfigError, match="no 'gait'"):
         GaitPlan.load(tmp_path / "old.npz")
+    header["gait"] = plan.gait.to_dict()  # a plan from before its whole-body ZMP was kept
+    del arrays["whole_body_zmp_m"]
+    np.savez(tmp_path / "older.npz", header=np.array(json.dumps(header)), **arrays)
+    with pytest.raises(ConfigError, match="no 'whole_body_zmp_m'.*plan it again"):
+        GaitPlan.load(tmp_path / "older.npz")
 
 
 def test_a_turned_footstep_is_planned_with_its_yaw(walked):
