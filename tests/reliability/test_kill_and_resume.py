@@ -29,10 +29,16 @@ def _start(out: Path, *extra: str) -> subprocess.Popen:
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
-def _wait_for_batches(proc: subprocess.Popen, out: Path, n: int) -> None:
-    batches = out.with_name(out.name + ".partial") / "batches"
+def _batches(out: Path) -> list[Path]:
+    return list((out.with_name(out.name + ".partial") / "batches").glob("batch_*.parquet"))
+
+
+def _wait_for_batches(proc: subprocess.Popen, out: Path, n: int, *,
+                      may_finish: bool = False) -> None:
     deadline = time.monotonic() + WAIT_S
-    while len(list(batches.glob("batch_*.parquet"))) < n:
+    while len(_batches(out)) < n:
+        if may_finish and proc.poll() is not None and out.exists():
+            return  # it wrote its last batches and finished between two looks
         assert proc.poll() is None, "the study ended before it could be interrupted"
         assert time.monotonic() < deadline, "no batch written in time"
         time.sleep(0.02)
@@ -48,8 +54,13 @@ def test_sigkill_then_sigint_then_resume_gives_the_uninterrupted_result(tmp_path
     proc.wait()
     assert not broken.exists(), "a killed study must not look complete"
 
+    # wait for a batch the resumed study wrote itself: a signal that lands while the new
+    # interpreter is still starting (before Python installs its SIGINT handler) kills it
+    # outright, which is no test of the study (a fast machine may have written every
+    # batch it waits for before the SIGKILL landed)
+    kept = len(_batches(broken))
     proc = _start(broken, "--resume")
-    _wait_for_batches(proc, broken, 3)
+    _wait_for_batches(proc, broken, kept + 1, may_finish=True)
     os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C
     _, err = proc.communicate(timeout=WAIT_S)
     # the study may have finished before the signal landed (then it is complete, whatever
