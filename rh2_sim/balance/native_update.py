@@ -117,6 +117,7 @@ typedef struct {
     const double* p_gains;       /* roll, pitch gain; roll, pitch feedforward gain */
     double p_alpha, p_dt, p_max, p_min_force;
     double* p_state;             /* offset (2, 2), rate (2, 2), tilt (2, 2) */
+    double* log_tilt;            /* (n_tick, 2, 2): the offset above per tick */
 } rh2_stab;
 
 static int64_t sample_of(const rh2_stab* p, double t)
@@ -488,6 +489,7 @@ static int finish(rh2_stab* p, const double* mismatch)
     p->log_com_offset[2 * k] = st[10]; p->log_com_offset[2 * k + 1] = st[11];
     for (int i = 0; i < 4; ++i) p->log_ankle[4 * k + i] = st[14 + i];
     for (int64_t j = 0; j < nj; ++j) p->log_joint[nj * k + j] = p->offset[j];
+    for (int i = 0; i < 4; ++i) p->log_tilt[4 * k + i] = p->posture ? p->p_state[i] : 0.0;
     return 0;
 }
 
@@ -626,7 +628,7 @@ class _StabStruct(ctypes.Structure):
         *((name, _P) for name in ("p_q", "p_J", "p_R", "p_up", "p_ground", "p_planned",
                                   "p_gains")),
         *((name, _D) for name in ("p_alpha", "p_dt", "p_max", "p_min_force")),
-        ("p_state", _P),
+        ("p_state", _P), ("log_tilt", _P),
     ]
 
 
@@ -823,6 +825,7 @@ class NativeUpdate:
             self._posture_state[:] = np.concatenate(
                 [posture.offset_rad, posture.rate_rad_s, posture.tilt_rad], axis=None)
         s.p_state = ptr(self._posture_state)
+        s.log_tilt = ptr(log["sole_tilt_offset_rad"])
         self._keep = (keep, stepper.plant.data)
         self._struct = s
         self._ref = ctypes.byref(s)

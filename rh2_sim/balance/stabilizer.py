@@ -75,6 +75,10 @@ class StabilizerRecording:
     """Sole roll/pitch corrections [rad], (n_tick, 2 feet, 2)."""
     joint_offset_rad: np.ndarray
     """Joint corrections added to the reference [rad], (n_tick, n_joint)."""
+    sole_tilt_offset_rad: np.ndarray
+    """The sole tilt compensation's sole roll/pitch corrections (balance/posture.py) [rad],
+    (n_tick, 2 feet, 2); zero when it is off. Its joint corrections are in
+    ``joint_offset_rad``."""
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -129,7 +133,8 @@ class Stabilizer:
         self._encoder = np.empty(0)  # set at tick 0
         self.log = {f.name: np.full((n_tick, *shape), np.nan) for f, shape in zip(
             fields(StabilizerRecording),
-            ((2,), (2,), (2,), (2,), (2,), (2, 2), (self.lin.q_rad.shape[1],)), strict=True)}
+            ((2,), (2,), (2,), (2,), (2,), (2, 2), (self.lin.q_rad.shape[1],), (2, 2)),
+            strict=True)}
         self.n = 0
         # the compiled update (balance/native_update.py; None: this Python one)
         self._native = native_update.bind(self, n_tick, stepper)
@@ -223,6 +228,7 @@ class Stabilizer:
         log["com_offset_m"][k] = law.com_offset_m[0]
         log["ankle_offset_rad"][k] = law.ankle_offset_rad[0]
         log["joint_offset_rad"][k] = ref.offset_rad[0]
+        log["sole_tilt_offset_rad"][k] = 0.0 if self.posture is None else self.posture.offset_rad
         self.n = k + 1
 
     def record(self, k: int, stepper: ClosedLoopStepper) -> None:

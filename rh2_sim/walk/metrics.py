@@ -158,10 +158,17 @@ def _with_thermal(summary: dict, result: WalkResult) -> dict:
     return {**summary, "thermal": thermal}
 
 
+def _abs_stats_deg(x_rad: np.ndarray) -> dict:
+    """Max of |x| and RMS of x over every element [deg]."""
+    return {"max": float(np.degrees(np.abs(x_rad)).max()),
+            "rms": float(np.degrees(np.sqrt(np.mean(x_rad ** 2))))}
+
+
 def stabilizer_summary(result: WalkResult) -> dict:
     """``enabled``, the gains and limits, and (when on) ``heading_feedback`` (whether the
     turning walk's heading feedback ran) and the size of the corrections over the
-    whole run: CoM offset, sole roll/pitch offsets, joint offsets per joint, and the
+    whole run: CoM offset, sole roll/pitch offsets (the CoP admittance's, and the sole
+    tilt compensation's), joint offsets per joint, and the
     estimated DCM error (max of the horizontal norm, and RMS)."""
     params = result.config.scenario.stabilizer
     out: dict = {"enabled": result.stabilizer is not None, "gains": params.gains()}
@@ -178,9 +185,8 @@ def stabilizer_summary(result: WalkResult) -> dict:
     joints = np.degrees(rec.joint_offset_rad)
     out["corrections"] = {
         "com_offset_m": norm_stats(rec.com_offset_m),
-        "ankle_offset_deg": {k: float(v) for k, v in (
-            ("max", np.degrees(np.abs(rec.ankle_offset_rad)).max()),
-            ("rms", np.degrees(np.sqrt(np.mean(rec.ankle_offset_rad ** 2)))))},
+        "ankle_offset_deg": _abs_stats_deg(rec.ankle_offset_rad),
+        "sole_tilt_offset_deg": _abs_stats_deg(rec.sole_tilt_offset_rad),
         "joint_offset_deg": {name: {"max": float(np.abs(joints[:, j]).max()),
                                     "rms": float(np.sqrt(np.mean(joints[:, j] ** 2)))}
                              for j, name in enumerate(result.legs.joint_names)},

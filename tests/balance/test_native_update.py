@@ -214,10 +214,13 @@ def test_the_sole_tilt_compensation_is_compiled_bit_for_bit(shipped_plan, monkey
         np.testing.assert_array_equal(getattr(p_c, name).view(np.int64),
                                       getattr(p_py, name).view(np.int64), err_msg=name)
     assert np.abs(p_c.offset_rad).max() > 1e-5  # the compensation ran: the test can fail
+    # its sole offsets are recorded, the last tick's being the state left
+    np.testing.assert_array_equal(compiled["stabilizer.sole_tilt_offset_rad"][-1], p_c.offset_rad)
     # its offsets are in the joints' reference: without it the recordings differ
     off = replace(scenario, stabilizer=replace(scenario.stabilizer, **dict.fromkeys(
         SOLE_TILT, 0.0)))
     plain, stab_plain, _ = _walk(off, plan, stop_s, True, monkeypatch)
     assert stab_plain.posture is None
+    assert not plain["stabilizer.sole_tilt_offset_rad"].any()
     assert not np.array_equal(plain["stabilizer.joint_offset_rad"],
                               compiled["stabilizer.joint_offset_rad"])

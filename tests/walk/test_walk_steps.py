@@ -47,4 +47,6 @@ def test_the_ten_steps_of_walk_forward_walk_with_the_stabilizer():
     assert scenario.walk.steps >= 10
     s = summarize(run_walk(WalkConfig(scenario=scenario)))
     assert s["stabilizer"]["enabled"]  # on by default for a walk
+    # the sole roll feedforward (gaits/walk_forward.toml) is reported as its own correction
+    assert s["stabilizer"]["corrections"]["sole_tilt_offset_deg"]["max"] > 0.1
     assert_walk_targets(s, scenario.walk.steps)
