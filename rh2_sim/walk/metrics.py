@@ -159,7 +159,7 @@ def _with_thermal(summary: dict, result: WalkResult) -> dict:
 
 
 def _abs_stats_deg(x_rad: np.ndarray) -> dict:
-    """Max of |x| and RMS of x over every element [deg]."""
+    """Max of |x| and RMS of x over every element of ``x_rad`` [deg]."""
     return {"max": float(np.degrees(np.abs(x_rad)).max()),
             "rms": float(np.degrees(np.sqrt(np.mean(x_rad ** 2))))}
 
@@ -182,13 +182,11 @@ def stabilizer_summary(result: WalkResult) -> dict:
         n = np.linalg.norm(np.nan_to_num(x), axis=-1)
         return {"max": float(n.max()), "rms": float(np.sqrt(np.mean(n ** 2)))}
 
-    joints = np.degrees(rec.joint_offset_rad)
     out["corrections"] = {
         "com_offset_m": norm_stats(rec.com_offset_m),
         "ankle_offset_deg": _abs_stats_deg(rec.ankle_offset_rad),
         "sole_tilt_offset_deg": _abs_stats_deg(rec.sole_tilt_offset_rad),
-        "joint_offset_deg": {name: {"max": float(np.abs(joints[:, j]).max()),
-                                    "rms": float(np.sqrt(np.mean(joints[:, j] ** 2)))}
+        "joint_offset_deg": {name: _abs_stats_deg(rec.joint_offset_rad[:, j])
                              for j, name in enumerate(result.legs.joint_names)},
     }
     out["estimate"] = {"dcm_error_m": norm_stats(rec.dcm_error_m),
