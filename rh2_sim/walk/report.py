@@ -143,8 +143,8 @@ def _print_stabilizer(c, stab: Mapping | None) -> None:
     cor, est = stab["corrections"], stab["estimate"]
     c.print(f"stabilizer: on; max CoM correction {1e3 * cor['com_offset_m']['max']:.2f} mm, "
             f"max ankle correction {cor['ankle_offset_deg']['max']:.3f} deg, "
-            + (f"max sole tilt correction {tilt['max']:.3f} deg, "
-               if (tilt := cor.get("sole_tilt_offset_deg")) and tilt["max"] > 0 else "")
+            + (f"max sole tilt correction {tilt:.3f} deg, "
+               if (tilt := cor["sole_tilt_offset_deg"]["max"]) > 0 else "")
             + f"max estimated DCM error {1e3 * est['dcm_error_m']['max']:.2f} mm"
             + ("; heading feedback and landing consistency on"
                if stab.get("heading_feedback") else ""))
